@@ -1,0 +1,103 @@
+//! Collision detection: bounding boxes, the broad phase, contact manifolds, distance, time of
+//! impact and ray casts.
+
+pub(crate) mod broad_phase;
+pub(crate) mod distance;
+pub(crate) mod manifold;
+pub(crate) mod ray;
+pub(crate) mod toi;
+
+use glam::DVec2;
+
+/// An axis-aligned bounding box (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    /// Lower corner (m).
+    pub min: DVec2,
+    /// Upper corner (m).
+    pub max: DVec2,
+}
+
+impl Aabb {
+    /// A box from its corners (m).
+    #[must_use]
+    pub fn new(min: DVec2, max: DVec2) -> Aabb {
+        Aabb { min, max }
+    }
+
+    /// Whether two boxes overlap (touching counts).
+    #[must_use]
+    #[inline]
+    pub fn overlaps(&self, other: &Aabb) -> bool {
+        self.min.x <= other.max.x
+            && other.min.x <= self.max.x
+            && self.min.y <= other.max.y
+            && other.min.y <= self.max.y
+    }
+
+    /// Whether the box contains a point (m).
+    #[must_use]
+    pub fn contains_point(&self, p: DVec2) -> bool {
+        p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
+    }
+
+    /// The smallest box holding both.
+    #[must_use]
+    pub fn union(&self, other: &Aabb) -> Aabb {
+        Aabb::new(self.min.min(other.min), self.max.max(other.max))
+    }
+
+    /// The box grown by `margin` (m) on every side.
+    #[must_use]
+    pub fn expanded(&self, margin: f64) -> Aabb {
+        Aabb::new(self.min - DVec2::splat(margin), self.max + DVec2::splat(margin))
+    }
+}
+
+/// One contact point of a manifold.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct ManifoldPoint {
+    /// World point midway between the surfaces (m).
+    pub point: DVec2,
+    /// Signed distance between the surfaces (m): negative when overlapping.
+    pub separation: f64,
+    /// Feature id that keeps the point matched across steps for warm starting.
+    pub id: u16,
+    /// Normal impulse applied in the last sub-step (N s).
+    pub normal_impulse: f64,
+    /// Friction impulse applied in the last sub-step (N s).
+    pub tangent_impulse: f64,
+    /// Largest normal impulse applied in any sub-step of the last step (N s).
+    pub max_normal_impulse: f64,
+}
+
+/// Up to two contact points sharing a normal that points from shape A to shape B.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Manifold {
+    pub normal: DVec2,
+    pub points: [ManifoldPoint; 2],
+    pub count: usize,
+}
+
+impl Manifold {
+    pub(crate) fn push(&mut self, point: DVec2, separation: f64, id: u16) {
+        if self.count < 2 {
+            self.points[self.count] = ManifoldPoint {
+                point,
+                separation,
+                id,
+                ..ManifoldPoint::default()
+            };
+            self.count += 1;
+        }
+    }
+
+    pub(crate) fn points(&self) -> &[ManifoldPoint] {
+        &self.points[..self.count]
+    }
+}
+
+#[inline]
+pub(crate) fn make_id(a: usize, b: usize) -> u16 {
+    ((a as u16 & 0xff) << 8) | (b as u16 & 0xff)
+}

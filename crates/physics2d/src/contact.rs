@@ -1,0 +1,219 @@
+//! Contacts: persistent shape pairs with their manifolds, the collide stage of the step, and
+//! contact reports for the user.
+
+use glam::DVec2;
+
+use crate::body::Body;
+use crate::collision::manifold::collide;
+use crate::collision::toi::place;
+use crate::collision::Manifold;
+use crate::id::{BodyId, ShapeId};
+use crate::joint::JointRecord;
+use crate::shape::store::ShapeRecord;
+use crate::world::World;
+
+/// A pair of shapes whose boxes overlap, with the manifold of the last collide stage.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Contact {
+    /// `shape_a << 32 | shape_b`: contacts are kept sorted by it.
+    pub key: u64,
+    pub shape_a: u32,
+    pub shape_b: u32,
+    pub body_a: u32,
+    pub body_b: u32,
+    /// Mixed friction (geometric mean) and restitution (maximum).
+    pub friction: f64,
+    pub restitution: f64,
+    pub manifold: Manifold,
+}
+
+/// One point of a contact report.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactPoint {
+    /// World point midway between the two surfaces (m).
+    pub point: DVec2,
+    /// Signed gap between the surfaces (m): negative while overlapping.
+    pub separation: f64,
+    /// Normal impulse applied in the last sub-step (N s); divide by the sub-step for a force.
+    pub normal_impulse: f64,
+    /// Friction impulse applied in the last sub-step (N s), along the right perpendicular of the
+    /// normal.
+    pub tangent_impulse: f64,
+}
+
+/// A touching pair of shapes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactInfo {
+    /// First shape.
+    pub shape_a: ShapeId,
+    /// Second shape.
+    pub shape_b: ShapeId,
+    /// Body of the first shape.
+    pub body_a: BodyId,
+    /// Body of the second shape.
+    pub body_b: BodyId,
+    /// Unit normal pointing from A to B.
+    pub normal: DVec2,
+    /// The contact points; only the first `point_count` are meaningful.
+    pub points: [ContactPoint; 2],
+    /// How many points (1 or 2).
+    pub point_count: usize,
+}
+
+impl ContactInfo {
+    /// The meaningful points.
+    #[must_use]
+    pub fn points(&self) -> &[ContactPoint] {
+        &self.points[..self.point_count]
+    }
+
+    /// Sum of the normal impulses of the last sub-step (N s).
+    #[must_use]
+    pub fn normal_impulse(&self) -> f64 {
+        self.points().iter().map(|p| p.normal_impulse).sum()
+    }
+}
+
+#[inline]
+fn pair_key(a: u32, b: u32) -> u64 {
+    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+    (u64::from(lo) << 32) | u64::from(hi)
+}
+
+fn should_collide(shapes: &[ShapeRecord], bodies: &[Body], joints: &[JointRecord], a: u32, b: u32) -> bool {
+    let (sa, sb) = (&shapes[a as usize], &shapes[b as usize]);
+    if sa.body == sb.body || !sa.filter.should_collide(&sb.filter) {
+        return false;
+    }
+    let (ba, bb) = (&bodies[sa.body as usize], &bodies[sb.body as usize]);
+    if !ba.is_dynamic() && !bb.is_dynamic() {
+        return false;
+    }
+    !crate::joint::joined_without_collision(bodies, joints, sa.body, sb.body)
+}
+
+impl World {
+    /// The collide stage: refresh boxes, find overlapping pairs, keep the contacts that persist
+    /// (with their impulses, for warm starting) and compute every manifold.
+    pub(crate) fn update_contacts(&mut self) {
+        let World {
+            bodies,
+            shapes,
+            joints,
+            broad_phase,
+            contacts,
+            contacts_scratch,
+            pair_buffer,
+            ..
+        } = self;
+        for shape in shapes.iter_mut().filter(|s| s.alive) {
+            let body = &bodies[shape.body as usize];
+            if body.body_type != crate::BodyType::Static {
+                shape.aabb = shape.geometry.aabb(body.transform()).expanded(crate::SPECULATIVE_DISTANCE);
+            }
+        }
+        pair_buffer.clear();
+        broad_phase.update_pairs(
+            |s| shapes[s as usize].aabb,
+            |a, b| {
+                if should_collide(shapes, bodies, joints, a, b) {
+                    pair_buffer.push(pair_key(a, b));
+                }
+            },
+        );
+        pair_buffer.sort_unstable();
+
+        // Merge the sorted pair list with the sorted old contacts.
+        contacts_scratch.clear();
+        let mut old = 0;
+        for &key in pair_buffer.iter() {
+            while old < contacts.len() && contacts[old].key < key {
+                old += 1;
+            }
+            if old < contacts.len() && contacts[old].key == key {
+                contacts_scratch.push(contacts[old]);
+                old += 1;
+            } else {
+                let (a, b) = ((key >> 32) as u32, key as u32);
+                let (sa, sb) = (&shapes[a as usize], &shapes[b as usize]);
+                contacts_scratch.push(Contact {
+                    key,
+                    shape_a: a,
+                    shape_b: b,
+                    body_a: sa.body,
+                    body_b: sb.body,
+                    friction: (sa.friction * sb.friction).sqrt(),
+                    restitution: sa.restitution.max(sb.restitution),
+                    manifold: Manifold::default(),
+                });
+            }
+        }
+        std::mem::swap(contacts, contacts_scratch);
+
+        for c in contacts.iter_mut() {
+            let (sa, sb) = (&shapes[c.shape_a as usize], &shapes[c.shape_b as usize]);
+            c.friction = (sa.friction * sb.friction).sqrt();
+            let xa = bodies[c.body_a as usize].transform();
+            let xb = bodies[c.body_b as usize].transform();
+            let ca = place(&sa.core, xa.p, xa.q);
+            let cb = place(&sb.core, xb.p, xb.q);
+            let mut m = collide(&ca, &cb);
+            // Carry impulses over by feature id.
+            for p in &mut m.points[..m.count] {
+                if let Some(o) = c.manifold.points().iter().find(|o| o.id == p.id) {
+                    p.normal_impulse = o.normal_impulse;
+                    p.tangent_impulse = o.tangent_impulse;
+                }
+            }
+            c.manifold = m;
+        }
+    }
+
+    /// Touching shape pairs (a manifold point within the linear slop, 0.005 m), as of the last
+    /// step, in a deterministic order.
+    pub fn contacts(&self) -> impl Iterator<Item = ContactInfo> + '_ {
+        self.contacts
+            .iter()
+            .filter(|c| c.manifold.points().iter().any(|p| p.separation <= crate::LINEAR_SLOP))
+            .map(|c| self.contact_info(c))
+    }
+
+    /// Touching contacts of one body.
+    pub fn body_contacts(&self, body: BodyId) -> impl Iterator<Item = ContactInfo> + '_ {
+        self.contacts().filter(move |c| c.body_a == body || c.body_b == body)
+    }
+
+    fn contact_info(&self, c: &Contact) -> ContactInfo {
+        let mut points = [ContactPoint::default(); 2];
+        for (out, p) in points.iter_mut().zip(c.manifold.points()) {
+            *out = ContactPoint {
+                point: p.point,
+                separation: p.separation,
+                normal_impulse: p.normal_impulse,
+                tangent_impulse: p.tangent_impulse,
+            };
+        }
+        let body_id = |i: u32| BodyId {
+            index: i,
+            generation: self.bodies[i as usize].generation,
+        };
+        ContactInfo {
+            shape_a: self.shape_id(c.shape_a),
+            shape_b: self.shape_id(c.shape_b),
+            body_a: body_id(c.body_a),
+            body_b: body_id(c.body_b),
+            normal: c.manifold.normal,
+            points,
+            point_count: c.manifold.count,
+        }
+    }
+
+    /// Deepest overlap among all contacts (m, >= 0).
+    #[must_use]
+    pub fn max_penetration(&self) -> f64 {
+        self.contacts
+            .iter()
+            .flat_map(|c| c.manifold.points().iter().map(|p| -p.separation))
+            .fold(0.0, f64::max)
+    }
+}

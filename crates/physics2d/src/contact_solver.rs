@@ -1,0 +1,214 @@
+//! Soft contact constraints with Coulomb friction and restitution (Box2D v3 `contact_solver.c`).
+//!
+//! Normal row per point: `C = separation >= 0`. The separation is re-evaluated every iteration
+//! from the sub-step position deltas, `s = dot(d, n) + base_separation` with
+//! `d = (dp_b - dp_a) + (q_b r_b - q_a r_a)`. While `s > 0` the row is speculative
+//! (`bias = s / h`: bodies may close the gap but not more); while overlapping it is soft
+//! (contact softness, push-out speed capped). Friction rows are rigid and bounded by
+//! `friction * normal impulse`. The relax pass repeats the rows without bias; restitution
+//! runs once after the sub-steps for points that approached faster than the threshold.
+
+use glam::DVec2;
+
+use crate::contact::Contact;
+use crate::math::{cross, cross_sv, right_perp};
+use crate::softness::Softness;
+use crate::solver::{BodyState, StepContext};
+
+#[derive(Clone, Copy, Debug, Default)]
+struct ConstraintPoint {
+    anchor_a: DVec2,
+    anchor_b: DVec2,
+    base_separation: f64,
+    normal_impulse: f64,
+    tangent_impulse: f64,
+    max_normal_impulse: f64,
+    normal_mass: f64,
+    tangent_mass: f64,
+    relative_velocity: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ContactConstraint {
+    contact: u32,
+    body_a: u32,
+    body_b: u32,
+    normal: DVec2,
+    friction: f64,
+    restitution: f64,
+    softness: Softness,
+    inv_mass_a: f64,
+    inv_i_a: f64,
+    inv_mass_b: f64,
+    inv_i_b: f64,
+    count: usize,
+    points: [ConstraintPoint; 2],
+}
+
+/// What prepare needs of a body: centre of mass (m), velocities and inverse mass.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ContactBody {
+    pub center: DVec2,
+    pub v: DVec2,
+    pub w: f64,
+    pub inv_mass: f64,
+    pub inv_inertia: f64,
+    pub is_static: bool,
+}
+
+impl ContactConstraint {
+    pub(crate) fn prepare(index: u32, c: &Contact, a: &ContactBody, b: &ContactBody, ctx: &StepContext) -> ContactConstraint {
+        let m = &c.manifold;
+        let normal = m.normal;
+        let tangent = right_perp(normal);
+        let softness = if a.is_static || b.is_static { ctx.static_softness } else { ctx.contact_softness };
+        let mut points = [ConstraintPoint::default(); 2];
+        for (cp, mp) in points.iter_mut().zip(m.points()) {
+            let ra = mp.point - a.center;
+            let rb = mp.point - b.center;
+            let rna = cross(ra, normal);
+            let rnb = cross(rb, normal);
+            let k_normal = a.inv_mass + b.inv_mass + a.inv_inertia * rna * rna + b.inv_inertia * rnb * rnb;
+            let rta = cross(ra, tangent);
+            let rtb = cross(rb, tangent);
+            let k_tangent = a.inv_mass + b.inv_mass + a.inv_inertia * rta * rta + b.inv_inertia * rtb * rtb;
+            let vra = a.v + cross_sv(a.w, ra);
+            let vrb = b.v + cross_sv(b.w, rb);
+            let warm = if ctx.warm_starting { 1.0 } else { 0.0 };
+            *cp = ConstraintPoint {
+                anchor_a: ra,
+                anchor_b: rb,
+                base_separation: mp.separation - (rb - ra).dot(normal),
+                normal_impulse: warm * mp.normal_impulse,
+                tangent_impulse: warm * mp.tangent_impulse,
+                max_normal_impulse: 0.0,
+                normal_mass: if k_normal > 0.0 { 1.0 / k_normal } else { 0.0 },
+                tangent_mass: if k_tangent > 0.0 { 1.0 / k_tangent } else { 0.0 },
+                relative_velocity: normal.dot(vrb - vra),
+            };
+        }
+        ContactConstraint {
+            contact: index,
+            body_a: c.body_a,
+            body_b: c.body_b,
+            normal,
+            friction: c.friction,
+            restitution: c.restitution,
+            softness,
+            inv_mass_a: a.inv_mass,
+            inv_i_a: a.inv_inertia,
+            inv_mass_b: b.inv_mass,
+            inv_i_b: b.inv_inertia,
+            count: m.count,
+            points,
+        }
+    }
+
+    pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
+        let (mut sa, mut sb) = (states[self.body_a as usize], states[self.body_b as usize]);
+        let tangent = right_perp(self.normal);
+        for cp in &self.points[..self.count] {
+            let p = cp.normal_impulse * self.normal + cp.tangent_impulse * tangent;
+            sa.w -= self.inv_i_a * cross(cp.anchor_a, p);
+            sa.v -= self.inv_mass_a * p;
+            sb.w += self.inv_i_b * cross(cp.anchor_b, p);
+            sb.v += self.inv_mass_b * p;
+        }
+        states[self.body_a as usize] = sa;
+        states[self.body_b as usize] = sb;
+    }
+
+    pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
+        let (mut sa, mut sb) = (states[self.body_a as usize], states[self.body_b as usize]);
+        let (ma, ia, mb, ib) = (self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b);
+        let normal = self.normal;
+        let tangent = right_perp(normal);
+        let (mut va, mut wa, mut vb, mut wb) = (sa.v, sa.w, sb.v, sb.w);
+        let dp = sb.dp - sa.dp;
+        for cp in &mut self.points[..self.count] {
+            let (ra, rb) = (cp.anchor_a, cp.anchor_b);
+            let d = dp + (sb.dq.rotate(rb) - sa.dq.rotate(ra));
+            let s = d.dot(normal) + cp.base_separation;
+            let (bias, mass_scale, impulse_scale) = if s > 0.0 {
+                (s * ctx.inv_h, 1.0, 0.0)
+            } else if use_bias {
+                let soft = self.softness;
+                ((soft.bias_rate * s).max(-ctx.max_push_speed), soft.mass_scale, soft.impulse_scale)
+            } else {
+                (0.0, 1.0, 0.0)
+            };
+            let dv = (vb + cross_sv(wb, rb)) - (va + cross_sv(wa, ra));
+            let vn = dv.dot(normal);
+            let impulse = -cp.normal_mass * mass_scale * (vn + bias) - impulse_scale * cp.normal_impulse;
+            let new = (cp.normal_impulse + impulse).max(0.0);
+            let impulse = new - cp.normal_impulse;
+            cp.normal_impulse = new;
+            cp.max_normal_impulse = cp.max_normal_impulse.max(impulse);
+            let p = impulse * normal;
+            va -= ma * p;
+            wa -= ia * cross(ra, p);
+            vb += mb * p;
+            wb += ib * cross(rb, p);
+        }
+        for cp in &mut self.points[..self.count] {
+            let (ra, rb) = (cp.anchor_a, cp.anchor_b);
+            let dv = (vb + cross_sv(wb, rb)) - (va + cross_sv(wa, ra));
+            let vt = dv.dot(tangent);
+            let impulse = -cp.tangent_mass * vt;
+            let max = self.friction * cp.normal_impulse;
+            let new = (cp.tangent_impulse + impulse).clamp(-max, max);
+            let impulse = new - cp.tangent_impulse;
+            cp.tangent_impulse = new;
+            let p = impulse * tangent;
+            va -= ma * p;
+            wa -= ia * cross(ra, p);
+            vb += mb * p;
+            wb += ib * cross(rb, p);
+        }
+        sa.v = va;
+        sa.w = wa;
+        sb.v = vb;
+        sb.w = wb;
+        states[self.body_a as usize] = sa;
+        states[self.body_b as usize] = sb;
+    }
+
+    pub(crate) fn apply_restitution(&mut self, states: &mut [BodyState], ctx: &StepContext) {
+        if self.restitution == 0.0 {
+            return;
+        }
+        let (mut sa, mut sb) = (states[self.body_a as usize], states[self.body_b as usize]);
+        let (ma, ia, mb, ib) = (self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b);
+        let normal = self.normal;
+        for cp in &mut self.points[..self.count] {
+            if cp.relative_velocity > -ctx.restitution_threshold || cp.max_normal_impulse == 0.0 {
+                continue;
+            }
+            let (ra, rb) = (cp.anchor_a, cp.anchor_b);
+            let dv = (sb.v + cross_sv(sb.w, rb)) - (sa.v + cross_sv(sa.w, ra));
+            let vn = dv.dot(normal);
+            let impulse = -cp.normal_mass * (vn + self.restitution * cp.relative_velocity);
+            let new = (cp.normal_impulse + impulse).max(0.0);
+            let impulse = new - cp.normal_impulse;
+            cp.normal_impulse = new;
+            cp.max_normal_impulse = cp.max_normal_impulse.max(impulse);
+            let p = impulse * normal;
+            sa.v -= ma * p;
+            sa.w -= ia * cross(ra, p);
+            sb.v += mb * p;
+            sb.w += ib * cross(rb, p);
+        }
+        states[self.body_a as usize] = sa;
+        states[self.body_b as usize] = sb;
+    }
+
+    /// Writes the impulses back into the contact's manifold for the next step's warm start.
+    pub(crate) fn store(&self, contacts: &mut [Contact]) {
+        let m = &mut contacts[self.contact as usize].manifold;
+        for (mp, cp) in m.points.iter_mut().zip(&self.points[..self.count]) {
+            mp.normal_impulse = cp.normal_impulse;
+            mp.tangent_impulse = cp.tangent_impulse;
+            mp.max_normal_impulse = cp.max_normal_impulse;
+        }
+    }
+}

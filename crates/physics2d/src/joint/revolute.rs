@@ -1,0 +1,256 @@
+//! Revolute joint: a shared point, with optional limits, a velocity motor and a PD servo.
+//!
+//! Point constraint: `C = (c_b + r_b) - (c_a + r_a) = 0`, Jacobian `[-I, -skew(r_a), I,
+//! skew(r_b)]`, effective mass the 2x2 block
+//! `K = (m_a + m_b) I + i_a skew(r_a)^T skew(r_a) + i_b skew(r_b)^T skew(r_b)` (inverse masses),
+//! rebuilt every iteration from the current anchors.
+//!
+//! Angular rows share `Cdot = w_b - w_a` and the axial mass `1 / (i_a + i_b)`:
+//! - servo: `C = angle - target`, a soft row with the PD coefficients of
+//!   [`Softness::servo`](crate::softness) (implicit, unconditionally stable), impulse clamped to
+//!   `h * max_torque`;
+//! - motor: `Cdot = w_b - w_a - speed`, rigid, clamped to `h * max_motor_torque`;
+//! - limits: `C = angle - lower >= 0` and `C = upper - angle >= 0`, soft while violated and
+//!   speculative (`bias = C / h`) while inactive, impulses one-sided.
+//!
+//! Row order, as Box2D: servo, motor, limits, point.
+
+use glam::DVec2;
+
+use crate::math::{Rot, cross, cross_sv, solve22};
+use crate::softness::Softness;
+use crate::solver::{BodyState, StepContext};
+
+/// A PD servo on a revolute joint, solved implicitly inside the constraint solver.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Servo {
+    /// Target joint angle (rad).
+    pub target_angle: f64,
+    /// Target joint angular velocity (rad/s); the damping acts on the rate error.
+    pub target_rate: f64,
+    /// Proportional gain kp (N m/rad, >= 0).
+    pub stiffness: f64,
+    /// Derivative gain kd (N m s/rad, >= 0).
+    pub damping: f64,
+    /// Largest torque the servo applies (N m, >= 0).
+    pub max_torque: f64,
+}
+
+impl Default for Servo {
+    fn default() -> Self {
+        Servo {
+            target_angle: 0.0,
+            target_rate: 0.0,
+            stiffness: 300.0,
+            damping: 30.0,
+            max_torque: 1000.0,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Impulses {
+    pub linear: DVec2,
+    pub servo: f64,
+    pub motor: f64,
+    pub lower: f64,
+    pub upper: f64,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct RevoluteJoint {
+    pub local_anchor_a: DVec2,
+    pub local_anchor_b: DVec2,
+    pub reference_angle: f64,
+    pub enable_limit: bool,
+    pub lower_angle: f64,
+    pub upper_angle: f64,
+    pub enable_motor: bool,
+    pub motor_speed: f64,
+    pub max_motor_torque: f64,
+    pub servo: Option<Servo>,
+    pub impulses: Impulses,
+    // Solver scratch, set by prepare.
+    anchor_a: DVec2,
+    anchor_b: DVec2,
+    delta_center: DVec2,
+    delta_angle: f64,
+    axial_mass: f64,
+    servo_softness: Softness,
+    inv_mass_a: f64,
+    inv_mass_b: f64,
+    inv_i_a: f64,
+    inv_i_b: f64,
+}
+
+/// What `prepare` needs of a body.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BodyFrame {
+    pub center: DVec2,
+    pub local_center: DVec2,
+    pub rot: Rot,
+    pub angle: f64,
+    pub inv_mass: f64,
+    pub inv_inertia: f64,
+}
+
+impl RevoluteJoint {
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        local_anchor_a: DVec2,
+        local_anchor_b: DVec2,
+        reference_angle: f64,
+        enable_limit: bool,
+        lower_angle: f64,
+        upper_angle: f64,
+        enable_motor: bool,
+        motor_speed: f64,
+        max_motor_torque: f64,
+        servo: Option<Servo>,
+    ) -> RevoluteJoint {
+        RevoluteJoint {
+            local_anchor_a,
+            local_anchor_b,
+            reference_angle,
+            enable_limit,
+            lower_angle,
+            upper_angle,
+            enable_motor,
+            motor_speed,
+            max_motor_torque,
+            servo,
+            impulses: Impulses::default(),
+            anchor_a: DVec2::ZERO,
+            anchor_b: DVec2::ZERO,
+            delta_center: DVec2::ZERO,
+            delta_angle: 0.0,
+            axial_mass: 0.0,
+            servo_softness: Softness::RIGID,
+            inv_mass_a: 0.0,
+            inv_mass_b: 0.0,
+            inv_i_a: 0.0,
+            inv_i_b: 0.0,
+        }
+    }
+
+    pub(crate) fn prepare(&mut self, a: &BodyFrame, b: &BodyFrame, ctx: &StepContext) {
+        self.anchor_a = a.rot.rotate(self.local_anchor_a - a.local_center);
+        self.anchor_b = b.rot.rotate(self.local_anchor_b - b.local_center);
+        self.delta_center = b.center - a.center;
+        self.delta_angle = b.angle - a.angle - self.reference_angle;
+        self.inv_mass_a = a.inv_mass;
+        self.inv_mass_b = b.inv_mass;
+        self.inv_i_a = a.inv_inertia;
+        self.inv_i_b = b.inv_inertia;
+        let k = a.inv_inertia + b.inv_inertia;
+        self.axial_mass = if k > 0.0 { 1.0 / k } else { 0.0 };
+        self.servo_softness = match self.servo {
+            Some(s) => Softness::servo(s.stiffness, s.damping, ctx.h, self.axial_mass),
+            None => Softness::RIGID,
+        };
+        if !ctx.warm_starting {
+            self.impulses = Impulses::default();
+        }
+    }
+
+    pub(crate) fn warm_start(&self, sa: &mut BodyState, sb: &mut BodyState) {
+        let ra = sa.dq.rotate(self.anchor_a);
+        let rb = sb.dq.rotate(self.anchor_b);
+        let i = &self.impulses;
+        let axial = i.servo + i.motor + i.lower - i.upper;
+        sa.v -= self.inv_mass_a * i.linear;
+        sa.w -= self.inv_i_a * (cross(ra, i.linear) + axial);
+        sb.v += self.inv_mass_b * i.linear;
+        sb.w += self.inv_i_b * (cross(rb, i.linear) + axial);
+    }
+
+    /// Current joint angle (rad) from the sub-step's rotation deltas.
+    #[inline]
+    fn angle(&self, sa: &BodyState, sb: &BodyState) -> f64 {
+        self.delta_angle + sb.dq.relative_angle(sa.dq)
+    }
+
+    pub(crate) fn solve(&mut self, sa: &mut BodyState, sb: &mut BodyState, ctx: &StepContext, use_bias: bool) {
+        let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
+        let (mut va, mut wa, mut vb, mut wb) = (sa.v, sa.w, sb.v, sb.w);
+        let fixed_rotation = ia + ib == 0.0;
+
+        if let Some(servo) = self.servo
+            && !fixed_rotation
+        {
+            let c = self.angle(sa, sb) - servo.target_angle;
+            let s = self.servo_softness;
+            let cdot = wb - wa - servo.target_rate;
+            let impulse = -s.mass_scale * self.axial_mass * (cdot + s.bias_rate * c) - s.impulse_scale * self.impulses.servo;
+            let max = ctx.h * servo.max_torque;
+            let old = self.impulses.servo;
+            self.impulses.servo = (old + impulse).clamp(-max, max);
+            let impulse = self.impulses.servo - old;
+            wa -= ia * impulse;
+            wb += ib * impulse;
+        }
+
+        if self.enable_motor && !fixed_rotation {
+            let cdot = wb - wa - self.motor_speed;
+            let impulse = -self.axial_mass * cdot;
+            let max = ctx.h * self.max_motor_torque;
+            let old = self.impulses.motor;
+            self.impulses.motor = (old + impulse).clamp(-max, max);
+            let impulse = self.impulses.motor - old;
+            wa -= ia * impulse;
+            wb += ib * impulse;
+        }
+
+        if self.enable_limit && !fixed_rotation {
+            let angle = self.angle(sa, sb);
+            let row = |c: f64, accumulated: &mut f64, cdot: f64| -> f64 {
+                let (bias, mass_scale, impulse_scale) = if c > 0.0 {
+                    (c * ctx.inv_h, 1.0, 0.0)
+                } else if use_bias {
+                    let s = ctx.joint_softness;
+                    (s.bias_rate * c, s.mass_scale, s.impulse_scale)
+                } else {
+                    (0.0, 1.0, 0.0)
+                };
+                let impulse = -self.axial_mass * mass_scale * (cdot + bias) - impulse_scale * *accumulated;
+                let new = (*accumulated + impulse).max(0.0);
+                let applied = new - *accumulated;
+                *accumulated = new;
+                applied
+            };
+            let lower = row(angle - self.lower_angle, &mut self.impulses.lower, wb - wa);
+            wa -= ia * lower;
+            wb += ib * lower;
+            let upper = row(self.upper_angle - angle, &mut self.impulses.upper, wa - wb);
+            wa += ia * upper;
+            wb -= ib * upper;
+        }
+
+        // Point constraint.
+        let ra = sa.dq.rotate(self.anchor_a);
+        let rb = sb.dq.rotate(self.anchor_b);
+        let cdot = (vb + cross_sv(wb, rb)) - (va + cross_sv(wa, ra));
+        let (bias, mass_scale, impulse_scale) = if use_bias {
+            let separation = (sb.dp - sa.dp) + (rb - ra) + self.delta_center;
+            let s = ctx.joint_softness;
+            (s.bias_rate * separation, s.mass_scale, s.impulse_scale)
+        } else {
+            (DVec2::ZERO, 1.0, 0.0)
+        };
+        let k11 = ma + mb + ra.y * ra.y * ia + rb.y * rb.y * ib;
+        let k12 = -ra.y * ra.x * ia - rb.y * rb.x * ib;
+        let k22 = ma + mb + ra.x * ra.x * ia + rb.x * rb.x * ib;
+        let b = solve22(k11, k12, k22, cdot + bias);
+        let impulse = -mass_scale * b - impulse_scale * self.impulses.linear;
+        self.impulses.linear += impulse;
+        va -= ma * impulse;
+        wa -= ia * cross(ra, impulse);
+        vb += mb * impulse;
+        wb += ib * cross(rb, impulse);
+
+        sa.v = va;
+        sa.w = wa;
+        sb.v = vb;
+        sb.w = wb;
+    }
+}

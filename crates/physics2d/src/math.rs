@@ -1,0 +1,198 @@
+//! Small 2D math helpers on top of `glam::DVec2`: rotations, transforms and cross products.
+//!
+//! All angles are in radians, counter-clockwise positive; +y is up.
+
+use glam::DVec2;
+
+/// A rotation stored as cosine and sine of its angle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rot {
+    /// Cosine of the angle (dimensionless).
+    pub c: f64,
+    /// Sine of the angle (dimensionless).
+    pub s: f64,
+}
+
+impl Rot {
+    /// The identity rotation.
+    pub const IDENTITY: Rot = Rot { c: 1.0, s: 0.0 };
+
+    /// Rotation by `angle` (rad).
+    #[must_use]
+    pub fn from_angle(angle: f64) -> Rot {
+        let (s, c) = angle.sin_cos();
+        Rot { c, s }
+    }
+
+    /// The angle in (-pi, pi] (rad).
+    #[must_use]
+    pub fn angle(self) -> f64 {
+        self.s.atan2(self.c)
+    }
+
+    /// Rotates a vector.
+    #[must_use]
+    #[inline]
+    pub fn rotate(self, v: DVec2) -> DVec2 {
+        DVec2::new(self.c * v.x - self.s * v.y, self.s * v.x + self.c * v.y)
+    }
+
+    /// Rotates a vector by the inverse rotation.
+    #[must_use]
+    #[inline]
+    pub fn inv_rotate(self, v: DVec2) -> DVec2 {
+        DVec2::new(self.c * v.x + self.s * v.y, -self.s * v.x + self.c * v.y)
+    }
+
+    /// Composition: `self` after `other`.
+    #[must_use]
+    #[inline]
+    pub fn mul(self, other: Rot) -> Rot {
+        Rot {
+            c: self.c * other.c - self.s * other.s,
+            s: self.s * other.c + self.c * other.s,
+        }
+    }
+
+    /// Angle of `self` relative to `other`, in (-pi, pi] (rad).
+    #[must_use]
+    #[inline]
+    pub fn relative_angle(self, other: Rot) -> f64 {
+        // angle(self * other^-1)
+        let s = self.s * other.c - self.c * other.s;
+        let c = self.c * other.c + self.s * other.s;
+        s.atan2(c)
+    }
+
+    /// Advances the rotation by a small angle `delta` (rad) and renormalises, as Box2D's
+    /// `b2IntegrateRotation` does.
+    #[must_use]
+    #[inline]
+    pub fn integrate(self, delta: f64) -> Rot {
+        let c = self.c - delta * self.s;
+        let s = self.s + delta * self.c;
+        let mag = (c * c + s * s).sqrt();
+        let inv = if mag > 0.0 { 1.0 / mag } else { 0.0 };
+        Rot { c: c * inv, s: s * inv }
+    }
+
+    /// Normalised linear interpolation between two rotations, `t` in [0, 1].
+    #[must_use]
+    pub fn nlerp(a: Rot, b: Rot, t: f64) -> Rot {
+        let c = (1.0 - t) * a.c + t * b.c;
+        let s = (1.0 - t) * a.s + t * b.s;
+        let mag = (c * c + s * s).sqrt();
+        if mag > 0.0 {
+            Rot { c: c / mag, s: s / mag }
+        } else {
+            Rot::IDENTITY
+        }
+    }
+}
+
+/// A rigid transform: a rotation followed by a translation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transform {
+    /// Translation (m).
+    pub p: DVec2,
+    /// Rotation.
+    pub q: Rot,
+}
+
+impl Transform {
+    /// The identity transform.
+    pub const IDENTITY: Transform = Transform {
+        p: DVec2::ZERO,
+        q: Rot::IDENTITY,
+    };
+
+    /// A transform from a position (m) and an angle (rad).
+    #[must_use]
+    pub fn new(p: DVec2, angle: f64) -> Transform {
+        Transform {
+            p,
+            q: Rot::from_angle(angle),
+        }
+    }
+
+    /// Maps a point from local to world coordinates.
+    #[must_use]
+    #[inline]
+    pub fn apply(self, v: DVec2) -> DVec2 {
+        self.q.rotate(v) + self.p
+    }
+
+    /// Maps a point from world to local coordinates.
+    #[must_use]
+    #[inline]
+    pub fn inv_apply(self, v: DVec2) -> DVec2 {
+        self.q.inv_rotate(v - self.p)
+    }
+}
+
+/// 2D cross product of two vectors (a scalar).
+#[must_use]
+#[inline]
+pub fn cross(a: DVec2, b: DVec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Cross product of a scalar (an angular velocity about z) and a vector: `w x v`.
+#[must_use]
+#[inline]
+pub fn cross_sv(s: f64, v: DVec2) -> DVec2 {
+    DVec2::new(-s * v.y, s * v.x)
+}
+
+/// Left perpendicular (rotated +90 degrees).
+#[must_use]
+#[inline]
+pub fn left_perp(v: DVec2) -> DVec2 {
+    DVec2::new(-v.y, v.x)
+}
+
+/// Right perpendicular (rotated -90 degrees).
+#[must_use]
+#[inline]
+pub fn right_perp(v: DVec2) -> DVec2 {
+    DVec2::new(v.y, -v.x)
+}
+
+/// Solves the symmetric 2x2 system `K x = b` with `K = [[k11, k12], [k12, k22]]`;
+/// returns zero when `K` is singular.
+#[must_use]
+#[inline]
+pub fn solve22(k11: f64, k12: f64, k22: f64, b: DVec2) -> DVec2 {
+    let det = k11 * k22 - k12 * k12;
+    if det == 0.0 {
+        return DVec2::ZERO;
+    }
+    let inv = 1.0 / det;
+    DVec2::new(inv * (k22 * b.x - k12 * b.y), inv * (k11 * b.y - k12 * b.x))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relative_angle_matches_difference() {
+        let a = Rot::from_angle(0.3);
+        let b = Rot::from_angle(-1.2);
+        assert!((a.relative_angle(b) - 1.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn transform_round_trip() {
+        let xf = Transform::new(DVec2::new(1.0, -2.0), 0.7);
+        let p = DVec2::new(0.3, 0.9);
+        assert!((xf.inv_apply(xf.apply(p)) - p).length() < 1e-12);
+    }
+
+    #[test]
+    fn solve22_solves() {
+        let x = solve22(2.0, 0.5, 1.0, DVec2::new(1.0, 2.0));
+        assert!((2.0 * x.x + 0.5 * x.y - 1.0).abs() < 1e-12);
+        assert!((0.5 * x.x + x.y - 2.0).abs() < 1e-12);
+    }
+}

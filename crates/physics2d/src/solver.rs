@@ -1,0 +1,234 @@
+//! The solver stage of a step: compact body states, then sub-steps of
+//! integrate velocities -> warm start -> solve (soft, biased) -> integrate positions -> relax
+//! (rigid), then restitution and storing impulses for the next step.
+
+use glam::DVec2;
+
+use crate::body::BodyType;
+use crate::contact_solver::{ContactBody, ContactConstraint};
+use crate::joint::{BodyFrame, NO_BODY};
+use crate::math::Rot;
+use crate::softness::Softness;
+use crate::world::World;
+
+/// The hot per-body state the solver iterates over. Positions are deltas since the step began,
+/// so constraints compare small numbers however far the world is from the origin.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BodyState {
+    /// Velocity of the centre of mass (m/s).
+    pub v: DVec2,
+    /// Angular velocity (rad/s).
+    pub w: f64,
+    /// Displacement of the centre of mass since the step began (m).
+    pub dp: DVec2,
+    /// Rotation since the step began.
+    pub dq: Rot,
+}
+
+impl BodyState {
+    const REST: BodyState = BodyState {
+        v: DVec2::ZERO,
+        w: 0.0,
+        dp: DVec2::ZERO,
+        dq: Rot::IDENTITY,
+    };
+}
+
+/// Per-body numbers for velocity integration, computed once per step.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BodyMotion {
+    /// Velocity change per sub-step from gravity and applied force (m/s).
+    dv: DVec2,
+    /// Angular velocity change per sub-step from applied torque (rad/s).
+    dw: f64,
+    /// Velocity factors 1 / (1 + h damping).
+    linear_factor: f64,
+    angular_factor: f64,
+    /// 0: static or dead (never moves), 1: kinematic (moves, no forces), 2: dynamic.
+    kind: u8,
+}
+
+/// Numbers shared by all constraints for one step.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct StepContext {
+    /// Sub-step (s).
+    pub h: f64,
+    /// 1 / h (1/s).
+    pub inv_h: f64,
+    pub joint_softness: Softness,
+    pub contact_softness: Softness,
+    pub static_softness: Softness,
+    /// Restitution applies to points approaching faster than this (m/s).
+    pub restitution_threshold: f64,
+    /// Largest speed at which overlap is pushed apart (m/s).
+    pub max_push_speed: f64,
+    pub warm_starting: bool,
+}
+
+/// Scratch arrays reused every step, so a warm world allocates nothing.
+#[derive(Debug, Default)]
+pub(crate) struct Solver {
+    pub states: Vec<BodyState>,
+    motions: Vec<BodyMotion>,
+    constraints: Vec<ContactConstraint>,
+    joint_order: Vec<u32>,
+}
+
+impl World {
+    pub(crate) fn solve(&mut self, dt: f64) {
+        let World {
+            def,
+            bodies,
+            joints,
+            contacts,
+            solver,
+            ..
+        } = self;
+        let substeps = def.substeps.max(1);
+        let h = dt / f64::from(substeps);
+        let inv_h = 1.0 / h;
+        let contact_hertz = def.contact_hertz.min(0.125 * inv_h);
+        let ctx = StepContext {
+            h,
+            inv_h,
+            joint_softness: Softness::new(def.joint_hertz.min(0.25 * inv_h), def.joint_damping_ratio, h),
+            contact_softness: Softness::new(contact_hertz, def.contact_damping_ratio, h),
+            static_softness: Softness::new(2.0 * contact_hertz, def.contact_damping_ratio, h),
+            restitution_threshold: def.restitution_threshold,
+            max_push_speed: def.max_contact_push_speed,
+            warm_starting: def.enable_warm_starting,
+        };
+        let max_linear_speed = def.max_linear_speed;
+        let max_angular_speed = 0.25 * std::f64::consts::PI * inv_h;
+
+        // Body states and integration constants.
+        solver.states.clear();
+        solver.motions.clear();
+        for b in bodies.iter() {
+            let moving = b.alive && b.body_type != BodyType::Static;
+            solver.states.push(if moving {
+                BodyState {
+                    v: b.linear_velocity,
+                    w: b.angular_velocity,
+                    ..BodyState::REST
+                }
+            } else {
+                BodyState::REST
+            });
+            let dynamic = b.alive && b.is_dynamic();
+            solver.motions.push(BodyMotion {
+                dv: if dynamic { h * (b.inv_mass * b.force + b.gravity_scale * def.gravity) } else { DVec2::ZERO },
+                dw: if dynamic { h * b.inv_inertia * b.torque } else { 0.0 },
+                linear_factor: 1.0 / (1.0 + h * b.linear_damping),
+                angular_factor: 1.0 / (1.0 + h * b.angular_damping),
+                kind: if !moving { 0 } else if dynamic { 2 } else { 1 },
+            });
+        }
+
+        // Prepare joints.
+        solver.joint_order.clear();
+        let frame = |i: u32| {
+            let b = &bodies[i as usize];
+            BodyFrame {
+                center: b.center,
+                local_center: b.local_center,
+                rot: b.rot,
+                angle: b.angle,
+                inv_mass: b.inv_mass,
+                inv_inertia: b.inv_inertia,
+            }
+        };
+        for (i, j) in joints.iter_mut().enumerate() {
+            if !j.alive {
+                continue;
+            }
+            let a = (j.body_a != NO_BODY).then(|| frame(j.body_a));
+            j.prepare(a.as_ref(), &frame(j.body_b), &ctx);
+            solver.joint_order.push(i as u32);
+        }
+
+        // Prepare contacts.
+        solver.constraints.clear();
+        let contact_body = |i: u32| {
+            let b = &bodies[i as usize];
+            ContactBody {
+                center: b.center,
+                v: b.linear_velocity,
+                w: b.angular_velocity,
+                inv_mass: b.inv_mass,
+                inv_inertia: b.inv_inertia,
+                is_static: b.body_type == BodyType::Static,
+            }
+        };
+        for (i, c) in contacts.iter().enumerate() {
+            if c.manifold.count == 0 {
+                continue;
+            }
+            let (a, b) = (contact_body(c.body_a), contact_body(c.body_b));
+            solver.constraints.push(ContactConstraint::prepare(i as u32, c, &a, &b, &ctx));
+        }
+
+        let Solver {
+            states,
+            motions,
+            constraints,
+            joint_order,
+        } = solver;
+        // A drag joint's missing body A is never read; the joint solves on B alone.
+        for _ in 0..substeps {
+            // Integrate velocities.
+            for (s, m) in states.iter_mut().zip(motions.iter()) {
+                if m.kind != 2 {
+                    continue;
+                }
+                let mut v = m.linear_factor * (s.v + m.dv);
+                let mut w = m.angular_factor * (s.w + m.dw);
+                let speed2 = v.length_squared();
+                if speed2 > max_linear_speed * max_linear_speed {
+                    v *= max_linear_speed / speed2.sqrt();
+                }
+                if w.abs() > max_angular_speed {
+                    w = w.signum() * max_angular_speed;
+                }
+                s.v = v;
+                s.w = w;
+            }
+            // Warm start.
+            for &j in joint_order.iter() {
+                joints[j as usize].warm_start(states);
+            }
+            for c in constraints.iter() {
+                c.warm_start(states);
+            }
+            // Solve with bias.
+            for &j in joint_order.iter() {
+                joints[j as usize].solve(states, &ctx, true);
+            }
+            for c in constraints.iter_mut() {
+                c.solve(states, &ctx, true);
+            }
+            // Integrate positions.
+            for (s, m) in states.iter_mut().zip(motions.iter()) {
+                if m.kind == 0 {
+                    continue;
+                }
+                s.dp += h * s.v;
+                s.dq = s.dq.integrate(h * s.w);
+            }
+            // Relax without bias.
+            for &j in joint_order.iter() {
+                joints[j as usize].solve(states, &ctx, false);
+            }
+            for c in constraints.iter_mut() {
+                c.solve(states, &ctx, false);
+            }
+        }
+        for c in constraints.iter_mut() {
+            c.apply_restitution(states, &ctx);
+        }
+        for c in constraints.iter() {
+            c.store(contacts);
+        }
+        self.last_inv_h = inv_h;
+    }
+}

@@ -1,0 +1,301 @@
+//! The world: all bodies, shapes, joints and contacts, and the step.
+
+use glam::DVec2;
+
+use crate::body::{Body, BodyType};
+use crate::collision::broad_phase::BroadPhase;
+use crate::collision::toi::{Sweep, time_of_impact};
+use crate::collision::Aabb;
+use crate::contact::Contact;
+use crate::error::{PhysicsError, check_finite};
+use crate::joint::JointRecord;
+use crate::math::Rot;
+use crate::shape::store::ShapeRecord;
+use crate::solver::Solver;
+
+/// Everything needed to create a world. `Default` gives Box2D v3's constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldDef {
+    /// Gravity (m/s^2).
+    pub gravity: DVec2,
+    /// Sub-steps per step (>= 1).
+    pub substeps: u32,
+    /// Contact stiffness (Hz); capped at 1/8 of the sub-step rate. Contacts with static bodies
+    /// are twice as stiff.
+    pub contact_hertz: f64,
+    /// Contact damping ratio (dimensionless).
+    pub contact_damping_ratio: f64,
+    /// Joint stiffness for position correction (Hz); capped at 1/4 of the sub-step rate.
+    pub joint_hertz: f64,
+    /// Joint damping ratio (dimensionless).
+    pub joint_damping_ratio: f64,
+    /// Largest speed at which overlapping shapes are pushed apart (m/s).
+    pub max_contact_push_speed: f64,
+    /// Restitution applies only above this approach speed (m/s).
+    pub restitution_threshold: f64,
+    /// Speed cap for every body (m/s).
+    pub max_linear_speed: f64,
+    /// Reuse last step's impulses as the first guess (keep on outside experiments).
+    pub enable_warm_starting: bool,
+    /// Sweep fast dynamic bodies against static shapes so they cannot tunnel.
+    pub enable_continuous: bool,
+}
+
+impl Default for WorldDef {
+    fn default() -> Self {
+        WorldDef {
+            gravity: DVec2::new(0.0, -9.8),
+            substeps: 4,
+            contact_hertz: 30.0,
+            contact_damping_ratio: 10.0,
+            joint_hertz: 60.0,
+            joint_damping_ratio: 2.0,
+            max_contact_push_speed: 3.0,
+            restitution_threshold: 1.0,
+            max_linear_speed: 400.0,
+            enable_warm_starting: true,
+            enable_continuous: true,
+        }
+    }
+}
+
+/// A 2D physics world.
+#[derive(Debug)]
+pub struct World {
+    pub(crate) def: WorldDef,
+    pub(crate) bodies: Vec<Body>,
+    pub(crate) free_bodies: Vec<u32>,
+    pub(crate) shapes: Vec<ShapeRecord>,
+    pub(crate) free_shapes: Vec<u32>,
+    pub(crate) joints: Vec<JointRecord>,
+    pub(crate) free_joints: Vec<u32>,
+    pub(crate) broad_phase: BroadPhase,
+    pub(crate) contacts: Vec<Contact>,
+    pub(crate) contacts_scratch: Vec<Contact>,
+    pub(crate) pair_buffer: Vec<u64>,
+    pub(crate) solver: Solver,
+    pub(crate) query_buffer: Vec<u32>,
+    /// 1 / sub-step of the last step (1/s), to turn impulses into forces.
+    pub(crate) last_inv_h: f64,
+    pub(crate) time: f64,
+}
+
+impl World {
+    /// Creates an empty world. Rejects non-finite gravity, zero sub-steps and negative
+    /// stiffness or damping.
+    pub fn new(def: WorldDef) -> Result<World, PhysicsError> {
+        crate::error::check_vec("gravity", def.gravity)?;
+        if def.substeps == 0 {
+            return Err(PhysicsError::OutOfRange {
+                what: "substeps",
+                reason: "must be at least 1".into(),
+            });
+        }
+        for (what, v) in [
+            ("contact hertz", def.contact_hertz),
+            ("contact damping ratio", def.contact_damping_ratio),
+            ("joint hertz", def.joint_hertz),
+            ("joint damping ratio", def.joint_damping_ratio),
+            ("max contact push speed", def.max_contact_push_speed),
+            ("restitution threshold", def.restitution_threshold),
+            ("max linear speed", def.max_linear_speed),
+        ] {
+            crate::error::check_non_negative(what, v)?;
+        }
+        Ok(World {
+            def,
+            bodies: Vec::new(),
+            free_bodies: Vec::new(),
+            shapes: Vec::new(),
+            free_shapes: Vec::new(),
+            joints: Vec::new(),
+            free_joints: Vec::new(),
+            broad_phase: BroadPhase::default(),
+            contacts: Vec::new(),
+            contacts_scratch: Vec::new(),
+            pair_buffer: Vec::new(),
+            solver: Solver::default(),
+            query_buffer: Vec::new(),
+            last_inv_h: 0.0,
+            time: 0.0,
+        })
+    }
+
+    /// The definition the world was made with (as changed since).
+    #[must_use]
+    pub fn def(&self) -> &WorldDef {
+        &self.def
+    }
+
+    /// Gravity (m/s^2).
+    #[must_use]
+    pub fn gravity(&self) -> DVec2 {
+        self.def.gravity
+    }
+
+    /// Changes gravity (m/s^2).
+    pub fn set_gravity(&mut self, gravity: DVec2) -> Result<(), PhysicsError> {
+        crate::error::check_vec("gravity", gravity)?;
+        self.def.gravity = gravity;
+        Ok(())
+    }
+
+    /// Changes the number of sub-steps per step (>= 1).
+    pub fn set_substeps(&mut self, substeps: u32) -> Result<(), PhysicsError> {
+        if substeps == 0 {
+            return Err(PhysicsError::OutOfRange {
+                what: "substeps",
+                reason: "must be at least 1".into(),
+            });
+        }
+        self.def.substeps = substeps;
+        Ok(())
+    }
+
+    /// Simulated time so far (s).
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Advances the world by `dt` (s, finite and > 0), in `substeps` sub-steps. Forces and
+    /// torques applied before the call act during it and are then cleared.
+    ///
+    /// The stages, in order:
+    /// 1. collide: broad phase, persistent contacts, manifolds (once per step);
+    /// 2. solve: prepare joints and contacts, then per sub-step integrate velocities, warm
+    ///    start, solve with soft bias, integrate positions, relax; then restitution and store
+    ///    impulses;
+    /// 3. finalize: write positions and velocities back to the bodies, clear forces;
+    /// 4. continuous: sweep fast bodies against static shapes.
+    pub fn step(&mut self, dt: f64) -> Result<(), PhysicsError> {
+        check_finite("time step", dt)?;
+        if dt <= 0.0 {
+            return Err(PhysicsError::OutOfRange {
+                what: "time step",
+                reason: format!("must be > 0 s, got {dt}"),
+            });
+        }
+        for b in &mut self.bodies {
+            b.center0 = b.center;
+            b.rot0 = b.rot;
+        }
+        self.update_contacts();
+        self.solve(dt);
+        self.finalize_bodies();
+        if self.def.enable_continuous {
+            self.solve_continuous(dt);
+        }
+        self.time += dt;
+        Ok(())
+    }
+
+    fn finalize_bodies(&mut self) {
+        for (b, s) in self.bodies.iter_mut().zip(&self.solver.states) {
+            if !b.alive || b.body_type == BodyType::Static {
+                continue;
+            }
+            b.linear_velocity = s.v;
+            b.angular_velocity = s.w;
+            b.center += s.dp;
+            b.angle += s.dq.angle();
+            b.rot = Rot::from_angle(b.angle);
+            b.origin = b.center - b.rot.rotate(b.local_center);
+            b.force = DVec2::ZERO;
+            b.torque = 0.0;
+        }
+    }
+
+    /// Moves fast dynamic bodies back to their first time of impact with static shapes.
+    fn solve_continuous(&mut self, dt: f64) {
+        for index in 0..self.bodies.len() {
+            let b = &self.bodies[index];
+            if !b.alive || !b.is_dynamic() || b.shapes.is_empty() {
+                continue;
+            }
+            let max_motion = b.linear_velocity.length() * dt + b.angular_velocity.abs() * dt * b.max_extent;
+            if max_motion <= 0.5 * b.min_extent {
+                continue;
+            }
+            let sweep = Sweep {
+                local_center: b.local_center,
+                c1: b.center0,
+                c2: b.center,
+                q1: b.rot0,
+                q2: b.rot,
+            };
+            let (p1, _) = sweep.at(0.0);
+            let mut swept: Option<Aabb> = None;
+            for &s in &b.shapes {
+                let shape = &self.shapes[s as usize].geometry;
+                let box1 = shape.aabb(crate::math::Transform { p: p1, q: sweep.q1 });
+                let box2 = shape.aabb(b.transform());
+                let u = box1.union(&box2);
+                swept = Some(swept.map_or(u, |w| w.union(&u)));
+            }
+            let Some(swept) = swept else { continue };
+            self.query_buffer.clear();
+            let buffer = &mut self.query_buffer;
+            self.broad_phase.query(&swept, |s| buffer.push(s));
+            let mut fraction = 1.0;
+            for &other in &self.query_buffer {
+                let o = &self.shapes[other as usize];
+                if self.bodies[o.body as usize].body_type != BodyType::Static {
+                    continue;
+                }
+                let fixed = crate::collision::toi::place(&o.core, self.bodies[o.body as usize].origin, self.bodies[o.body as usize].rot);
+                for &s in &b.shapes {
+                    let mine = &self.shapes[s as usize];
+                    if !mine.filter.should_collide(&o.filter) {
+                        continue;
+                    }
+                    if let Some(t) = time_of_impact(&fixed, &mine.core, &sweep, b.max_extent, crate::LINEAR_SLOP)
+                        && t < fraction
+                    {
+                        fraction = t;
+                    }
+                }
+            }
+            if fraction < 1.0 {
+                let (p, q) = sweep.at(fraction);
+                let b = &mut self.bodies[index];
+                b.origin = p;
+                b.center = p + q.rotate(b.local_center);
+                let delta = q.relative_angle(b.rot);
+                b.angle += delta;
+                b.rot = Rot::from_angle(b.angle);
+            }
+        }
+    }
+
+    /// A hash of every body's position, angle and velocities, bit for bit: equal hashes mean
+    /// identical states. For determinism tests.
+    #[must_use]
+    pub fn state_hash(&self) -> u64 {
+        // FNV-1a over the raw bits, in slot order.
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut mix = |x: f64| {
+            for byte in x.to_bits().to_le_bytes() {
+                h ^= u64::from(byte);
+                h = h.wrapping_mul(0x0100_0000_01b3);
+            }
+        };
+        for b in self.bodies.iter().filter(|b| b.alive) {
+            mix(b.origin.x);
+            mix(b.origin.y);
+            mix(b.angle);
+            mix(b.linear_velocity.x);
+            mix(b.linear_velocity.y);
+            mix(b.angular_velocity);
+        }
+        h
+    }
+
+    /// Whether any body holds a non-finite number (never true unless there is a bug).
+    #[must_use]
+    pub fn has_non_finite(&self) -> bool {
+        self.bodies.iter().filter(|b| b.alive).any(|b| {
+            !(b.origin.is_finite() && b.angle.is_finite() && b.linear_velocity.is_finite() && b.angular_velocity.is_finite())
+        })
+    }
+}
