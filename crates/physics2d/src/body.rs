@@ -174,12 +174,9 @@ impl World {
                 (self.bodies.len() - 1) as u32
             }
         };
-        let body = &mut self.bodies[index as usize];
-        // The definition gives the origin's velocity; with no shapes the centre is the origin.
-        body.linear_velocity = def.linear_velocity;
         Ok(BodyId {
             index,
-            generation: body.generation,
+            generation: self.bodies[index as usize].generation,
         })
     }
 
@@ -325,6 +322,31 @@ impl World {
         if b.body_type == BodyType::Static {
             self.refresh_static_aabbs(index);
         }
+        Ok(())
+    }
+
+    /// Changes a body between static, kinematic and dynamic. A body made static stops; its
+    /// contacts are found anew next step.
+    pub fn set_body_type(&mut self, id: BodyId, body_type: BodyType) -> Result<(), PhysicsError> {
+        let index = self.body_index(id)?;
+        let b = &mut self.bodies[index];
+        if b.body_type == body_type {
+            return Ok(());
+        }
+        b.body_type = body_type;
+        if body_type == BodyType::Static {
+            b.linear_velocity = DVec2::ZERO;
+            b.angular_velocity = 0.0;
+        }
+        b.force = DVec2::ZERO;
+        b.torque = 0.0;
+        let shapes = b.shapes.clone();
+        for &s in &shapes {
+            self.broad_phase.set_static(s, body_type == BodyType::Static);
+        }
+        self.contacts.retain(|c| c.body_a as usize != index && c.body_b as usize != index);
+        self.update_mass(index);
+        self.refresh_static_aabbs(index);
         Ok(())
     }
 

@@ -20,8 +20,12 @@ pub struct WorldDef {
     pub gravity: DVec2,
     /// Sub-steps per step (>= 1).
     pub substeps: u32,
-    /// Contact stiffness (Hz); capped at 1/8 of the sub-step rate. Contacts with static bodies
-    /// are twice as stiff.
+    /// Contact stiffness (Hz); capped at 1/8 of the sub-step rate (so 30 Hz at 60 Hz x 4
+    /// sub-steps, 60 Hz from 480 sub-steps per second up). Contacts with static bodies are twice
+    /// as stiff. The default, 60 Hz, is twice Box2D's: at 30 Hz a 15-box stack (Solver2D's
+    /// vertical stack) is statically unstable on its compliant contacts and leans over within
+    /// 10 s whatever the sub-step; at 60 Hz with sub-steps of 1/240 s a base-20 pyramid jitters,
+    /// hence the cap.
     pub contact_hertz: f64,
     /// Contact damping ratio (dimensionless).
     pub contact_damping_ratio: f64,
@@ -46,7 +50,7 @@ impl Default for WorldDef {
         WorldDef {
             gravity: DVec2::new(0.0, -9.8),
             substeps: 4,
-            contact_hertz: 30.0,
+            contact_hertz: 60.0,
             contact_damping_ratio: 10.0,
             joint_hertz: 60.0,
             joint_damping_ratio: 2.0,

@@ -33,6 +33,14 @@ impl BroadPhase {
         self.proxies.retain(|p| p.shape != shape);
     }
 
+    pub(crate) fn set_static(&mut self, shape: u32, is_static: bool) {
+        for p in &mut self.proxies {
+            if p.shape == shape {
+                p.is_static = is_static;
+            }
+        }
+    }
+
     /// Refreshes every proxy's box from `aabb_of(shape)`, re-sorts and calls `pair(a, b)` for
     /// each overlapping pair (a before b in sort order). Allocation-free once warm.
     pub(crate) fn update_pairs(

@@ -1,0 +1,247 @@
+//! Solver2D's quality scenes (../shared/reference/solver.md), with the bounds they must keep.
+
+use glam::DVec2;
+use physics2d::samples::{self, RagdollOptions};
+use physics2d::{BodyId, Segment, Shape, ShapeDef, World};
+
+use crate::{ball, run, static_body, world};
+
+const DT: f64 = 1.0 / 60.0;
+
+/// Stacks and pyramids run at 60 Hz x 8 sub-steps, where contacts get their full 60 Hz
+/// stiffness (see `WorldDef::contact_hertz`).
+fn stacking_world() -> World {
+    World::new(physics2d::WorldDef { substeps: 8, ..physics2d::WorldDef::default() }).expect("world")
+}
+
+fn positions(w: &World, bodies: &[BodyId]) -> Vec<DVec2> {
+    bodies.iter().map(|&b| w.body_position(b).expect("p")).collect()
+}
+
+fn largest_drift(w: &World, bodies: &[BodyId], start: &[DVec2]) -> f64 {
+    positions(w, bodies)
+        .iter()
+        .zip(start)
+        .map(|(p, s)| (*p - *s).length())
+        .fold(0.0, f64::max)
+}
+
+/// Builds the 15-box stack at `origin`, lets it settle for 1 s, then runs 10 s more. Returns
+/// (largest settling movement in the first second, largest drift after 10 s more, largest
+/// excursion during those 10 s) (m).
+fn stack_at(origin: DVec2) -> (f64, f64, f64) {
+    let mut w = stacking_world();
+    let ground = samples::box_ground(&mut w, origin.x, 20.0, 0.6).expect("ground");
+    w.set_transform(ground, DVec2::new(origin.x, origin.y - 1.0), 0.0).expect("move");
+    let boxes = samples::vertical_stack(&mut w, origin, 15).expect("stack");
+    let start = positions(&w, &boxes);
+    run(&mut w, DT, 1.0, |_| {});
+    let settled = positions(&w, &boxes);
+    let settle = largest_drift(&w, &boxes, &start);
+    let mut sway: f64 = 0.0;
+    run(&mut w, DT, 10.0, |w| sway = sway.max(largest_drift(w, &boxes, &settled)));
+    (settle, largest_drift(&w, &boxes, &settled), sway)
+}
+
+#[test]
+fn vertical_stack_of_15_stands_for_10_s() {
+    let (settle, drift, sway) = stack_at(DVec2::ZERO);
+    eprintln!("vertical stack: settles {settle:.4} m (contact compression), drifts {drift:.4} m in 10 s, sways up to {sway:.4} m");
+    assert!(settle < 0.04, "the stack sank {settle} m while settling");
+    assert!(drift < 0.01, "drift {drift} m over 1 cm");
+    // The tall stack rocks slightly on its compliant contacts without creeping.
+    assert!(sway < 0.02, "sway {sway} m over 2 cm");
+}
+
+#[test]
+fn far_from_origin_stack_stands() {
+    let (settle, drift, sway) = stack_at(DVec2::new(1.0e5, -8.0e4));
+    eprintln!("vertical stack at (1e5, -8e4): settles {settle:.4} m, drifts {drift:.4} m in 10 s, sways up to {sway:.4} m");
+    assert!(settle < 0.04, "the stack sank {settle} m while settling");
+    assert!(drift < 0.01, "drift {drift} m over 1 cm");
+    assert!(sway < 0.02, "sway {sway} m over 2 cm");
+}
+
+#[test]
+fn pyramid_of_base_20_stands() {
+    let mut w = stacking_world();
+    samples::box_ground(&mut w, 0.0, 40.0, 0.6).expect("ground");
+    let boxes = samples::pyramid(&mut w, DVec2::ZERO, 20, 0.5, 0.0).expect("pyramid");
+    let start = positions(&w, &boxes);
+    run(&mut w, DT, 1.0, |_| {});
+    let settle = largest_drift(&w, &boxes, &start);
+    let settled = positions(&w, &boxes);
+    let mut creep: f64 = 0.0;
+    run(&mut w, DT, 10.0, |w| creep = creep.max(largest_drift(w, &boxes, &settled)));
+    eprintln!("pyramid 20: settles {settle:.4} m, then moves at most {creep:.4} m in 10 s, penetration {:.4} m", w.max_penetration());
+    assert!(settle < 0.04, "the pyramid sank {settle} m while settling");
+    assert!(creep < 0.01, "a box moved {creep} m: the pyramid creeps");
+}
+
+#[test]
+fn heavy_box_does_not_crush_small_ones() {
+    let mut w = world();
+    samples::box_ground(&mut w, 0.0, 20.0, 0.6).expect("ground");
+    let (small, big) = samples::high_mass_ratio(&mut w).expect("scene");
+    let mut worst: f64 = 0.0;
+    run(&mut w, DT, 6.0, |w| worst = worst.max(w.max_penetration()));
+    let big_bottom = w.body_position(big).expect("p").y - 5.0;
+    let small_tops: Vec<f64> = small.iter().map(|&b| w.body_position(b).expect("p").y + 0.5).collect();
+    eprintln!("400:1: big box bottom at {big_bottom:.4} m, small tops {small_tops:?}, worst penetration {worst:.4} m");
+    for top in small_tops {
+        assert!((top - 1.0).abs() < 0.02, "small box squashed into the ground: top at {top}");
+        assert!(big_bottom > top - 0.02, "big box sank into a small one");
+    }
+    assert!(worst < 0.05, "penetration {worst} m");
+}
+
+#[test]
+fn overlapped_pyramid_recovers_without_exploding() {
+    let mut w = world();
+    samples::box_ground(&mut w, 0.0, 20.0, 0.6).expect("ground");
+    // 25% overlapped: neighbours 0.75 box-widths apart.
+    let boxes = samples::pyramid(&mut w, DVec2::ZERO, 5, 0.5, -0.25).expect("pyramid");
+    let start = positions(&w, &boxes);
+    let mut fastest: f64 = 0.0;
+    run(&mut w, DT, 4.0, |w| {
+        for &b in &boxes {
+            fastest = fastest.max(w.linear_velocity(b).expect("v").length());
+        }
+    });
+    let penetration = w.max_penetration();
+    let spread = largest_drift(&w, &boxes, &start);
+    let resting = boxes.iter().map(|&b| w.linear_velocity(b).expect("v").length()).fold(0.0, f64::max);
+    eprintln!("overlap recovery: fastest box {fastest:.3} m/s, furthest moved {spread:.3} m, penetration after 4 s {penetration:.4} m, fastest at 4 s {resting:.4} m/s");
+    // Push-out is capped at 3 m/s per contact; a box squeezed by several may briefly go faster.
+    assert!(fastest < 8.0, "boxes flew apart at {fastest} m/s");
+    assert!(spread < 2.0, "a box was thrown {spread} m");
+    assert!(penetration < 0.02, "still overlapped by {penetration} m");
+    assert!(resting < 0.05, "still moving at {resting} m/s after 4 s");
+}
+
+#[test]
+fn ball_and_chain_keeps_joint_gap_bounded() {
+    let mut w = world();
+    let (_, joints, _) = samples::ball_and_chain(&mut w, DVec2::new(0.0, 50.0), 40).expect("scene");
+    let mut worst: f64 = 0.0;
+    run(&mut w, DT, 10.0, |w| {
+        for &j in &joints {
+            worst = worst.max(w.joint_separation(j).expect("gap"));
+        }
+    });
+    eprintln!("ball and chain (670:1): largest joint gap over 10 s {worst:.4} m");
+    assert!(worst < 0.5, "joint gap {worst} m over 0.5 m");
+}
+
+#[test]
+fn stretched_chain_recovers() {
+    let mut w = world();
+    let joints = samples::stretched_chain(&mut w, DVec2::new(0.0, 30.0), 20, 1.0).expect("scene");
+    let gap_at_start = w.joint_separation(joints[5]).expect("gap");
+    let mut worst_late: f64 = 0.0;
+    run(&mut w, DT, 6.0, |w| {
+        if w.time() > 3.0 {
+            for &j in &joints {
+                worst_late = worst_late.max(w.joint_separation(j).expect("gap"));
+            }
+        }
+    });
+    eprintln!("stretched chain: gaps start at {gap_at_start:.3} m, largest after 3 s {worst_late:.4} m");
+    assert!((gap_at_start - 1.0).abs() < 1e-9);
+    // The swinging 20 m chain keeps a dynamic gap of a few centimetres at its whipping end.
+    assert!(worst_late < 0.1, "joint gap {worst_late} m after 3 s");
+}
+
+#[test]
+fn dropped_ragdoll_settles() {
+    let mut w = world();
+    samples::flat_ground(&mut w, 20.0, 0.8).expect("ground");
+    let spec = samples::human16();
+    let ragdoll = samples::spawn_ragdoll(
+        &mut w,
+        &spec,
+        &RagdollOptions { position: DVec2::new(0.0, 2.0), servos: false, ..RagdollOptions::default() },
+    )
+    .expect("ragdoll");
+    w.set_angular_velocity(ragdoll.bodies[0], 1.0).expect("spin");
+    let kinetic = |w: &World| {
+        ragdoll
+            .bodies
+            .iter()
+            .map(|&b| {
+                let v = w.linear_velocity(b).expect("v");
+                let om = w.angular_velocity(b).expect("w");
+                0.5 * w.body_mass(b).expect("m") * v.length_squared() + 0.5 * w.body_inertia(b).expect("i") * om * om
+            })
+            .sum::<f64>()
+    };
+    let mut late_peak: f64 = 0.0;
+    let mut gap: f64 = 0.0;
+    run(&mut w, DT, 8.0, |w| {
+        if w.time() > 6.0 {
+            late_peak = late_peak.max(kinetic(w));
+        }
+        for &j in &ragdoll.joints {
+            gap = gap.max(w.joint_separation(j).expect("gap"));
+        }
+    });
+    let lowest = ragdoll.bodies.iter().map(|&b| w.body_center(b).expect("c").y).fold(f64::MAX, f64::min);
+    eprintln!("dropped ragdoll: kinetic energy peak in 6-8 s {late_peak:.5} J, largest joint gap {gap:.4} m, lowest centre {lowest:.3} m");
+    assert!(late_peak < 0.01, "still jittering with {late_peak} J");
+    // Largest gap is at the impact of the 2 m drop, on the light hands and feet.
+    assert!(gap < 0.1, "joint gap {gap} m");
+    assert!(lowest > 0.0, "a link fell through the ground");
+}
+
+#[test]
+fn fast_ball_does_not_tunnel() {
+    for speed in [30.0, 200.0] {
+        let mut w = world();
+        let ground = static_body(&mut w);
+        w.create_shape(ground, &ShapeDef::default(), Shape::Segment(Segment {
+            point1: DVec2::new(-10.0, 0.0),
+            point2: DVec2::new(10.0, 0.0),
+        }))
+        .expect("ground");
+        let b = ball(&mut w, DVec2::new(0.0, 3.0), 0.1, ShapeDef::default());
+        w.set_linear_velocity(b, DVec2::new(0.3, -speed)).expect("v");
+        let mut lowest = f64::MAX;
+        run(&mut w, DT, 1.0, |w| lowest = lowest.min(w.body_position(b).expect("p").y));
+        eprintln!("ball at {speed} m/s: lowest centre {lowest:.4} m (radius 0.1)");
+        assert!(lowest > 0.05, "ball passed through the ground at {speed} m/s");
+    }
+}
+
+#[test]
+fn revolute_limits_hold_under_load() {
+    let mut w = world();
+    let pivot = static_body(&mut w);
+    let arm = w
+        .create_body(&physics2d::BodyDef { position: DVec2::new(1.0, 0.0), ..physics2d::BodyDef::default() })
+        .expect("arm");
+    w.create_shape(arm, &ShapeDef { density: 50.0, ..ShapeDef::default() }, Shape::Capsule(physics2d::Capsule {
+        center1: DVec2::new(-1.0, 0.0),
+        center2: DVec2::new(1.0, 0.0),
+        radius: 0.1,
+    }))
+    .expect("shape");
+    let mut def = w.revolute_def_at(pivot, arm, DVec2::ZERO).expect("def");
+    def.enable_limit = true;
+    def.lower_angle = -0.5;
+    def.upper_angle = 0.5;
+    let joint = w.create_revolute_joint(&def).expect("joint");
+    let mut worst: f64 = 0.0;
+    let steps = (5.0 / DT) as usize;
+    for i in 0..steps {
+        // Gravity pulls the arm below the lower limit; a motor-like torque then drives it into
+        // the upper one.
+        if i > steps / 2 {
+            w.apply_joint_torque(joint, 2000.0).expect("torque");
+        }
+        w.step(DT).expect("step");
+        let a = w.revolute_angle(joint).expect("angle");
+        worst = worst.max(-0.5 - a).max(a - 0.5);
+    }
+    eprintln!("revolute limits: largest violation {worst:.5} rad");
+    assert!(worst < 0.01, "limit violated by {worst} rad");
+}
