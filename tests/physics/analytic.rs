@@ -18,8 +18,15 @@ fn free_fall_and_projectile_match_closed_form() {
             ..BodyDef::default()
         })
         .expect("body");
-    w.create_shape(b, &ShapeDef::default(), Shape::Circle(physics2d::Circle { center: DVec2::ZERO, radius: 0.1 }))
-        .expect("shape");
+    w.create_shape(
+        b,
+        &ShapeDef::default(),
+        Shape::Circle(physics2d::Circle {
+            center: DVec2::ZERO,
+            radius: 0.1,
+        }),
+    )
+    .expect("shape");
     let t = 2.0;
     run(&mut w, DT, t, |_| {});
     let p = w.body_position(b).expect("p");
@@ -28,12 +35,26 @@ fn free_fall_and_projectile_match_closed_form() {
     // Semi-implicit Euler over sub-steps h lags the parabola by exactly g h t / 2.
     let h = DT / 4.0;
     let lag = 0.5 * G * h * t;
-    eprintln!("projectile: position error {:?} m (integrator lag {lag:.4} m)", p - exact);
-    assert!((v - DVec2::new(3.0, 4.0 - G * t)).length() < 1e-9, "velocity {v}");
+    eprintln!(
+        "projectile: position error {:?} m (integrator lag {lag:.4} m)",
+        p - exact
+    );
+    assert!(
+        (v - DVec2::new(3.0, 4.0 - G * t)).length() < 1e-9,
+        "velocity {v}"
+    );
     assert!((p.x - exact.x).abs() < 1e-9);
-    assert!((p.y - (exact.y - lag)).abs() < 1e-9, "y {} vs {}", p.y, exact.y - lag);
+    assert!(
+        (p.y - (exact.y - lag)).abs() < 1e-9,
+        "y {} vs {}",
+        p.y,
+        exact.y - lag
+    );
     let drop = 0.5 * G * t * t;
-    assert!((p.y - exact.y).abs() / drop < 0.005, "within 0.5% of the drop");
+    assert!(
+        (p.y - exact.y).abs() / drop < 0.005,
+        "within 0.5% of the drop"
+    );
 }
 
 /// Complete elliptic integral of the first kind by the arithmetic-geometric mean.
@@ -60,12 +81,26 @@ fn pendulum(amplitude: f64) -> Pendulum {
     let pivot = static_body(&mut w);
     let length = 1.0;
     let dir = DVec2::new(amplitude.sin(), -amplitude.cos());
-    let bob = ball(&mut w, length * dir, 0.05, ShapeDef { density: 1000.0, ..ShapeDef::default() });
+    let bob = ball(
+        &mut w,
+        length * dir,
+        0.05,
+        ShapeDef {
+            density: 1000.0,
+            ..ShapeDef::default()
+        },
+    );
     let def = w.revolute_def_at(pivot, bob, DVec2::ZERO).expect("def");
     w.create_revolute_joint(&def).expect("joint");
     let mass = w.body_mass(bob).expect("m");
     let inertia_pivot = w.body_inertia(bob).expect("i") + mass * length * length;
-    Pendulum { world: w, bob, mass, inertia_pivot, length }
+    Pendulum {
+        world: w,
+        bob,
+        mass,
+        inertia_pivot,
+        length,
+    }
 }
 
 /// The swing angle from the vertical (rad).
@@ -99,7 +134,10 @@ fn pendulum_period_small_and_large_amplitude() {
         let expected = t0 * 2.0 / std::f64::consts::PI * elliptic_k((0.5 * amplitude).sin());
         let measured = measure_period(&mut p, 20.0);
         let err = (measured - expected).abs() / expected;
-        eprintln!("pendulum amplitude {amplitude} rad: period {measured:.4} s, expected {expected:.4} s, error {:.3}%", 100.0 * err);
+        eprintln!(
+            "pendulum amplitude {amplitude} rad: period {measured:.4} s, expected {expected:.4} s, error {:.3}%",
+            100.0 * err
+        );
         assert!(err < 0.01, "period error {err} over 1%");
     }
 }
@@ -132,7 +170,11 @@ fn undamped_pendulum_energy_drifts_under_one_percent_in_60_s() {
         }
     });
     let drift = (last / n_last as f64 - first / n_first as f64).abs() / e0;
-    eprintln!("pendulum energy: drift over 60 s {:.3}%, largest excursion within a swing {:.3}%", 100.0 * drift, 100.0 * worst);
+    eprintln!(
+        "pendulum energy: drift over 60 s {:.3}%, largest excursion within a swing {:.3}%",
+        100.0 * drift,
+        100.0 * worst
+    );
     assert!(drift < 0.01, "energy drift {drift} over 1%");
     assert!(worst < 0.02, "energy excursion {worst} over 2%");
 }
@@ -143,15 +185,33 @@ fn box_on_incline(angle: f64, friction: f64, t1: f64, t2: f64) -> (f64, f64, f64
     let mut w = world();
     let ground = static_body(&mut w);
     let dir = DVec2::new(angle.cos(), -angle.sin());
-    let def = ShapeDef { friction, ..ShapeDef::default() };
-    w.create_shape(ground, &def, Shape::Segment(Segment { point1: -20.0 * dir, point2: 20.0 * dir }))
-        .expect("ramp");
+    let def = ShapeDef {
+        friction,
+        ..ShapeDef::default()
+    };
+    w.create_shape(
+        ground,
+        &def,
+        Shape::Segment(Segment {
+            point1: -20.0 * dir,
+            point2: 20.0 * dir,
+        }),
+    )
+    .expect("ramp");
     let normal = DVec2::new(angle.sin(), angle.cos());
     let b = w
-        .create_body(&BodyDef { position: 0.25 * normal, angle: -angle, ..BodyDef::default() })
+        .create_body(&BodyDef {
+            position: 0.25 * normal,
+            angle: -angle,
+            ..BodyDef::default()
+        })
         .expect("box");
-    w.create_shape(b, &def, Shape::Polygon(Polygon::make_box(0.25, 0.25).expect("box")))
-        .expect("shape");
+    w.create_shape(
+        b,
+        &def,
+        Shape::Polygon(Polygon::make_box(0.25, 0.25).expect("box")),
+    )
+    .expect("shape");
     let start = w.body_position(b).expect("p");
     let mut v1 = 0.0;
     let mut v2 = 0.0;
@@ -178,7 +238,10 @@ fn box_on_incline_sticks_below_friction_angle_and_slides_above() {
     let a = (v2 - v1) / 1.0;
     let expected = G * (angle.sin() - mu * angle.cos());
     let err = (a - expected).abs() / expected;
-    eprintln!("incline 0.5 rad, mu 0.2: acceleration {a:.4} m/s^2, expected {expected:.4}, error {:.2}%", 100.0 * err);
+    eprintln!(
+        "incline 0.5 rad, mu 0.2: acceleration {a:.4} m/s^2, expected {expected:.4}, error {:.2}%",
+        100.0 * err
+    );
     assert!(err < 0.02, "acceleration error {err} over 2%");
 }
 
@@ -187,14 +250,29 @@ fn restitution_bounce_heights() {
     for e in [0.3, 0.6, 0.9] {
         let mut w = world();
         let ground = static_body(&mut w);
-        w.create_shape(ground, &ShapeDef { restitution: 0.0, ..ShapeDef::default() }, Shape::Segment(Segment {
-            point1: DVec2::new(-5.0, 0.0),
-            point2: DVec2::new(5.0, 0.0),
-        }))
+        w.create_shape(
+            ground,
+            &ShapeDef {
+                restitution: 0.0,
+                ..ShapeDef::default()
+            },
+            Shape::Segment(Segment {
+                point1: DVec2::new(-5.0, 0.0),
+                point2: DVec2::new(5.0, 0.0),
+            }),
+        )
         .expect("ground");
         let r = 0.1;
         let drop = 2.0;
-        let b = ball(&mut w, DVec2::new(0.0, r + drop), r, ShapeDef { restitution: e, ..ShapeDef::default() });
+        let b = ball(
+            &mut w,
+            DVec2::new(0.0, r + drop),
+            r,
+            ShapeDef {
+                restitution: e,
+                ..ShapeDef::default()
+            },
+        );
         let mut bounced = false;
         let mut apex: f64 = 0.0;
         run(&mut w, 1.0 / 240.0, 1.6, |w| {
@@ -209,7 +287,10 @@ fn restitution_bounce_heights() {
         });
         let expected = e * e * drop;
         let err = (apex - expected).abs() / expected;
-        eprintln!("restitution {e}: bounce {apex:.4} m, expected {expected:.4} m, error {:.2}%", 100.0 * err);
+        eprintln!(
+            "restitution {e}: bounce {apex:.4} m, expected {expected:.4} m, error {:.2}%",
+            100.0 * err
+        );
         assert!(err < 0.03, "bounce height error {err} over 3%");
     }
 }
@@ -217,9 +298,21 @@ fn restitution_bounce_heights() {
 #[test]
 fn momentum_is_conserved_in_a_two_body_collision() {
     let mut w = world_without_gravity();
-    let def = ShapeDef { restitution: 0.8, friction: 0.5, ..ShapeDef::default() };
+    let def = ShapeDef {
+        restitution: 0.8,
+        friction: 0.5,
+        ..ShapeDef::default()
+    };
     let a = ball(&mut w, DVec2::new(-1.0, 0.0), 0.3, def);
-    let b = ball(&mut w, DVec2::new(1.0, 0.25), 0.5, ShapeDef { density: 3.0, ..def });
+    let b = ball(
+        &mut w,
+        DVec2::new(1.0, 0.25),
+        0.5,
+        ShapeDef {
+            density: 3.0,
+            ..def
+        },
+    );
     w.set_linear_velocity(a, DVec2::new(4.0, 0.0)).expect("v");
     w.set_linear_velocity(b, DVec2::new(-1.0, 0.0)).expect("v");
     w.set_angular_velocity(a, 2.0).expect("w");
@@ -231,18 +324,29 @@ fn momentum_is_conserved_in_a_two_body_collision() {
             let v = w.linear_velocity(id).expect("v");
             let c = w.body_center(id).expect("c");
             p += m * v;
-            l += m * (c.x * v.y - c.y * v.x) + w.body_inertia(id).expect("i") * w.angular_velocity(id).expect("w");
+            l += m * (c.x * v.y - c.y * v.x)
+                + w.body_inertia(id).expect("i") * w.angular_velocity(id).expect("w");
         }
         (p, l)
     };
     let (p0, l0) = momentum(&w);
     let mut touched = false;
-    run(&mut w, DT, 2.0, |w| touched |= w.contacts().next().is_some());
+    run(&mut w, DT, 2.0, |w| {
+        touched |= w.contacts().next().is_some()
+    });
     let (p1, l1) = momentum(&w);
-    eprintln!("collision: momentum change {:?} kg m/s, angular momentum change {:.2e}", p1 - p0, l1 - l0);
+    eprintln!(
+        "collision: momentum change {:?} kg m/s, angular momentum change {:.2e}",
+        p1 - p0,
+        l1 - l0
+    );
     assert!(touched, "the bodies collided");
     assert!((p1 - p0).length() < 1e-9 * p0.length().max(1.0));
     // Angular momentum is kept only to O(v dt): contact anchors stay fixed to the bodies as
     // they were at the start of the step (as in Box2D), so lever arms lag within the step.
-    assert!((l1 - l0).abs() < 0.05 * l0.abs(), "angular momentum changed by {}", l1 - l0);
+    assert!(
+        (l1 - l0).abs() < 0.05 * l0.abs(),
+        "angular momentum changed by {}",
+        l1 - l0
+    );
 }

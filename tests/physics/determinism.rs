@@ -1,1 +1,71 @@
-//! placeholder
+//! Determinism: the same scene gives bit-identical states, in debug and release builds.
+//!
+//! CI runs this file in both profiles (`.ci/run`). If a change to the engine alters the
+//! physics on purpose, the golden hash below changes: run
+//! `cargo test --test physics determinism -- --nocapture`, check the scene still behaves, and
+//! paste the printed hash into `GOLDEN_HASH`.
+
+use glam::DVec2;
+use physics2d::samples::{self, RagdollOptions};
+use physics2d::{Circle, Shape, ShapeDef, World, WorldDef};
+
+const GOLDEN_HASH: u64 = 0x864b_5b45_ad3c_4daf;
+
+fn scene_hash() -> u64 {
+    let mut w = World::new(WorldDef::default()).expect("world");
+    samples::flat_ground(&mut w, 30.0, 0.8).expect("ground");
+    samples::pyramid(&mut w, DVec2::new(6.0, 0.0), 6, 0.25, 0.0).expect("pyramid");
+    let spec = samples::human16();
+    for i in 0..3 {
+        samples::spawn_ragdoll(
+            &mut w,
+            &spec,
+            &RagdollOptions {
+                position: DVec2::new(-4.0 + 1.5 * i as f64, 0.5 * i as f64),
+                group: -(i + 1),
+                ..RagdollOptions::default()
+            },
+        )
+        .expect("ragdoll");
+    }
+    for i in 0..10 {
+        let b = w
+            .create_body(&physics2d::BodyDef {
+                position: DVec2::new(-6.0 + 1.3 * i as f64, 4.0 + 0.2 * i as f64),
+                linear_velocity: DVec2::new(1.0, -2.0),
+                ..physics2d::BodyDef::default()
+            })
+            .expect("ball");
+        w.create_shape(
+            b,
+            &ShapeDef {
+                restitution: 0.4,
+                ..ShapeDef::default()
+            },
+            Shape::Circle(Circle {
+                center: DVec2::ZERO,
+                radius: 0.2,
+            }),
+        )
+        .expect("shape");
+    }
+    for _ in 0..300 {
+        w.step(1.0 / 60.0).expect("step");
+    }
+    w.state_hash()
+}
+
+#[test]
+fn same_scene_gives_identical_state() {
+    assert_eq!(scene_hash(), scene_hash());
+}
+
+#[test]
+fn golden_hash_is_unchanged() {
+    let hash = scene_hash();
+    eprintln!("determinism scene hash: {hash:#018x}");
+    assert_eq!(
+        hash, GOLDEN_HASH,
+        "the physics changed: if that is intended, set GOLDEN_HASH to {hash:#018x} (see this file's docs)"
+    );
+}

@@ -36,7 +36,14 @@ pub fn ball(world: &mut World, position: DVec2, radius: f64, def: ShapeDef) -> B
         })
         .expect("body");
     world
-        .create_shape(b, &def, Shape::Circle(Circle { center: DVec2::ZERO, radius }))
+        .create_shape(
+            b,
+            &def,
+            Shape::Circle(Circle {
+                center: DVec2::ZERO,
+                radius,
+            }),
+        )
         .expect("shape");
     b
 }
@@ -56,7 +63,11 @@ pub fn run(world: &mut World, dt: f64, seconds: f64, mut each: impl FnMut(&World
     let steps = (seconds / dt).round() as usize;
     for _ in 0..steps {
         world.step(dt).expect("step");
-        assert!(!world.has_non_finite(), "NaN in the world at t = {}", world.time());
+        assert!(
+            !world.has_non_finite(),
+            "NaN in the world at t = {}",
+            world.time()
+        );
         each(world);
     }
 }

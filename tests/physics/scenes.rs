@@ -11,11 +11,18 @@ const DT: f64 = 1.0 / 60.0;
 /// Stacks and pyramids run at 60 Hz x 8 sub-steps, where contacts get their full 60 Hz
 /// stiffness (see `WorldDef::contact_hertz`).
 fn stacking_world() -> World {
-    World::new(physics2d::WorldDef { substeps: 8, ..physics2d::WorldDef::default() }).expect("world")
+    World::new(physics2d::WorldDef {
+        substeps: 8,
+        ..physics2d::WorldDef::default()
+    })
+    .expect("world")
 }
 
 fn positions(w: &World, bodies: &[BodyId]) -> Vec<DVec2> {
-    bodies.iter().map(|&b| w.body_position(b).expect("p")).collect()
+    bodies
+        .iter()
+        .map(|&b| w.body_position(b).expect("p"))
+        .collect()
 }
 
 fn largest_drift(w: &World, bodies: &[BodyId], start: &[DVec2]) -> f64 {
@@ -32,21 +39,26 @@ fn largest_drift(w: &World, bodies: &[BodyId], start: &[DVec2]) -> f64 {
 fn stack_at(origin: DVec2) -> (f64, f64, f64) {
     let mut w = stacking_world();
     let ground = samples::box_ground(&mut w, origin.x, 20.0, 0.6).expect("ground");
-    w.set_transform(ground, DVec2::new(origin.x, origin.y - 1.0), 0.0).expect("move");
+    w.set_transform(ground, DVec2::new(origin.x, origin.y - 1.0), 0.0)
+        .expect("move");
     let boxes = samples::vertical_stack(&mut w, origin, 15).expect("stack");
     let start = positions(&w, &boxes);
     run(&mut w, DT, 1.0, |_| {});
     let settled = positions(&w, &boxes);
     let settle = largest_drift(&w, &boxes, &start);
     let mut sway: f64 = 0.0;
-    run(&mut w, DT, 10.0, |w| sway = sway.max(largest_drift(w, &boxes, &settled)));
+    run(&mut w, DT, 10.0, |w| {
+        sway = sway.max(largest_drift(w, &boxes, &settled))
+    });
     (settle, largest_drift(&w, &boxes, &settled), sway)
 }
 
 #[test]
 fn vertical_stack_of_15_stands_for_10_s() {
     let (settle, drift, sway) = stack_at(DVec2::ZERO);
-    eprintln!("vertical stack: settles {settle:.4} m (contact compression), drifts {drift:.4} m in 10 s, sways up to {sway:.4} m");
+    eprintln!(
+        "vertical stack: settles {settle:.4} m (contact compression), drifts {drift:.4} m in 10 s, sways up to {sway:.4} m"
+    );
     assert!(settle < 0.04, "the stack sank {settle} m while settling");
     assert!(drift < 0.01, "drift {drift} m over 1 cm");
     // The tall stack rocks slightly on its compliant contacts without creeping.
@@ -56,7 +68,9 @@ fn vertical_stack_of_15_stands_for_10_s() {
 #[test]
 fn far_from_origin_stack_stands() {
     let (settle, drift, sway) = stack_at(DVec2::new(1.0e5, -8.0e4));
-    eprintln!("vertical stack at (1e5, -8e4): settles {settle:.4} m, drifts {drift:.4} m in 10 s, sways up to {sway:.4} m");
+    eprintln!(
+        "vertical stack at (1e5, -8e4): settles {settle:.4} m, drifts {drift:.4} m in 10 s, sways up to {sway:.4} m"
+    );
     assert!(settle < 0.04, "the stack sank {settle} m while settling");
     assert!(drift < 0.01, "drift {drift} m over 1 cm");
     assert!(sway < 0.02, "sway {sway} m over 2 cm");
@@ -72,8 +86,13 @@ fn pyramid_of_base_20_stands() {
     let settle = largest_drift(&w, &boxes, &start);
     let settled = positions(&w, &boxes);
     let mut creep: f64 = 0.0;
-    run(&mut w, DT, 10.0, |w| creep = creep.max(largest_drift(w, &boxes, &settled)));
-    eprintln!("pyramid 20: settles {settle:.4} m, then moves at most {creep:.4} m in 10 s, penetration {:.4} m", w.max_penetration());
+    run(&mut w, DT, 10.0, |w| {
+        creep = creep.max(largest_drift(w, &boxes, &settled))
+    });
+    eprintln!(
+        "pyramid 20: settles {settle:.4} m, then moves at most {creep:.4} m in 10 s, penetration {:.4} m",
+        w.max_penetration()
+    );
     assert!(settle < 0.04, "the pyramid sank {settle} m while settling");
     assert!(creep < 0.01, "a box moved {creep} m: the pyramid creeps");
 }
@@ -86,10 +105,18 @@ fn heavy_box_does_not_crush_small_ones() {
     let mut worst: f64 = 0.0;
     run(&mut w, DT, 6.0, |w| worst = worst.max(w.max_penetration()));
     let big_bottom = w.body_position(big).expect("p").y - 5.0;
-    let small_tops: Vec<f64> = small.iter().map(|&b| w.body_position(b).expect("p").y + 0.5).collect();
-    eprintln!("400:1: big box bottom at {big_bottom:.4} m, small tops {small_tops:?}, worst penetration {worst:.4} m");
+    let small_tops: Vec<f64> = small
+        .iter()
+        .map(|&b| w.body_position(b).expect("p").y + 0.5)
+        .collect();
+    eprintln!(
+        "400:1: big box bottom at {big_bottom:.4} m, small tops {small_tops:?}, worst penetration {worst:.4} m"
+    );
     for top in small_tops {
-        assert!((top - 1.0).abs() < 0.02, "small box squashed into the ground: top at {top}");
+        assert!(
+            (top - 1.0).abs() < 0.02,
+            "small box squashed into the ground: top at {top}"
+        );
         assert!(big_bottom > top - 0.02, "big box sank into a small one");
     }
     assert!(worst < 0.05, "penetration {worst} m");
@@ -110,8 +137,13 @@ fn overlapped_pyramid_recovers_without_exploding() {
     });
     let penetration = w.max_penetration();
     let spread = largest_drift(&w, &boxes, &start);
-    let resting = boxes.iter().map(|&b| w.linear_velocity(b).expect("v").length()).fold(0.0, f64::max);
-    eprintln!("overlap recovery: fastest box {fastest:.3} m/s, furthest moved {spread:.3} m, penetration after 4 s {penetration:.4} m, fastest at 4 s {resting:.4} m/s");
+    let resting = boxes
+        .iter()
+        .map(|&b| w.linear_velocity(b).expect("v").length())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "overlap recovery: fastest box {fastest:.3} m/s, furthest moved {spread:.3} m, penetration after 4 s {penetration:.4} m, fastest at 4 s {resting:.4} m/s"
+    );
     // Push-out is capped at 3 m/s per contact; a box squeezed by several may briefly go faster.
     assert!(fastest < 8.0, "boxes flew apart at {fastest} m/s");
     assert!(spread < 2.0, "a box was thrown {spread} m");
@@ -146,7 +178,9 @@ fn stretched_chain_recovers() {
             }
         }
     });
-    eprintln!("stretched chain: gaps start at {gap_at_start:.3} m, largest after 3 s {worst_late:.4} m");
+    eprintln!(
+        "stretched chain: gaps start at {gap_at_start:.3} m, largest after 3 s {worst_late:.4} m"
+    );
     assert!((gap_at_start - 1.0).abs() < 1e-9);
     // The swinging 20 m chain keeps a dynamic gap of a few centimetres at its whipping end.
     assert!(worst_late < 0.1, "joint gap {worst_late} m after 3 s");
@@ -160,10 +194,15 @@ fn dropped_ragdoll_settles() {
     let ragdoll = samples::spawn_ragdoll(
         &mut w,
         &spec,
-        &RagdollOptions { position: DVec2::new(0.0, 2.0), servos: false, ..RagdollOptions::default() },
+        &RagdollOptions {
+            position: DVec2::new(0.0, 2.0),
+            servos: false,
+            ..RagdollOptions::default()
+        },
     )
     .expect("ragdoll");
-    w.set_angular_velocity(ragdoll.bodies[0], 1.0).expect("spin");
+    w.set_angular_velocity(ragdoll.bodies[0], 1.0)
+        .expect("spin");
     let kinetic = |w: &World| {
         ragdoll
             .bodies
@@ -171,7 +210,8 @@ fn dropped_ragdoll_settles() {
             .map(|&b| {
                 let v = w.linear_velocity(b).expect("v");
                 let om = w.angular_velocity(b).expect("w");
-                0.5 * w.body_mass(b).expect("m") * v.length_squared() + 0.5 * w.body_inertia(b).expect("i") * om * om
+                0.5 * w.body_mass(b).expect("m") * v.length_squared()
+                    + 0.5 * w.body_inertia(b).expect("i") * om * om
             })
             .sum::<f64>()
     };
@@ -185,8 +225,14 @@ fn dropped_ragdoll_settles() {
             gap = gap.max(w.joint_separation(j).expect("gap"));
         }
     });
-    let lowest = ragdoll.bodies.iter().map(|&b| w.body_center(b).expect("c").y).fold(f64::MAX, f64::min);
-    eprintln!("dropped ragdoll: kinetic energy peak in 6-8 s {late_peak:.5} J, largest joint gap {gap:.4} m, lowest centre {lowest:.3} m");
+    let lowest = ragdoll
+        .bodies
+        .iter()
+        .map(|&b| w.body_center(b).expect("c").y)
+        .fold(f64::MAX, f64::min);
+    eprintln!(
+        "dropped ragdoll: kinetic energy peak in 6-8 s {late_peak:.5} J, largest joint gap {gap:.4} m, lowest centre {lowest:.3} m"
+    );
     assert!(late_peak < 0.01, "still jittering with {late_peak} J");
     // Largest gap is at the impact of the 2 m drop, on the light hands and feet.
     assert!(gap < 0.1, "joint gap {gap} m");
@@ -198,17 +244,27 @@ fn fast_ball_does_not_tunnel() {
     for speed in [30.0, 200.0] {
         let mut w = world();
         let ground = static_body(&mut w);
-        w.create_shape(ground, &ShapeDef::default(), Shape::Segment(Segment {
-            point1: DVec2::new(-10.0, 0.0),
-            point2: DVec2::new(10.0, 0.0),
-        }))
+        w.create_shape(
+            ground,
+            &ShapeDef::default(),
+            Shape::Segment(Segment {
+                point1: DVec2::new(-10.0, 0.0),
+                point2: DVec2::new(10.0, 0.0),
+            }),
+        )
         .expect("ground");
         let b = ball(&mut w, DVec2::new(0.0, 3.0), 0.1, ShapeDef::default());
-        w.set_linear_velocity(b, DVec2::new(0.3, -speed)).expect("v");
+        w.set_linear_velocity(b, DVec2::new(0.3, -speed))
+            .expect("v");
         let mut lowest = f64::MAX;
-        run(&mut w, DT, 1.0, |w| lowest = lowest.min(w.body_position(b).expect("p").y));
+        run(&mut w, DT, 1.0, |w| {
+            lowest = lowest.min(w.body_position(b).expect("p").y)
+        });
         eprintln!("ball at {speed} m/s: lowest centre {lowest:.4} m (radius 0.1)");
-        assert!(lowest > 0.05, "ball passed through the ground at {speed} m/s");
+        assert!(
+            lowest > 0.05,
+            "ball passed through the ground at {speed} m/s"
+        );
     }
 }
 
@@ -217,13 +273,23 @@ fn revolute_limits_hold_under_load() {
     let mut w = world();
     let pivot = static_body(&mut w);
     let arm = w
-        .create_body(&physics2d::BodyDef { position: DVec2::new(1.0, 0.0), ..physics2d::BodyDef::default() })
+        .create_body(&physics2d::BodyDef {
+            position: DVec2::new(1.0, 0.0),
+            ..physics2d::BodyDef::default()
+        })
         .expect("arm");
-    w.create_shape(arm, &ShapeDef { density: 50.0, ..ShapeDef::default() }, Shape::Capsule(physics2d::Capsule {
-        center1: DVec2::new(-1.0, 0.0),
-        center2: DVec2::new(1.0, 0.0),
-        radius: 0.1,
-    }))
+    w.create_shape(
+        arm,
+        &ShapeDef {
+            density: 50.0,
+            ..ShapeDef::default()
+        },
+        Shape::Capsule(physics2d::Capsule {
+            center1: DVec2::new(-1.0, 0.0),
+            center2: DVec2::new(1.0, 0.0),
+            radius: 0.1,
+        }),
+    )
     .expect("shape");
     let mut def = w.revolute_def_at(pivot, arm, DVec2::ZERO).expect("def");
     def.enable_limit = true;

@@ -104,7 +104,11 @@ pub(crate) struct Body {
 impl Body {
     pub(crate) fn new(def: &BodyDef, generation: u32) -> Body {
         let rot = Rot::from_angle(def.angle);
-        let (inv_mass, mass) = if def.body_type == BodyType::Dynamic { (1.0, 1.0) } else { (0.0, 0.0) };
+        let (inv_mass, mass) = if def.body_type == BodyType::Dynamic {
+            (1.0, 1.0)
+        } else {
+            (0.0, 0.0)
+        };
         Body {
             generation,
             alive: true,
@@ -227,10 +231,14 @@ impl World {
 
     /// The ids of all live bodies, in creation-slot order.
     pub fn body_ids(&self) -> impl Iterator<Item = BodyId> + '_ {
-        self.bodies.iter().enumerate().filter(|(_, b)| b.alive).map(|(i, b)| BodyId {
-            index: i as u32,
-            generation: b.generation,
-        })
+        self.bodies
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.alive)
+            .map(|(i, b)| BodyId {
+                index: i as u32,
+                generation: b.generation,
+            })
     }
 
     /// Static, kinematic or dynamic.
@@ -308,7 +316,12 @@ impl World {
 
     /// Moves a body: origin (m) and angle (rad). Velocities are kept; contacts are found anew
     /// next step.
-    pub fn set_transform(&mut self, id: BodyId, position: DVec2, angle: f64) -> Result<(), PhysicsError> {
+    pub fn set_transform(
+        &mut self,
+        id: BodyId,
+        position: DVec2,
+        angle: f64,
+    ) -> Result<(), PhysicsError> {
         check_vec("position", position)?;
         check_finite("angle", angle)?;
         let index = self.body_index(id)?;
@@ -342,9 +355,11 @@ impl World {
         b.torque = 0.0;
         let shapes = b.shapes.clone();
         for &s in &shapes {
-            self.broad_phase.set_static(s, body_type == BodyType::Static);
+            self.broad_phase
+                .set_static(s, body_type == BodyType::Static);
         }
-        self.contacts.retain(|c| c.body_a as usize != index && c.body_b as usize != index);
+        self.contacts
+            .retain(|c| c.body_a as usize != index && c.body_b as usize != index);
         self.update_mass(index);
         self.refresh_static_aabbs(index);
         Ok(())
@@ -371,7 +386,12 @@ impl World {
     }
 
     /// Adds a force (N) at a world point (m) for the next step.
-    pub fn apply_force(&mut self, id: BodyId, force: DVec2, point: DVec2) -> Result<(), PhysicsError> {
+    pub fn apply_force(
+        &mut self,
+        id: BodyId,
+        force: DVec2,
+        point: DVec2,
+    ) -> Result<(), PhysicsError> {
         check_vec("force", force)?;
         check_vec("force point", point)?;
         let b = self.body_mut(id)?;
@@ -403,7 +423,12 @@ impl World {
     }
 
     /// Applies an impulse (N s) at a world point (m) now.
-    pub fn apply_linear_impulse(&mut self, id: BodyId, impulse: DVec2, point: DVec2) -> Result<(), PhysicsError> {
+    pub fn apply_linear_impulse(
+        &mut self,
+        id: BodyId,
+        impulse: DVec2,
+        point: DVec2,
+    ) -> Result<(), PhysicsError> {
         check_vec("impulse", impulse)?;
         check_vec("impulse point", point)?;
         let b = self.body_mut(id)?;
@@ -479,7 +504,11 @@ impl World {
             b.mass = data.mass;
             b.inv_mass = 1.0 / data.mass;
             b.inertia = data.inertia;
-            b.inv_inertia = if data.inertia > 0.0 { 1.0 / data.inertia } else { 0.0 };
+            b.inv_inertia = if data.inertia > 0.0 {
+                1.0 / data.inertia
+            } else {
+                0.0
+            };
         } else {
             b.mass = 0.0;
             b.inv_mass = 0.0;
@@ -491,7 +520,11 @@ impl World {
         b.center0 = b.center;
         // Keep the velocity of the points in place when the centre of mass moves.
         b.linear_velocity += crate::math::cross_sv(b.angular_velocity, b.center - old_center);
-        b.min_extent = if min_extent == f64::MAX { 0.0 } else { min_extent };
+        b.min_extent = if min_extent == f64::MAX {
+            0.0
+        } else {
+            min_extent
+        };
         b.max_extent = b
             .shapes
             .iter()

@@ -4,9 +4,9 @@
 use glam::DVec2;
 
 use crate::body::Body;
+use crate::collision::Manifold;
 use crate::collision::manifold::collide;
 use crate::collision::toi::place;
-use crate::collision::Manifold;
 use crate::id::{BodyId, ShapeId};
 use crate::joint::JointRecord;
 use crate::shape::store::ShapeRecord;
@@ -80,7 +80,13 @@ fn pair_key(a: u32, b: u32) -> u64 {
     (u64::from(lo) << 32) | u64::from(hi)
 }
 
-fn should_collide(shapes: &[ShapeRecord], bodies: &[Body], joints: &[JointRecord], a: u32, b: u32) -> bool {
+fn should_collide(
+    shapes: &[ShapeRecord],
+    bodies: &[Body],
+    joints: &[JointRecord],
+    a: u32,
+    b: u32,
+) -> bool {
     let (sa, sb) = (&shapes[a as usize], &shapes[b as usize]);
     if sa.body == sb.body || !sa.filter.should_collide(&sb.filter) {
         return false;
@@ -109,7 +115,10 @@ impl World {
         for shape in shapes.iter_mut().filter(|s| s.alive) {
             let body = &bodies[shape.body as usize];
             if body.body_type != crate::BodyType::Static {
-                shape.aabb = shape.geometry.aabb(body.transform()).expanded(crate::SPECULATIVE_DISTANCE);
+                shape.aabb = shape
+                    .geometry
+                    .aabb(body.transform())
+                    .expanded(crate::SPECULATIVE_DISTANCE);
             }
         }
         pair_buffer.clear();
@@ -174,13 +183,19 @@ impl World {
     pub fn contacts(&self) -> impl Iterator<Item = ContactInfo> + '_ {
         self.contacts
             .iter()
-            .filter(|c| c.manifold.points().iter().any(|p| p.separation <= crate::LINEAR_SLOP))
+            .filter(|c| {
+                c.manifold
+                    .points()
+                    .iter()
+                    .any(|p| p.separation <= crate::LINEAR_SLOP)
+            })
             .map(|c| self.contact_info(c))
     }
 
     /// Touching contacts of one body.
     pub fn body_contacts(&self, body: BodyId) -> impl Iterator<Item = ContactInfo> + '_ {
-        self.contacts().filter(move |c| c.body_a == body || c.body_b == body)
+        self.contacts()
+            .filter(move |c| c.body_a == body || c.body_b == body)
     }
 
     fn contact_info(&self, c: &Contact) -> ContactInfo {

@@ -57,21 +57,33 @@ pub(crate) struct ContactBody {
 }
 
 impl ContactConstraint {
-    pub(crate) fn prepare(index: u32, c: &Contact, a: &ContactBody, b: &ContactBody, ctx: &StepContext) -> ContactConstraint {
+    pub(crate) fn prepare(
+        index: u32,
+        c: &Contact,
+        a: &ContactBody,
+        b: &ContactBody,
+        ctx: &StepContext,
+    ) -> ContactConstraint {
         let m = &c.manifold;
         let normal = m.normal;
         let tangent = right_perp(normal);
-        let softness = if a.is_static || b.is_static { ctx.static_softness } else { ctx.contact_softness };
+        let softness = if a.is_static || b.is_static {
+            ctx.static_softness
+        } else {
+            ctx.contact_softness
+        };
         let mut points = [ConstraintPoint::default(); 2];
         for (cp, mp) in points.iter_mut().zip(m.points()) {
             let ra = mp.point - a.center;
             let rb = mp.point - b.center;
             let rna = cross(ra, normal);
             let rnb = cross(rb, normal);
-            let k_normal = a.inv_mass + b.inv_mass + a.inv_inertia * rna * rna + b.inv_inertia * rnb * rnb;
+            let k_normal =
+                a.inv_mass + b.inv_mass + a.inv_inertia * rna * rna + b.inv_inertia * rnb * rnb;
             let rta = cross(ra, tangent);
             let rtb = cross(rb, tangent);
-            let k_tangent = a.inv_mass + b.inv_mass + a.inv_inertia * rta * rta + b.inv_inertia * rtb * rtb;
+            let k_tangent =
+                a.inv_mass + b.inv_mass + a.inv_inertia * rta * rta + b.inv_inertia * rtb * rtb;
             let vra = a.v + cross_sv(a.w, ra);
             let vrb = b.v + cross_sv(b.w, rb);
             let warm = if ctx.warm_starting { 1.0 } else { 0.0 };
@@ -83,7 +95,11 @@ impl ContactConstraint {
                 tangent_impulse: warm * mp.tangent_impulse,
                 max_normal_impulse: 0.0,
                 normal_mass: if k_normal > 0.0 { 1.0 / k_normal } else { 0.0 },
-                tangent_mass: if k_tangent > 0.0 { 1.0 / k_tangent } else { 0.0 },
+                tangent_mass: if k_tangent > 0.0 {
+                    1.0 / k_tangent
+                } else {
+                    0.0
+                },
                 relative_velocity: normal.dot(vrb - vra),
             };
         }
@@ -133,13 +149,18 @@ impl ContactConstraint {
                 (s * ctx.inv_h, 1.0, 0.0)
             } else if use_bias {
                 let soft = self.softness;
-                ((soft.bias_rate * s).max(-ctx.max_push_speed), soft.mass_scale, soft.impulse_scale)
+                (
+                    (soft.bias_rate * s).max(-ctx.max_push_speed),
+                    soft.mass_scale,
+                    soft.impulse_scale,
+                )
             } else {
                 (0.0, 1.0, 0.0)
             };
             let dv = (vb + cross_sv(wb, rb)) - (va + cross_sv(wa, ra));
             let vn = dv.dot(normal);
-            let impulse = -cp.normal_mass * mass_scale * (vn + bias) - impulse_scale * cp.normal_impulse;
+            let impulse =
+                -cp.normal_mass * mass_scale * (vn + bias) - impulse_scale * cp.normal_impulse;
             let new = (cp.normal_impulse + impulse).max(0.0);
             let impulse = new - cp.normal_impulse;
             cp.normal_impulse = new;

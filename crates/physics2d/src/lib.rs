@@ -72,7 +72,9 @@ pub use id::{BodyId, JointId, ShapeId};
 pub use joint::{DragJointDef, JointTorques, RevoluteJointDef, Servo};
 pub use math::{Rot, Transform};
 pub use query::RayHit;
-pub use shape::{Capsule, Circle, Filter, MAX_POLYGON_VERTICES, MassData, Polygon, Segment, Shape, ShapeDef};
+pub use shape::{
+    Capsule, Circle, Filter, MAX_POLYGON_VERTICES, MassData, Polygon, Segment, Shape, ShapeDef,
+};
 pub use world::{World, WorldDef};
 
 /// Tolerance for collision and constraint position errors (m), as Box2D.

@@ -44,16 +44,6 @@ impl Rot {
         DVec2::new(self.c * v.x + self.s * v.y, -self.s * v.x + self.c * v.y)
     }
 
-    /// Composition: `self` after `other`.
-    #[must_use]
-    #[inline]
-    pub fn mul(self, other: Rot) -> Rot {
-        Rot {
-            c: self.c * other.c - self.s * other.s,
-            s: self.s * other.c + self.c * other.s,
-        }
-    }
-
     /// Angle of `self` relative to `other`, in (-pi, pi] (rad).
     #[must_use]
     #[inline]
@@ -73,7 +63,10 @@ impl Rot {
         let s = self.s + delta * self.c;
         let mag = (c * c + s * s).sqrt();
         let inv = if mag > 0.0 { 1.0 / mag } else { 0.0 };
-        Rot { c: c * inv, s: s * inv }
+        Rot {
+            c: c * inv,
+            s: s * inv,
+        }
     }
 
     /// Normalised linear interpolation between two rotations, `t` in [0, 1].
@@ -83,7 +76,10 @@ impl Rot {
         let s = (1.0 - t) * a.s + t * b.s;
         let mag = (c * c + s * s).sqrt();
         if mag > 0.0 {
-            Rot { c: c / mag, s: s / mag }
+            Rot {
+                c: c / mag,
+                s: s / mag,
+            }
         } else {
             Rot::IDENTITY
         }

@@ -44,7 +44,11 @@ impl World {
     pub fn query_aabb(&self, aabb: Aabb) -> Result<Vec<ShapeId>, PhysicsError> {
         check_vec("aabb min", aabb.min)?;
         check_vec("aabb max", aabb.max)?;
-        Ok(self.candidates(&aabb).into_iter().map(|i| self.shape_id(i)).collect())
+        Ok(self
+            .candidates(&aabb)
+            .into_iter()
+            .map(|i| self.shape_id(i))
+            .collect())
     }
 
     /// Every shape containing the world point `p` (m), in slot order. Segments contain no point.
@@ -65,7 +69,12 @@ impl World {
 
     /// The first shape hit by the segment from `origin` (m) along `translation` (m) whose
     /// filter collides with `filter`.
-    pub fn cast_ray(&self, origin: DVec2, translation: DVec2, filter: Filter) -> Result<Option<RayHit>, PhysicsError> {
+    pub fn cast_ray(
+        &self,
+        origin: DVec2,
+        translation: DVec2,
+        filter: Filter,
+    ) -> Result<Option<RayHit>, PhysicsError> {
         check_vec("ray origin", origin)?;
         check_vec("ray translation", translation)?;
         let end = origin + translation;

@@ -74,10 +74,14 @@ mod tests {
         let s = Softness::servo(kp, kd, h, inertia);
         let c = theta - target;
         let impulse = -s.mass_scale * inertia * (w + s.bias_rate * c);
-        assert!((impulse - expected).abs() < 1e-12, "{impulse} vs {expected}");
+        assert!(
+            (impulse - expected).abs() < 1e-12,
+            "{impulse} vs {expected}"
+        );
         // A second pass from the accumulated impulse changes nothing: the row is at its fixed point.
         let w_after = w + impulse / inertia;
-        let again = -s.mass_scale * inertia * (w_after + s.bias_rate * c) - s.impulse_scale * impulse;
+        let again =
+            -s.mass_scale * inertia * (w_after + s.bias_rate * c) - s.impulse_scale * impulse;
         assert!(again.abs() < 1e-12, "{again}");
     }
 

@@ -91,7 +91,11 @@ impl World {
         let ctx = StepContext {
             h,
             inv_h,
-            joint_softness: Softness::new(def.joint_hertz.min(0.25 * inv_h), def.joint_damping_ratio, h),
+            joint_softness: Softness::new(
+                def.joint_hertz.min(0.25 * inv_h),
+                def.joint_damping_ratio,
+                h,
+            ),
             contact_softness: Softness::new(contact_hertz, def.contact_damping_ratio, h),
             static_softness: Softness::new(2.0 * contact_hertz, def.contact_damping_ratio, h),
             restitution_threshold: def.restitution_threshold,
@@ -117,11 +121,25 @@ impl World {
             });
             let dynamic = b.alive && b.is_dynamic();
             solver.motions.push(BodyMotion {
-                dv: if dynamic { h * (b.inv_mass * b.force + b.gravity_scale * def.gravity) } else { DVec2::ZERO },
-                dw: if dynamic { h * b.inv_inertia * b.torque } else { 0.0 },
+                dv: if dynamic {
+                    h * (b.inv_mass * b.force + b.gravity_scale * def.gravity)
+                } else {
+                    DVec2::ZERO
+                },
+                dw: if dynamic {
+                    h * b.inv_inertia * b.torque
+                } else {
+                    0.0
+                },
                 linear_factor: 1.0 / (1.0 + h * b.linear_damping),
                 angular_factor: 1.0 / (1.0 + h * b.angular_damping),
-                kind: if !moving { 0 } else if dynamic { 2 } else { 1 },
+                kind: if !moving {
+                    0
+                } else if dynamic {
+                    2
+                } else {
+                    1
+                },
             });
         }
 
@@ -165,7 +183,9 @@ impl World {
                 continue;
             }
             let (a, b) = (contact_body(c.body_a), contact_body(c.body_b));
-            solver.constraints.push(ContactConstraint::prepare(i as u32, c, &a, &b, &ctx));
+            solver
+                .constraints
+                .push(ContactConstraint::prepare(i as u32, c, &a, &b, &ctx));
         }
 
         let Solver {

@@ -3,9 +3,9 @@
 use glam::DVec2;
 
 use crate::body::{Body, BodyType};
+use crate::collision::Aabb;
 use crate::collision::broad_phase::BroadPhase;
 use crate::collision::toi::{Sweep, time_of_impact};
-use crate::collision::Aabb;
 use crate::contact::Contact;
 use crate::error::{PhysicsError, check_finite};
 use crate::joint::JointRecord;
@@ -217,7 +217,8 @@ impl World {
             if !b.alive || !b.is_dynamic() || b.shapes.is_empty() {
                 continue;
             }
-            let max_motion = b.linear_velocity.length() * dt + b.angular_velocity.abs() * dt * b.max_extent;
+            let max_motion =
+                b.linear_velocity.length() * dt + b.angular_velocity.abs() * dt * b.max_extent;
             if max_motion <= 0.5 * b.min_extent {
                 continue;
             }
@@ -247,13 +248,18 @@ impl World {
                 if self.bodies[o.body as usize].body_type != BodyType::Static {
                     continue;
                 }
-                let fixed = crate::collision::toi::place(&o.core, self.bodies[o.body as usize].origin, self.bodies[o.body as usize].rot);
+                let fixed = crate::collision::toi::place(
+                    &o.core,
+                    self.bodies[o.body as usize].origin,
+                    self.bodies[o.body as usize].rot,
+                );
                 for &s in &b.shapes {
                     let mine = &self.shapes[s as usize];
                     if !mine.filter.should_collide(&o.filter) {
                         continue;
                     }
-                    if let Some(t) = time_of_impact(&fixed, &mine.core, &sweep, b.max_extent, crate::LINEAR_SLOP)
+                    if let Some(t) =
+                        time_of_impact(&fixed, &mine.core, &sweep, b.max_extent, crate::LINEAR_SLOP)
                         && t < fraction
                     {
                         fraction = t;
@@ -299,7 +305,10 @@ impl World {
     #[must_use]
     pub fn has_non_finite(&self) -> bool {
         self.bodies.iter().filter(|b| b.alive).any(|b| {
-            !(b.origin.is_finite() && b.angle.is_finite() && b.linear_velocity.is_finite() && b.angular_velocity.is_finite())
+            !(b.origin.is_finite()
+                && b.angle.is_finite()
+                && b.linear_velocity.is_finite()
+                && b.angular_velocity.is_finite())
         })
     }
 }

@@ -118,7 +118,10 @@ mod tests {
             bp.insert(i as u32, *b, false);
         }
         let mut found = Vec::new();
-        bp.update_pairs(|s| boxes[s as usize], |a, b| found.push((a.min(b), a.max(b))));
+        bp.update_pairs(
+            |s| boxes[s as usize],
+            |a, b| found.push((a.min(b), a.max(b))),
+        );
         found.sort_unstable();
         let mut brute = Vec::new();
         for i in 0..boxes.len() {

@@ -234,7 +234,10 @@ mod tests {
         let d = core_distance(&a, &b);
         assert!((d.distance - 1.0).abs() < 1e-12);
         assert!((d.normal - DVec2::X).length() < 1e-12);
-        let c = Core::Circle { center: DVec2::new(0.2, 0.1), radius: 0.1 };
+        let c = Core::Circle {
+            center: DVec2::new(0.2, 0.1),
+            radius: 0.1,
+        };
         assert!(core_distance(&a, &c).distance < 0.0);
     }
 }

@@ -15,10 +15,19 @@ use crate::{LINEAR_SLOP, SPECULATIVE_DISTANCE};
 /// The manifold of two cores in world space, normal from A to B.
 pub(crate) fn collide(a: &Core, b: &Core) -> Manifold {
     match (a, b) {
-        (Core::Circle { center: ca, radius: ra }, Core::Circle { center: cb, radius: rb }) => {
-            collide_circles(*ca, *ra, *cb, *rb)
+        (
+            Core::Circle {
+                center: ca,
+                radius: ra,
+            },
+            Core::Circle {
+                center: cb,
+                radius: rb,
+            },
+        ) => collide_circles(*ca, *ra, *cb, *rb),
+        (Core::Polygon(pa), Core::Circle { center, radius }) => {
+            collide_polygon_circle(pa, *center, *radius)
         }
-        (Core::Polygon(pa), Core::Circle { center, radius }) => collide_polygon_circle(pa, *center, *radius),
         (Core::Circle { center, radius }, Core::Polygon(pb)) => {
             let mut m = collide_polygon_circle(pb, *center, *radius);
             m.normal = -m.normal;
@@ -36,7 +45,11 @@ fn collide_circles(ca: DVec2, ra: f64, cb: DVec2, rb: f64) -> Manifold {
     if separation > SPECULATIVE_DISTANCE {
         return m;
     }
-    let normal = if dist > f64::EPSILON { d / dist } else { DVec2::Y };
+    let normal = if dist > f64::EPSILON {
+        d / dist
+    } else {
+        DVec2::Y
+    };
     let pa = ca + ra * normal;
     let pb = cb - rb * normal;
     m.normal = normal;
@@ -61,7 +74,11 @@ fn collide_polygon_circle(poly: &Polygon, c: DVec2, radius: f64) -> Manifold {
         return m;
     }
     let v1 = poly.vertices[normal_index];
-    let v2 = poly.vertices[if normal_index + 1 < n { normal_index + 1 } else { 0 }];
+    let v2 = poly.vertices[if normal_index + 1 < n {
+        normal_index + 1
+    } else {
+        0
+    }];
     let u1 = (c - v1).dot(v2 - v1);
     let u2 = (c - v2).dot(v1 - v2);
     let vertex_region = |v: DVec2, m: &mut Manifold| {
@@ -115,7 +132,11 @@ fn next(i: usize, count: usize) -> usize {
 
 /// Clips the incident edge against the reference edge's side planes (Box2D `b2ClipPolygons`).
 fn clip_polygons(a: &Polygon, b: &Polygon, edge_a: usize, edge_b: usize, flip: bool) -> Manifold {
-    let (p1, p2, i11, i21) = if flip { (b, a, edge_b, edge_a) } else { (a, b, edge_a, edge_b) };
+    let (p1, p2, i11, i21) = if flip {
+        (b, a, edge_b, edge_a)
+    } else {
+        (a, b, edge_a, edge_b)
+    };
     let i12 = next(i11, p1.count);
     let i22 = next(i21, p2.count);
     let normal = p1.normals[i11];
@@ -154,12 +175,32 @@ fn clip_polygons(a: &Polygon, b: &Polygon, edge_a: usize, edge_b: usize, flip: b
     };
     if flip {
         m.normal = -normal;
-        keep(&mut m, v_upper, separation_upper - radius, make_id(i21, i12));
-        keep(&mut m, v_lower, separation_lower - radius, make_id(i22, i11));
+        keep(
+            &mut m,
+            v_upper,
+            separation_upper - radius,
+            make_id(i21, i12),
+        );
+        keep(
+            &mut m,
+            v_lower,
+            separation_lower - radius,
+            make_id(i22, i11),
+        );
     } else {
         m.normal = normal;
-        keep(&mut m, v_lower, separation_lower - radius, make_id(i11, i22));
-        keep(&mut m, v_upper, separation_upper - radius, make_id(i12, i21));
+        keep(
+            &mut m,
+            v_lower,
+            separation_lower - radius,
+            make_id(i11, i22),
+        );
+        keep(
+            &mut m,
+            v_upper,
+            separation_upper - radius,
+            make_id(i12, i21),
+        );
     }
     m
 }
@@ -168,7 +209,8 @@ fn collide_polygons(a: &Polygon, b: &Polygon) -> Manifold {
     let (mut edge_a, separation_a) = find_max_separation(a, b);
     let (mut edge_b, separation_b) = find_max_separation(b, a);
     let radius = a.radius + b.radius;
-    if separation_a > SPECULATIVE_DISTANCE + radius || separation_b > SPECULATIVE_DISTANCE + radius {
+    if separation_a > SPECULATIVE_DISTANCE + radius || separation_b > SPECULATIVE_DISTANCE + radius
+    {
         return Manifold::default();
     }
     let flip;
@@ -176,13 +218,21 @@ fn collide_polygons(a: &Polygon, b: &Polygon) -> Manifold {
         flip = true;
         let search = b.normals[edge_b];
         edge_a = (0..a.count)
-            .min_by(|&i, &j| search.dot(a.normals[i]).total_cmp(&search.dot(a.normals[j])))
+            .min_by(|&i, &j| {
+                search
+                    .dot(a.normals[i])
+                    .total_cmp(&search.dot(a.normals[j]))
+            })
             .unwrap_or(0);
     } else {
         flip = false;
         let search = a.normals[edge_a];
         edge_b = (0..b.count)
-            .min_by(|&i, &j| search.dot(b.normals[i]).total_cmp(&search.dot(b.normals[j])))
+            .min_by(|&i, &j| {
+                search
+                    .dot(b.normals[i])
+                    .total_cmp(&search.dot(b.normals[j]))
+            })
             .unwrap_or(0);
     }
     // Cores apart: the closest features may be two vertices, whose normal is their join.
@@ -198,8 +248,16 @@ fn collide_polygons(a: &Polygon, b: &Polygon) -> Manifold {
         let r = segment_distance(v11, v12, v21, v22);
         let at_end = |f: f64| f == 0.0 || f == 1.0;
         if at_end(r.fraction1) && at_end(r.fraction2) {
-            let (va, ia) = if r.fraction1 == 0.0 { (v11, i11) } else { (v12, i12) };
-            let (vb, ib) = if r.fraction2 == 0.0 { (v21, i21) } else { (v22, i22) };
+            let (va, ia) = if r.fraction1 == 0.0 {
+                (v11, i11)
+            } else {
+                (v12, i12)
+            };
+            let (vb, ib) = if r.fraction2 == 0.0 {
+                (v21, i21)
+            } else {
+                (v22, i22)
+            };
             let distance = r.distance_squared.sqrt();
             if distance > SPECULATIVE_DISTANCE + radius {
                 return Manifold::default();
@@ -245,8 +303,15 @@ mod tests {
 
     #[test]
     fn circle_on_segment() {
-        let seg = Core::Polygon(Polygon::from_segment(DVec2::new(-1.0, 0.0), DVec2::new(1.0, 0.0), 0.0));
-        let c = Core::Circle { center: DVec2::new(0.2, 0.09), radius: 0.1 };
+        let seg = Core::Polygon(Polygon::from_segment(
+            DVec2::new(-1.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            0.0,
+        ));
+        let c = Core::Circle {
+            center: DVec2::new(0.2, 0.09),
+            radius: 0.1,
+        };
         let m = collide(&seg, &c);
         assert_eq!(m.count, 1);
         assert!((m.points[0].separation + 0.01).abs() < 1e-12);
@@ -258,7 +323,11 @@ mod tests {
 
     #[test]
     fn capsules_crossing_corner_use_vertex_normal() {
-        let a = Core::Polygon(Polygon::from_segment(DVec2::ZERO, DVec2::new(1.0, 0.0), 0.1));
+        let a = Core::Polygon(Polygon::from_segment(
+            DVec2::ZERO,
+            DVec2::new(1.0, 0.0),
+            0.1,
+        ));
         let b = Core::Polygon(Polygon::from_segment(
             DVec2::new(1.1, 0.1),
             DVec2::new(2.0, 1.0),

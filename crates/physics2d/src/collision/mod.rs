@@ -50,7 +50,10 @@ impl Aabb {
     /// The box grown by `margin` (m) on every side.
     #[must_use]
     pub fn expanded(&self, margin: f64) -> Aabb {
-        Aabb::new(self.min - DVec2::splat(margin), self.max + DVec2::splat(margin))
+        Aabb::new(
+            self.min - DVec2::splat(margin),
+            self.max + DVec2::splat(margin),
+        )
     }
 }
 

@@ -140,7 +140,11 @@ mod tests {
 
     #[test]
     fn ray_hits_capsule_cap() {
-        let c = Core::Polygon(Polygon::from_segment(DVec2::new(-1.0, 0.0), DVec2::new(1.0, 0.0), 0.5));
+        let c = Core::Polygon(Polygon::from_segment(
+            DVec2::new(-1.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            0.5,
+        ));
         let hit = ray_cast_core(&c, DVec2::new(3.0, 0.0), DVec2::new(-3.0, 0.0)).expect("hit");
         assert!((hit.fraction - 0.5).abs() < 1e-12);
         let top = ray_cast_core(&c, DVec2::new(0.0, 2.0), DVec2::new(0.0, -2.0)).expect("hit");
@@ -150,7 +154,10 @@ mod tests {
 
     #[test]
     fn ray_misses_circle() {
-        let c = Core::Circle { center: DVec2::ZERO, radius: 1.0 };
+        let c = Core::Circle {
+            center: DVec2::ZERO,
+            radius: 1.0,
+        };
         assert!(ray_cast_core(&c, DVec2::new(-2.0, 1.5), DVec2::new(4.0, 0.0)).is_none());
     }
 }

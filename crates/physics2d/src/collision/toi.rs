@@ -84,8 +84,15 @@ mod tests {
 
     #[test]
     fn fast_ball_hits_ground_segment() {
-        let ground = Core::Polygon(Polygon::from_segment(DVec2::new(-5.0, 0.0), DVec2::new(5.0, 0.0), 0.0));
-        let ball = Core::Circle { center: DVec2::ZERO, radius: 0.1 };
+        let ground = Core::Polygon(Polygon::from_segment(
+            DVec2::new(-5.0, 0.0),
+            DVec2::new(5.0, 0.0),
+            0.0,
+        ));
+        let ball = Core::Circle {
+            center: DVec2::ZERO,
+            radius: 0.1,
+        };
         let sweep = Sweep {
             local_center: DVec2::ZERO,
             c1: DVec2::new(0.0, 1.0),

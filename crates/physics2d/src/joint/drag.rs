@@ -33,7 +33,13 @@ pub(crate) struct DragJoint {
 }
 
 impl DragJoint {
-    pub(crate) fn new(local_anchor: DVec2, target: DVec2, hertz: f64, damping_ratio: f64, max_force: f64) -> DragJoint {
+    pub(crate) fn new(
+        local_anchor: DVec2,
+        target: DVec2,
+        hertz: f64,
+        damping_ratio: f64,
+        max_force: f64,
+    ) -> DragJoint {
         DragJoint {
             local_anchor,
             target,
@@ -80,7 +86,8 @@ impl DragJoint {
         let (m, i) = (self.inv_mass, self.inv_i);
         {
             let s = self.angular_softness;
-            let impulse = -s.mass_scale * self.angular_mass * sb.w - s.impulse_scale * self.angular_impulse;
+            let impulse =
+                -s.mass_scale * self.angular_mass * sb.w - s.impulse_scale * self.angular_impulse;
             self.angular_impulse += impulse;
             sb.w += i * impulse;
         }
@@ -88,7 +95,12 @@ impl DragJoint {
         let cdot = sb.v + cross_sv(sb.w, r);
         let separation = sb.dp + r + self.delta_center;
         let s = self.linear_softness;
-        let b = solve22(self.k.0, self.k.1, self.k.2, cdot + s.bias_rate * separation);
+        let b = solve22(
+            self.k.0,
+            self.k.1,
+            self.k.2,
+            cdot + s.bias_rate * separation,
+        );
         let impulse = -s.mass_scale * b - s.impulse_scale * self.linear_impulse;
         let old = self.linear_impulse;
         self.linear_impulse += impulse;

@@ -7,8 +7,8 @@ mod revolute;
 use glam::DVec2;
 
 pub(crate) use drag::DragJoint;
-pub(crate) use revolute::{BodyFrame, RevoluteJoint};
 pub use revolute::Servo;
+pub(crate) use revolute::{BodyFrame, RevoluteJoint};
 
 use crate::error::{PhysicsError, check_finite, check_non_negative, check_vec};
 use crate::id::{BodyId, JointId};
@@ -169,7 +169,12 @@ fn validate_servo(s: &Servo) -> Result<(), PhysicsError> {
 impl World {
     /// A revolute definition joining `a` and `b` at a world point (m), with the reference angle
     /// set so that the current pose has joint angle zero.
-    pub fn revolute_def_at(&self, a: BodyId, b: BodyId, world_anchor: DVec2) -> Result<RevoluteJointDef, PhysicsError> {
+    pub fn revolute_def_at(
+        &self,
+        a: BodyId,
+        b: BodyId,
+        world_anchor: DVec2,
+    ) -> Result<RevoluteJointDef, PhysicsError> {
         check_vec("joint anchor", world_anchor)?;
         let ba = self.body(a)?;
         let bb = self.body(b)?;
@@ -182,7 +187,10 @@ impl World {
     }
 
     /// Creates a revolute joint.
-    pub fn create_revolute_joint(&mut self, def: &RevoluteJointDef) -> Result<JointId, PhysicsError> {
+    pub fn create_revolute_joint(
+        &mut self,
+        def: &RevoluteJointDef,
+    ) -> Result<JointId, PhysicsError> {
         let a = self.body_index(def.body_a)?;
         let b = self.body_index(def.body_b)?;
         if a == b {
@@ -219,7 +227,12 @@ impl World {
             def.max_motor_torque,
             def.servo,
         );
-        Ok(self.insert_joint(a as u32, b as u32, def.collide_connected, JointKind::Revolute(joint)))
+        Ok(self.insert_joint(
+            a as u32,
+            b as u32,
+            def.collide_connected,
+            JointKind::Revolute(joint),
+        ))
     }
 
     /// Creates a drag joint pulling a body's point towards a target.
@@ -230,11 +243,23 @@ impl World {
         check_non_negative("drag hertz", def.hertz)?;
         check_non_negative("drag damping ratio", def.damping_ratio)?;
         check_non_negative("drag max force", def.max_force)?;
-        let joint = DragJoint::new(def.local_anchor, def.target, def.hertz, def.damping_ratio, def.max_force);
+        let joint = DragJoint::new(
+            def.local_anchor,
+            def.target,
+            def.hertz,
+            def.damping_ratio,
+            def.max_force,
+        );
         Ok(self.insert_joint(NO_BODY, b as u32, true, JointKind::Drag(joint)))
     }
 
-    fn insert_joint(&mut self, a: u32, b: u32, collide_connected: bool, kind: JointKind) -> JointId {
+    fn insert_joint(
+        &mut self,
+        a: u32,
+        b: u32,
+        collide_connected: bool,
+        kind: JointKind,
+    ) -> JointId {
         let record = |generation| JointRecord {
             generation,
             alive: true,
@@ -270,7 +295,9 @@ impl World {
         let (a, b) = (self.joints[i].body_a, self.joints[i].body_b);
         for body in [a, b] {
             if body != NO_BODY {
-                self.bodies[body as usize].joints.retain(|&j| j as usize != i);
+                self.bodies[body as usize]
+                    .joints
+                    .retain(|&j| j as usize != i);
             }
         }
         self.joints[i].alive = false;
@@ -315,20 +342,27 @@ impl World {
             generation: self.bodies[i as usize].generation,
         };
         let b = to_id(rec.body_b);
-        let a = if rec.body_a == NO_BODY { b } else { to_id(rec.body_a) };
+        let a = if rec.body_a == NO_BODY {
+            b
+        } else {
+            to_id(rec.body_a)
+        };
         Ok((a, b))
     }
 
     /// Joint angle: angle of B minus angle of A minus the reference angle (rad, continuous).
     pub fn revolute_angle(&self, id: JointId) -> Result<f64, PhysicsError> {
         let (rec, r) = self.revolute(id)?;
-        Ok(self.bodies[rec.body_b as usize].angle - self.bodies[rec.body_a as usize].angle - r.reference_angle)
+        Ok(self.bodies[rec.body_b as usize].angle
+            - self.bodies[rec.body_a as usize].angle
+            - r.reference_angle)
     }
 
     /// Joint angular velocity: B's minus A's (rad/s).
     pub fn revolute_speed(&self, id: JointId) -> Result<f64, PhysicsError> {
         let (rec, _) = self.revolute(id)?;
-        Ok(self.bodies[rec.body_b as usize].angular_velocity - self.bodies[rec.body_a as usize].angular_velocity)
+        Ok(self.bodies[rec.body_b as usize].angular_velocity
+            - self.bodies[rec.body_a as usize].angular_velocity)
     }
 
     /// Distance between the joint's two anchor points (m): how far the solver is from keeping the
@@ -339,7 +373,8 @@ impl World {
         Ok(match &rec.kind {
             JointKind::Revolute(r) => {
                 let a = &self.bodies[rec.body_a as usize];
-                (a.transform().apply(r.local_anchor_a) - b.transform().apply(r.local_anchor_b)).length()
+                (a.transform().apply(r.local_anchor_a) - b.transform().apply(r.local_anchor_b))
+                    .length()
             }
             JointKind::Drag(d) => (b.transform().apply(d.local_anchor) - d.target).length(),
         })
@@ -385,7 +420,13 @@ impl World {
     }
 
     /// Sets the velocity motor: on or off, speed (rad/s), largest torque (N m).
-    pub fn set_motor(&mut self, id: JointId, enable: bool, speed: f64, max_torque: f64) -> Result<(), PhysicsError> {
+    pub fn set_motor(
+        &mut self,
+        id: JointId,
+        enable: bool,
+        speed: f64,
+        max_torque: f64,
+    ) -> Result<(), PhysicsError> {
         check_finite("motor speed", speed)?;
         check_non_negative("max motor torque", max_torque)?;
         let r = self.revolute_mut(id)?;
@@ -399,7 +440,13 @@ impl World {
     }
 
     /// Sets the angle limits (rad) and turns them on or off.
-    pub fn set_limits(&mut self, id: JointId, enable: bool, lower: f64, upper: f64) -> Result<(), PhysicsError> {
+    pub fn set_limits(
+        &mut self,
+        id: JointId,
+        enable: bool,
+        lower: f64,
+        upper: f64,
+    ) -> Result<(), PhysicsError> {
         check_finite("lower angle", lower)?;
         check_finite("upper angle", upper)?;
         if lower > upper {
@@ -448,9 +495,18 @@ impl World {
 }
 
 /// Whether two bodies are joined by a joint that keeps their shapes from colliding.
-pub(crate) fn joined_without_collision(bodies: &[crate::body::Body], joints: &[JointRecord], a: u32, b: u32) -> bool {
+pub(crate) fn joined_without_collision(
+    bodies: &[crate::body::Body],
+    joints: &[JointRecord],
+    a: u32,
+    b: u32,
+) -> bool {
     let (ba, bb) = (&bodies[a as usize], &bodies[b as usize]);
-    let (small, other) = if ba.joints.len() <= bb.joints.len() { (ba, b) } else { (bb, a) };
+    let (small, other) = if ba.joints.len() <= bb.joints.len() {
+        (ba, b)
+    } else {
+        (bb, a)
+    };
     small.joints.iter().any(|&j| {
         let rec = &joints[j as usize];
         !rec.collide_connected && (rec.body_a == other || rec.body_b == other)

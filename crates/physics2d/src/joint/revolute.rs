@@ -170,7 +170,13 @@ impl RevoluteJoint {
         self.delta_angle + sb.dq.relative_angle(sa.dq)
     }
 
-    pub(crate) fn solve(&mut self, sa: &mut BodyState, sb: &mut BodyState, ctx: &StepContext, use_bias: bool) {
+    pub(crate) fn solve(
+        &mut self,
+        sa: &mut BodyState,
+        sb: &mut BodyState,
+        ctx: &StepContext,
+        use_bias: bool,
+    ) {
         let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
         let (mut va, mut wa, mut vb, mut wb) = (sa.v, sa.w, sb.v, sb.w);
         let fixed_rotation = ia + ib == 0.0;
@@ -181,7 +187,8 @@ impl RevoluteJoint {
             let c = self.angle(sa, sb) - servo.target_angle;
             let s = self.servo_softness;
             let cdot = wb - wa - servo.target_rate;
-            let impulse = -s.mass_scale * self.axial_mass * (cdot + s.bias_rate * c) - s.impulse_scale * self.impulses.servo;
+            let impulse = -s.mass_scale * self.axial_mass * (cdot + s.bias_rate * c)
+                - s.impulse_scale * self.impulses.servo;
             let max = ctx.h * servo.max_torque;
             let old = self.impulses.servo;
             self.impulses.servo = (old + impulse).clamp(-max, max);
@@ -212,7 +219,8 @@ impl RevoluteJoint {
                 } else {
                     (0.0, 1.0, 0.0)
                 };
-                let impulse = -self.axial_mass * mass_scale * (cdot + bias) - impulse_scale * *accumulated;
+                let impulse =
+                    -self.axial_mass * mass_scale * (cdot + bias) - impulse_scale * *accumulated;
                 let new = (*accumulated + impulse).max(0.0);
                 let applied = new - *accumulated;
                 *accumulated = new;

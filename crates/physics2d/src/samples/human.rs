@@ -7,7 +7,10 @@
 
 use glam::DVec2;
 
-use crate::{BodyDef, BodyId, Capsule, Circle, Filter, JointId, MassData, PhysicsError, Polygon, Servo, Shape, ShapeDef, World};
+use crate::{
+    BodyDef, BodyId, Capsule, Circle, Filter, JointId, MassData, PhysicsError, Polygon, Servo,
+    Shape, ShapeDef, World,
+};
 
 /// Total mass of the human (kg).
 pub const HUMAN_MASS: f64 = 70.0;
@@ -109,22 +112,23 @@ pub fn human16() -> RagdollSpec {
     let hand_end_y = wrist_y - 0.108 * h;
     let foot_len = 0.152 * h;
 
-    let limb = |name, top: f64, bottom: f64, mass_frac: f64, com_frac: f64, gyration: f64, radius: f64| {
-        let len = top - bottom;
-        let mass = mass_frac * m;
-        let k = gyration * len;
-        LinkSpec {
-            name,
-            shape: LinkShape::Capsule {
-                a: DVec2::new(0.0, top - radius.min(0.5 * len - 0.01)),
-                b: DVec2::new(0.0, bottom + radius.min(0.5 * len - 0.01)),
-                radius,
-            },
-            mass,
-            center: DVec2::new(0.0, top - com_frac * len),
-            inertia: mass * k * k,
-        }
-    };
+    let limb =
+        |name, top: f64, bottom: f64, mass_frac: f64, com_frac: f64, gyration: f64, radius: f64| {
+            let len = top - bottom;
+            let mass = mass_frac * m;
+            let k = gyration * len;
+            LinkSpec {
+                name,
+                shape: LinkShape::Capsule {
+                    a: DVec2::new(0.0, top - radius.min(0.5 * len - 0.01)),
+                    b: DVec2::new(0.0, bottom + radius.min(0.5 * len - 0.01)),
+                    radius,
+                },
+                mass,
+                center: DVec2::new(0.0, top - com_frac * len),
+                inertia: mass * k * k,
+            }
+        };
     let block = |name, bottom: f64, top: f64, half_width: f64, mass_frac: f64, com_frac: f64| {
         let mass = mass_frac * m;
         let height = top - bottom;
@@ -176,11 +180,35 @@ pub fn human16() -> RagdollSpec {
             inertia: head_mass * (0.495 * (h - neck_y)).powi(2),
         },
         // 4..9: arms
-        limb("left_upper_arm", shoulder_y, elbow_y, 0.028, 0.436, 0.322, 0.045),
+        limb(
+            "left_upper_arm",
+            shoulder_y,
+            elbow_y,
+            0.028,
+            0.436,
+            0.322,
+            0.045,
+        ),
         limb("left_forearm", elbow_y, wrist_y, 0.016, 0.430, 0.303, 0.038),
         limb("left_hand", wrist_y, hand_end_y, 0.006, 0.506, 0.297, 0.03),
-        limb("right_upper_arm", shoulder_y, elbow_y, 0.028, 0.436, 0.322, 0.045),
-        limb("right_forearm", elbow_y, wrist_y, 0.016, 0.430, 0.303, 0.038),
+        limb(
+            "right_upper_arm",
+            shoulder_y,
+            elbow_y,
+            0.028,
+            0.436,
+            0.322,
+            0.045,
+        ),
+        limb(
+            "right_forearm",
+            elbow_y,
+            wrist_y,
+            0.016,
+            0.430,
+            0.303,
+            0.038,
+        ),
         limb("right_hand", wrist_y, hand_end_y, 0.006, 0.506, 0.297, 0.03),
         // 10..15: legs
         limb("left_thigh", hip_y, knee_y, 0.100, 0.433, 0.323, 0.065),
@@ -262,7 +290,11 @@ impl Default for RagdollOptions {
 }
 
 /// Builds `spec` in `world`.
-pub fn spawn_ragdoll(world: &mut World, spec: &RagdollSpec, options: &RagdollOptions) -> Result<Ragdoll, PhysicsError> {
+pub fn spawn_ragdoll(
+    world: &mut World,
+    spec: &RagdollSpec,
+    options: &RagdollOptions,
+) -> Result<Ragdoll, PhysicsError> {
     let mut bodies = Vec::with_capacity(spec.links.len());
     for link in &spec.links {
         let body = world.create_body(&BodyDef {
@@ -277,8 +309,13 @@ pub fn spawn_ragdoll(world: &mut World, spec: &RagdollSpec, options: &RagdollOpt
                 center2: b - c,
                 radius,
             }),
-            LinkShape::Box { center, half } => Shape::Polygon(Polygon::make_offset_box(half.x, half.y, center - c, 0.0)?),
-            LinkShape::Circle { center, radius } => Shape::Circle(Circle { center: center - c, radius }),
+            LinkShape::Box { center, half } => {
+                Shape::Polygon(Polygon::make_offset_box(half.x, half.y, center - c, 0.0)?)
+            }
+            LinkShape::Circle { center, radius } => Shape::Circle(Circle {
+                center: center - c,
+                radius,
+            }),
         };
         let def = ShapeDef {
             friction: options.friction,
@@ -333,7 +370,11 @@ mod tests {
         assert!((total - HUMAN_MASS).abs() < 1e-9, "{total}");
         for (i, j) in spec.joints.iter().enumerate() {
             assert!(j.parent < j.child, "joint {i} comes after its parent");
-            assert!(j.limits.0 <= 0.0 && 0.0 <= j.limits.1, "{} allows the model pose", j.name);
+            assert!(
+                j.limits.0 <= 0.0 && 0.0 <= j.limits.1,
+                "{} allows the model pose",
+                j.name
+            );
         }
     }
 }

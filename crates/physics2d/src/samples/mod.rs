@@ -9,13 +9,21 @@ mod human;
 use glam::DVec2;
 
 pub use human::{
-    HUMAN_HEIGHT, HUMAN_MASS, JointSpec, LinkShape, LinkSpec, Ragdoll, RagdollOptions, RagdollSpec, human16, spawn_ragdoll,
+    HUMAN_HEIGHT, HUMAN_MASS, JointSpec, LinkShape, LinkSpec, Ragdoll, RagdollOptions, RagdollSpec,
+    human16, spawn_ragdoll,
 };
 
-use crate::{BodyDef, BodyId, BodyType, Capsule, Circle, JointId, PhysicsError, Polygon, RevoluteJointDef, Segment, Shape, ShapeDef, World};
+use crate::{
+    BodyDef, BodyId, BodyType, Capsule, Circle, JointId, PhysicsError, Polygon, RevoluteJointDef,
+    Segment, Shape, ShapeDef, World,
+};
 
 /// A static body with a flat segment from `x = -half_width` to `+half_width` at `y = 0` (m).
-pub fn flat_ground(world: &mut World, half_width: f64, friction: f64) -> Result<BodyId, PhysicsError> {
+pub fn flat_ground(
+    world: &mut World,
+    half_width: f64,
+    friction: f64,
+) -> Result<BodyId, PhysicsError> {
     let ground = world.create_body(&BodyDef {
         body_type: BodyType::Static,
         ..BodyDef::default()
@@ -35,7 +43,12 @@ pub fn flat_ground(world: &mut World, half_width: f64, friction: f64) -> Result<
 }
 
 /// A static box ground whose top face is at `y = 0`, centred on `x` (m).
-pub fn box_ground(world: &mut World, center_x: f64, half_width: f64, friction: f64) -> Result<BodyId, PhysicsError> {
+pub fn box_ground(
+    world: &mut World,
+    center_x: f64,
+    half_width: f64,
+    friction: f64,
+) -> Result<BodyId, PhysicsError> {
     let ground = world.create_body(&BodyDef {
         body_type: BodyType::Static,
         position: DVec2::new(center_x, -1.0),
@@ -52,7 +65,13 @@ pub fn box_ground(world: &mut World, center_x: f64, half_width: f64, friction: f
     Ok(ground)
 }
 
-fn dynamic_box(world: &mut World, position: DVec2, half: f64, density: f64, friction: f64) -> Result<BodyId, PhysicsError> {
+fn dynamic_box(
+    world: &mut World,
+    position: DVec2,
+    half: f64,
+    density: f64,
+    friction: f64,
+) -> Result<BodyId, PhysicsError> {
     let b = world.create_body(&BodyDef {
         position,
         ..BodyDef::default()
@@ -71,7 +90,11 @@ fn dynamic_box(world: &mut World, position: DVec2, half: f64, density: f64, fric
 
 /// Solver2D's vertical stack: `count` boxes of half-size 0.5 m, friction 0.3, alternating
 /// 0.01 m sideways offsets, bottom box resting on `y = 0` at `x` (m). Bottom first.
-pub fn vertical_stack(world: &mut World, origin: DVec2, count: usize) -> Result<Vec<BodyId>, PhysicsError> {
+pub fn vertical_stack(
+    world: &mut World,
+    origin: DVec2,
+    count: usize,
+) -> Result<Vec<BodyId>, PhysicsError> {
     let mut out = Vec::with_capacity(count);
     for i in 0..count {
         let offset = if i % 2 == 0 { -0.01 } else { 0.01 };
@@ -84,7 +107,13 @@ pub fn vertical_stack(world: &mut World, origin: DVec2, count: usize) -> Result<
 /// A pyramid of boxes of half-size `half` (m) with `base` boxes in the bottom row, resting on
 /// `y = origin.y`, centred on `origin.x`; `spacing` (m) between neighbours (0 for touching, or
 /// negative to start them overlapped). Bottom row first.
-pub fn pyramid(world: &mut World, origin: DVec2, base: usize, half: f64, spacing: f64) -> Result<Vec<BodyId>, PhysicsError> {
+pub fn pyramid(
+    world: &mut World,
+    origin: DVec2,
+    base: usize,
+    half: f64,
+    spacing: f64,
+) -> Result<Vec<BodyId>, PhysicsError> {
     let mut out = Vec::with_capacity(base * (base + 1) / 2);
     let pitch = 2.0 * half + spacing;
     for row in 0..base {
@@ -92,7 +121,13 @@ pub fn pyramid(world: &mut World, origin: DVec2, base: usize, half: f64, spacing
         let x0 = origin.x - 0.5 * (n as f64 - 1.0) * pitch;
         let y = origin.y + half + row as f64 * pitch;
         for i in 0..n {
-            out.push(dynamic_box(world, DVec2::new(x0 + i as f64 * pitch, y), half, 1.0, 0.6)?);
+            out.push(dynamic_box(
+                world,
+                DVec2::new(x0 + i as f64 * pitch, y),
+                half,
+                1.0,
+                0.6,
+            )?);
         }
     }
     Ok(out)
@@ -110,7 +145,11 @@ pub fn high_mass_ratio(world: &mut World) -> Result<(Vec<BodyId>, BodyId), Physi
 /// A chain of `count` capsules (1 m long between cap centres, radius 0.125 m, density 20)
 /// hanging from a static pivot at `anchor` (m) towards +x, ending in a ball of radius 4 m and
 /// density 80: about 670:1. Returns (links, joints, ball).
-pub fn ball_and_chain(world: &mut World, anchor: DVec2, count: usize) -> Result<(Vec<BodyId>, Vec<JointId>, BodyId), PhysicsError> {
+pub fn ball_and_chain(
+    world: &mut World,
+    anchor: DVec2,
+    count: usize,
+) -> Result<(Vec<BodyId>, Vec<JointId>, BodyId), PhysicsError> {
     let pin = world.create_body(&BodyDef {
         body_type: BodyType::Static,
         position: anchor,
@@ -153,7 +192,10 @@ pub fn ball_and_chain(world: &mut World, anchor: DVec2, count: usize) -> Result<
     })?;
     world.create_shape(
         ball,
-        &ShapeDef { density: 80.0, ..def },
+        &ShapeDef {
+            density: 80.0,
+            ..def
+        },
         Shape::Circle(Circle {
             center: DVec2::ZERO,
             radius: ball_radius,
@@ -166,7 +208,12 @@ pub fn ball_and_chain(world: &mut World, anchor: DVec2, count: usize) -> Result<
 
 /// A chain of `count` capsules (length 1 m, radius 0.1 m) whose joints start `gap` (m) apart,
 /// pinned at `anchor`: the stretched-chain recovery test. Returns the joints.
-pub fn stretched_chain(world: &mut World, anchor: DVec2, count: usize, gap: f64) -> Result<Vec<JointId>, PhysicsError> {
+pub fn stretched_chain(
+    world: &mut World,
+    anchor: DVec2,
+    count: usize,
+    gap: f64,
+) -> Result<Vec<JointId>, PhysicsError> {
     let pin = world.create_body(&BodyDef {
         body_type: BodyType::Static,
         position: anchor,
@@ -209,7 +256,11 @@ pub fn stretched_chain(world: &mut World, anchor: DVec2, count: usize, gap: f64)
 
 /// Box2D's joint grid: `n x n` circles (radius 0.4 m) 1 m apart, each joined to its right and
 /// lower neighbour; the top row is static. Returns (bodies row-major from the top, joints).
-pub fn joint_grid(world: &mut World, origin: DVec2, n: usize) -> Result<(Vec<BodyId>, Vec<JointId>), PhysicsError> {
+pub fn joint_grid(
+    world: &mut World,
+    origin: DVec2,
+    n: usize,
+) -> Result<(Vec<BodyId>, Vec<JointId>), PhysicsError> {
     let mut bodies = Vec::with_capacity(n * n);
     let def = ShapeDef {
         filter: crate::Filter {
@@ -222,11 +273,22 @@ pub fn joint_grid(world: &mut World, origin: DVec2, n: usize) -> Result<(Vec<Bod
     for row in 0..n {
         for col in 0..n {
             let b = world.create_body(&BodyDef {
-                body_type: if row == 0 { BodyType::Static } else { BodyType::Dynamic },
+                body_type: if row == 0 {
+                    BodyType::Static
+                } else {
+                    BodyType::Dynamic
+                },
                 position: origin + DVec2::new(col as f64, -(row as f64)),
                 ..BodyDef::default()
             })?;
-            world.create_shape(b, &def, Shape::Circle(Circle { center: DVec2::ZERO, radius: 0.4 }))?;
+            world.create_shape(
+                b,
+                &def,
+                Shape::Circle(Circle {
+                    center: DVec2::ZERO,
+                    radius: 0.4,
+                }),
+            )?;
             bodies.push(b);
         }
     }
@@ -252,7 +314,11 @@ pub fn joint_grid(world: &mut World, origin: DVec2, n: usize) -> Result<(Vec<Bod
 
 /// `count` human ragdolls standing side by side `spacing` (m) apart on flat ground, each holding
 /// its pose with servos. Returns the world's ragdolls.
-pub fn ragdoll_row(world: &mut World, count: usize, spacing: f64) -> Result<Vec<Ragdoll>, PhysicsError> {
+pub fn ragdoll_row(
+    world: &mut World,
+    count: usize,
+    spacing: f64,
+) -> Result<Vec<Ragdoll>, PhysicsError> {
     let spec = human16();
     let half = 0.5 * spacing * count as f64 + 5.0;
     flat_ground(world, half, 0.8)?;

@@ -44,6 +44,9 @@ pub struct Segment {
 }
 
 /// The geometry of a shape.
+// Polygons are stored inline (up to 8 vertices): shapes are copied into the narrow phase and a
+// box would cost an indirection per pair.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Shape {
     /// A circle.
@@ -130,6 +133,7 @@ pub struct MassData {
 }
 
 /// The collision form of a shape: a circle or a (possibly two-point, rounded) polygon.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Core {
     Circle { center: DVec2, radius: f64 },
@@ -142,7 +146,7 @@ impl Shape {
         let fin = |v: DVec2| v.x.is_finite() && v.y.is_finite();
         match self {
             Shape::Circle(c) => {
-                if !fin(c.center) || !(c.radius.is_finite() && c.radius > 0.0) {
+                if !(fin(c.center) && c.radius.is_finite() && c.radius > 0.0) {
                     return Err(PhysicsError::DegenerateShape(format!(
                         "circle needs a finite centre and a radius > 0, got radius {}",
                         c.radius
@@ -150,7 +154,7 @@ impl Shape {
                 }
             }
             Shape::Capsule(c) => {
-                if !fin(c.center1) || !fin(c.center2) || !(c.radius.is_finite() && c.radius > 0.0) {
+                if !(fin(c.center1) && fin(c.center2) && c.radius.is_finite() && c.radius > 0.0) {
                     return Err(PhysicsError::DegenerateShape(format!(
                         "capsule needs finite centres and a radius > 0, got radius {}",
                         c.radius
@@ -164,7 +168,9 @@ impl Shape {
             }
             Shape::Segment(s) => {
                 if !fin(s.point1) || !fin(s.point2) {
-                    return Err(PhysicsError::DegenerateShape("segment points must be finite".into()));
+                    return Err(PhysicsError::DegenerateShape(
+                        "segment points must be finite".into(),
+                    ));
                 }
                 if (s.point2 - s.point1).length() < crate::LINEAR_SLOP {
                     return Err(PhysicsError::DegenerateShape(
@@ -184,7 +190,9 @@ impl Shape {
                 center: c.center,
                 radius: c.radius,
             },
-            Shape::Capsule(c) => Core::Polygon(Polygon::from_segment(c.center1, c.center2, c.radius)),
+            Shape::Capsule(c) => {
+                Core::Polygon(Polygon::from_segment(c.center1, c.center2, c.radius))
+            }
             Shape::Segment(s) => Core::Polygon(Polygon::from_segment(s.point1, s.point2, 0.0)),
             Shape::Polygon(p) => Core::Polygon(p),
         }
@@ -300,10 +308,10 @@ fn polygon_mass(p: &Polygon, density: f64) -> MassData {
     let mut verts = [DVec2::ZERO; MAX_POLYGON_VERTICES];
     if p.radius > 0.0 {
         let sqrt2 = std::f64::consts::SQRT_2;
-        for i in 0..n {
+        for (i, v) in verts[..n].iter_mut().enumerate() {
             let j = if i == 0 { n - 1 } else { i - 1 };
             let mid = (p.normals[j] + p.normals[i]).normalize_or_zero();
-            verts[i] = p.vertices[i] + sqrt2 * p.radius * mid;
+            *v = p.vertices[i] + sqrt2 * p.radius * mid;
         }
     } else {
         verts[..n].copy_from_slice(&p.vertices[..n]);
@@ -340,7 +348,9 @@ mod tests {
 
     #[test]
     fn box_mass_matches_closed_form() {
-        let b = Shape::Polygon(Polygon::make_offset_box(1.0, 0.5, DVec2::new(2.0, 1.0), 0.3).expect("box"));
+        let b = Shape::Polygon(
+            Polygon::make_offset_box(1.0, 0.5, DVec2::new(2.0, 1.0), 0.3).expect("box"),
+        );
         let md = b.mass_data(2.0);
         assert!((md.mass - 4.0).abs() < 1e-12);
         assert!((md.center - DVec2::new(2.0, 1.0)).length() < 1e-12);
@@ -363,10 +373,21 @@ mod tests {
 
     #[test]
     fn filter_rules() {
-        let a = Filter { group: -1, ..Filter::default() };
+        let a = Filter {
+            group: -1,
+            ..Filter::default()
+        };
         assert!(!a.should_collide(&a));
-        let b = Filter { category_bits: 2, mask_bits: 1, group: 0 };
-        let c = Filter { category_bits: 1, mask_bits: 1, group: 0 };
+        let b = Filter {
+            category_bits: 2,
+            mask_bits: 1,
+            group: 0,
+        };
+        let c = Filter {
+            category_bits: 1,
+            mask_bits: 2,
+            group: 0,
+        };
         assert!(!b.should_collide(&b));
         assert!(b.should_collide(&c));
     }

@@ -118,13 +118,19 @@ impl Polygon {
         center: DVec2,
         angle: f64,
     ) -> Result<Polygon, PhysicsError> {
-        if !(half_width.is_finite() && half_height.is_finite() && half_width > 0.0 && half_height > 0.0) {
+        if !(half_width.is_finite()
+            && half_height.is_finite()
+            && half_width > 0.0
+            && half_height > 0.0)
+        {
             return Err(PhysicsError::DegenerateShape(format!(
                 "box half-widths must be finite and > 0, got {half_width} x {half_height}"
             )));
         }
         if !(center.x.is_finite() && center.y.is_finite() && angle.is_finite()) {
-            return Err(PhysicsError::DegenerateShape("box centre and angle must be finite".into()));
+            return Err(PhysicsError::DegenerateShape(
+                "box centre and angle must be finite".into(),
+            ));
         }
         let q = Rot::from_angle(angle);
         let corners = [
@@ -239,7 +245,11 @@ mod tests {
 
     #[test]
     fn clockwise_input_is_reordered() {
-        let cw = [DVec2::new(0.0, 1.0), DVec2::new(1.0, 0.0), DVec2::new(0.0, 0.0)];
+        let cw = [
+            DVec2::new(0.0, 1.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(0.0, 0.0),
+        ];
         let p = Polygon::new(&cw, 0.0).expect("valid triangle");
         for i in 0..3 {
             let e = p.vertices[(i + 1) % 3] - p.vertices[i];

@@ -30,14 +30,21 @@ pub(crate) struct ShapeRecord {
 
 impl World {
     /// Attaches a shape to a body and updates the body's mass.
-    pub fn create_shape(&mut self, body: BodyId, def: &ShapeDef, shape: Shape) -> Result<ShapeId, PhysicsError> {
+    pub fn create_shape(
+        &mut self,
+        body: BodyId,
+        def: &ShapeDef,
+        shape: Shape,
+    ) -> Result<ShapeId, PhysicsError> {
         let body_index = self.body_index(body)?;
         shape.validate()?;
         check_non_negative("shape friction", def.friction)?;
         check_non_negative("shape density", def.density)?;
         check_non_negative("shape restitution", def.restitution)?;
         let b = &self.bodies[body_index];
-        let aabb = shape.aabb(b.transform()).expanded(crate::SPECULATIVE_DISTANCE);
+        let aabb = shape
+            .aabb(b.transform())
+            .expanded(crate::SPECULATIVE_DISTANCE);
         let record = |generation| ShapeRecord {
             generation,
             alive: true,
@@ -91,10 +98,10 @@ impl World {
         let mut kept: Vec<DVec2> = Vec::with_capacity(points.len());
         for &p in points {
             crate::error::check_vec("polyline point", p)?;
-            if let Some(&last) = kept.last() {
-                if (p - last).length() < crate::LINEAR_SLOP {
-                    continue;
-                }
+            if let Some(&last) = kept.last()
+                && (p - last).length() < crate::LINEAR_SLOP
+            {
+                continue;
             }
             if kept.len() >= 2 {
                 let a = kept[kept.len() - 2];
@@ -107,7 +114,9 @@ impl World {
             kept.push(p);
         }
         if kept.len() < 2 {
-            return Err(PhysicsError::DegenerateShape("polyline has no segment longer than 0.005 m".into()));
+            return Err(PhysicsError::DegenerateShape(
+                "polyline has no segment longer than 0.005 m".into(),
+            ));
         }
         let mut ids = Vec::with_capacity(kept.len() - 1);
         for w in kept.windows(2) {
@@ -132,7 +141,8 @@ impl World {
 
     pub(crate) fn remove_shape_internal(&mut self, index: u32) {
         self.broad_phase.remove(index);
-        self.contacts.retain(|c| c.shape_a != index && c.shape_b != index);
+        self.contacts
+            .retain(|c| c.shape_a != index && c.shape_b != index);
         let s = &mut self.shapes[index as usize];
         s.alive = false;
         self.free_shapes.push(index);
