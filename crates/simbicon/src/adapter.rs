@@ -1,0 +1,367 @@
+//! The one place that knows physics2d: spawns a character into a world, fills the observation
+//! from it, applies the controller's commands, and detects foot strikes and falls.
+
+use glam::DVec2;
+use physics2d::{
+    BodyDef, BodyId, BodyType, Filter, JointId, MassData, PhysicsError, Servo, ShapeDef, World,
+};
+
+use crate::character::{Character, Side};
+use crate::controller::{ControlMode, Controller, JointCommand, Observation};
+use crate::gait::Gait;
+
+/// How to place a character.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpawnOptions {
+    /// Where the model origin (between the feet, on the ground) goes (m).
+    pub position: DVec2,
+    /// Velocity given to every link (m/s).
+    pub velocity: DVec2,
+    /// Collision group: negative, so the character's links never collide with each other.
+    pub group: i32,
+}
+
+impl Default for SpawnOptions {
+    fn default() -> Self {
+        SpawnOptions {
+            position: DVec2::ZERO,
+            velocity: DVec2::ZERO,
+            group: -1,
+        }
+    }
+}
+
+/// A character in a physics2d world.
+#[derive(Clone, Debug)]
+pub struct Biped {
+    character: Character,
+    bodies: Vec<BodyId>,
+    joints: Vec<JointId>,
+    total_mass: f64,
+}
+
+impl Biped {
+    /// Builds `character` in `world` in its model pose, with joint limits on and no servos.
+    pub fn spawn(
+        world: &mut World,
+        character: &Character,
+        options: &SpawnOptions,
+    ) -> Result<Biped, PhysicsError> {
+        let mut bodies = Vec::with_capacity(character.links.len());
+        for link in &character.links {
+            let body = world.create_body(&BodyDef {
+                position: options.position + link.center,
+                linear_velocity: options.velocity,
+                ..BodyDef::default()
+            })?;
+            let def = ShapeDef {
+                friction: link.friction,
+                filter: Filter {
+                    group: options.group,
+                    ..Filter::default()
+                },
+                ..ShapeDef::default()
+            };
+            world.create_shape(body, &def, link.shape.to_physics(link.center)?)?;
+            world.set_mass_data(
+                body,
+                MassData {
+                    mass: link.mass,
+                    center: DVec2::ZERO,
+                    inertia: link.inertia,
+                },
+            )?;
+            world.set_linear_velocity(body, options.velocity)?;
+            bodies.push(body);
+        }
+        let mut joints = Vec::with_capacity(character.joints.len());
+        for j in &character.joints {
+            let mut def = world.revolute_def_at(
+                bodies[j.parent],
+                bodies[j.child],
+                options.position + j.anchor,
+            )?;
+            if let Some((lo, hi)) = j.limits {
+                def.enable_limit = true;
+                def.lower_angle = lo;
+                def.upper_angle = hi;
+            }
+            joints.push(world.create_revolute_joint(&def)?);
+        }
+        Ok(Biped {
+            total_mass: character.total_mass(),
+            character: character.clone(),
+            bodies,
+            joints,
+        })
+    }
+
+    /// The character description.
+    #[must_use]
+    pub fn character(&self) -> &Character {
+        &self.character
+    }
+
+    /// One body per link, in the character's link order.
+    #[must_use]
+    pub fn bodies(&self) -> &[BodyId] {
+        &self.bodies
+    }
+
+    /// One joint per character joint.
+    #[must_use]
+    pub fn joints(&self) -> &[JointId] {
+        &self.joints
+    }
+
+    /// The body of a link by name.
+    #[must_use]
+    pub fn body(&self, link: &str) -> Option<BodyId> {
+        self.character.link_index(link).map(|i| self.bodies[i])
+    }
+
+    /// The body pushed by default.
+    #[must_use]
+    pub fn push_body(&self) -> BodyId {
+        self.bodies[self.character.push_link]
+    }
+
+    /// Whole-body centre of mass (m) and its velocity (m/s).
+    pub fn center_of_mass(&self, world: &World) -> Result<(DVec2, DVec2), PhysicsError> {
+        let mut c = DVec2::ZERO;
+        let mut v = DVec2::ZERO;
+        for (b, l) in self.bodies.iter().zip(&self.character.links) {
+            c += l.mass * world.body_center(*b)?;
+            v += l.mass * world.linear_velocity(*b)?;
+        }
+        Ok((c / self.total_mass, v / self.total_mass))
+    }
+
+    fn is_mine(&self, body: BodyId) -> bool {
+        self.bodies.contains(&body)
+    }
+
+    /// Fills `obs` from the world.
+    pub fn observe(&self, world: &World, obs: &mut Observation) -> Result<(), PhysicsError> {
+        for (i, b) in self.bodies.iter().enumerate() {
+            obs.link_angles[i] = world.body_angle(*b)?;
+            obs.link_rates[i] = world.angular_velocity(*b)?;
+        }
+        for (i, j) in self.joints.iter().enumerate() {
+            obs.joint_angles[i] = world.revolute_angle(*j)?;
+            obs.joint_rates[i] = world.revolute_speed(*j)?;
+        }
+        let (com, vel) = self.center_of_mass(world)?;
+        obs.com = com;
+        obs.com_velocity = vel;
+        for side in [Side::Left, Side::Right] {
+            let ankle = &self.character.joints[self.character.ankles[side.index()]];
+            let foot = self.bodies[ankle.child];
+            let local = ankle.anchor - self.character.links[ankle.child].center;
+            obs.ankles[side.index()] = world.body_transform(foot)?.apply(local);
+        }
+        obs.foot_contact = self.foot_contacts(world);
+        Ok(())
+    }
+
+    /// Whether each foot (left, right) touches something that is not part of the character.
+    #[must_use]
+    pub fn foot_contacts(&self, world: &World) -> [bool; 2] {
+        let feet = [
+            self.bodies[self.character.feet[0]],
+            self.bodies[self.character.feet[1]],
+        ];
+        let mut out = [false, false];
+        for c in world.contacts() {
+            for (s, foot) in feet.iter().enumerate() {
+                let other = if c.body_a == *foot {
+                    c.body_b
+                } else if c.body_b == *foot {
+                    c.body_a
+                } else {
+                    continue;
+                };
+                if !self.is_mine(other) {
+                    out[s] = true;
+                }
+            }
+        }
+        out
+    }
+
+    /// Fallen: a link other than a foot touches a static body, or the root tilts past 90 degrees.
+    #[must_use]
+    pub fn fallen(&self, world: &World) -> bool {
+        if let Ok(angle) = world.body_angle(self.bodies[self.character.root])
+            && angle.abs() > std::f64::consts::FRAC_PI_2
+        {
+            return true;
+        }
+        let feet = [
+            self.bodies[self.character.feet[0]],
+            self.bodies[self.character.feet[1]],
+        ];
+        world.contacts().any(|c| {
+            let (mine, other) = if self.is_mine(c.body_a) {
+                (c.body_a, c.body_b)
+            } else {
+                (c.body_b, c.body_a)
+            };
+            self.is_mine(mine)
+                && !feet.contains(&mine)
+                && !self.is_mine(other)
+                && world.body_type(other) == Ok(BodyType::Static)
+        })
+    }
+
+    /// Carries out one command per joint: torques for the next step, or servo settings.
+    pub fn apply(&self, world: &mut World, commands: &[JointCommand]) -> Result<(), PhysicsError> {
+        for (j, cmd) in self.joints.iter().zip(commands) {
+            match *cmd {
+                JointCommand::Torque(t) => {
+                    world.set_servo(*j, None)?;
+                    world.apply_joint_torque(*j, t)?;
+                }
+                JointCommand::Servo(s) => world.set_servo(
+                    *j,
+                    Some(Servo {
+                        target_angle: s.target,
+                        target_rate: s.rate,
+                        stiffness: s.stiffness,
+                        damping: s.damping,
+                        max_torque: s.max_torque,
+                    }),
+                )?,
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Something that happened in a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Event {
+    /// The gait's state machine moved from one state to another.
+    StateChanged {
+        /// When (s, world time).
+        time: f64,
+        /// Previous state index.
+        from: usize,
+        /// New state index.
+        to: usize,
+    },
+    /// A foot touched down.
+    FootStrike {
+        /// When (s).
+        time: f64,
+        /// Which foot.
+        side: Side,
+        /// Where its ankle was (m).
+        ankle: DVec2,
+    },
+    /// The character fell (reported once).
+    Fell {
+        /// When (s).
+        time: f64,
+    },
+}
+
+/// A walking character: the biped in the world and the controller that drives it.
+#[derive(Clone, Debug)]
+pub struct Walker {
+    biped: Biped,
+    controller: Controller,
+    observation: Observation,
+    contacts_before: [bool; 2],
+    fallen: bool,
+    events: Vec<Event>,
+}
+
+impl Walker {
+    /// Spawns `character` and binds `gait` to it. The character starts with the gait's initial
+    /// speed (m/s, along +x) unless `options.velocity` is non-zero.
+    pub fn spawn(
+        world: &mut World,
+        character: &Character,
+        gait: Gait,
+        mode: ControlMode,
+        options: &SpawnOptions,
+    ) -> Result<Walker, crate::Error> {
+        let mut options = *options;
+        if options.velocity == DVec2::ZERO {
+            options.velocity = DVec2::new(gait.initial_speed, 0.0);
+        }
+        let controller = Controller::new(character, gait, mode)?;
+        let biped = Biped::spawn(world, character, &options)?;
+        Ok(Walker {
+            observation: Observation::for_character(character),
+            biped,
+            controller,
+            contacts_before: [true, true],
+            fallen: false,
+            events: Vec::with_capacity(8),
+        })
+    }
+
+    /// The biped.
+    #[must_use]
+    pub fn biped(&self) -> &Biped {
+        &self.biped
+    }
+
+    /// The controller.
+    #[must_use]
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
+    /// The controller, to change gait or mode.
+    pub fn controller_mut(&mut self) -> &mut Controller {
+        &mut self.controller
+    }
+
+    /// The observation of the last step.
+    #[must_use]
+    pub fn observation(&self) -> &Observation {
+        &self.observation
+    }
+
+    /// Whether the character has fallen.
+    #[must_use]
+    pub fn has_fallen(&self) -> bool {
+        self.fallen
+    }
+
+    /// Observes, controls, steps the world by `dt` (s) and reports what happened.
+    pub fn step(&mut self, world: &mut World, dt: f64) -> Result<&[Event], PhysicsError> {
+        self.events.clear();
+        self.biped.observe(world, &mut self.observation)?;
+        if let Some((from, to)) = self.controller.update(&self.observation, dt) {
+            self.events.push(Event::StateChanged {
+                time: world.time(),
+                from,
+                to,
+            });
+        }
+        self.biped.apply(world, self.controller.commands())?;
+        world.step(dt)?;
+        let contacts = self.biped.foot_contacts(world);
+        for side in [Side::Left, Side::Right] {
+            let i = side.index();
+            if contacts[i] && !self.contacts_before[i] {
+                let ankle = self.observation.ankles[i];
+                self.events.push(Event::FootStrike {
+                    time: world.time(),
+                    side,
+                    ankle,
+                });
+            }
+        }
+        self.contacts_before = contacts;
+        if !self.fallen && self.biped.fallen(world) {
+            self.fallen = true;
+            self.events.push(Event::Fell { time: world.time() });
+        }
+        Ok(&self.events)
+    }
+}

@@ -1,0 +1,430 @@
+//! The SIMBICON controller core (Yin, Loken & van de Panne 2007). It knows no physics engine:
+//! it reads an [`Observation`] and writes one [`JointCommand`] per joint.
+//!
+//! The laws, per control step:
+//! - every joint but the hips tracks its state's target relative to its parent link with a PD
+//!   servo: `tau = kp (target - angle) - kd rate`;
+//! - the swing hip tracks a *world* angle of the swing thigh with balance feedback
+//!   `theta_d = theta_d0 + c_d d + c_v v`, where `d` is the horizontal distance from the stance
+//!   ankle to the whole-body centre of mass and `v` its horizontal velocity;
+//! - the torso (the root link) tracks a world angle, and the stance hip carries that torque:
+//!   `tau_stance_hip = -tau_torso - tau_swing_hip` (minus any other joint's torque on the root).
+//!
+//! In servo mode the same targets go to physics2d's implicit PD servo: relative targets as they
+//! are; the swing hip's world target becomes a relative one with the parent's rate as target
+//! rate (so the damping acts on the thigh's world rate); the stance hip servo is given the
+//! target that puts the *torso* at its world angle, with the torso's gains, so the stance hip
+//! applies the torso's PD torque, as the paper's law does.
+
+use glam::DVec2;
+
+use crate::character::{Character, Gains, Side};
+use crate::error::LoadError;
+use crate::gait::{EndCondition, Gait};
+
+/// How commands are carried out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ControlMode {
+    /// Targets and gains for the engine's implicit PD servo: stable at large time steps.
+    #[default]
+    Servo,
+    /// Explicit PD torques, as in the paper: needs small time steps (about 0.5 ms).
+    Torque,
+}
+
+/// What the controller needs to know of the character, in world terms. Indices follow the
+/// character's `links` and `joints`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Observation {
+    /// World angle of every link (rad).
+    pub link_angles: Vec<f64>,
+    /// World angular velocity of every link (rad/s).
+    pub link_rates: Vec<f64>,
+    /// Angle of every joint: child minus parent (rad).
+    pub joint_angles: Vec<f64>,
+    /// Rate of every joint (rad/s).
+    pub joint_rates: Vec<f64>,
+    /// Whole-body centre of mass (m).
+    pub com: DVec2,
+    /// Whole-body centre-of-mass velocity (m/s).
+    pub com_velocity: DVec2,
+    /// World position of each ankle joint, left then right (m).
+    pub ankles: [DVec2; 2],
+    /// Whether each foot touches the ground, left then right.
+    pub foot_contact: [bool; 2],
+}
+
+impl Observation {
+    /// An observation sized for a character, all zero.
+    #[must_use]
+    pub fn for_character(c: &Character) -> Observation {
+        Observation {
+            link_angles: vec![0.0; c.links.len()],
+            link_rates: vec![0.0; c.links.len()],
+            joint_angles: vec![0.0; c.joints.len()],
+            joint_rates: vec![0.0; c.joints.len()],
+            ..Observation::default()
+        }
+    }
+}
+
+/// A servo setting for one joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ServoCommand {
+    /// Target joint angle (rad).
+    pub target: f64,
+    /// Target joint rate (rad/s).
+    pub rate: f64,
+    /// kp (N m/rad).
+    pub stiffness: f64,
+    /// kd (N m s/rad).
+    pub damping: f64,
+    /// Torque limit (N m).
+    pub max_torque: f64,
+}
+
+/// What one joint should do this step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointCommand {
+    /// Apply this torque (N m): `+` on the child, `-` on the parent.
+    Torque(f64),
+    /// Let the engine's implicit servo track this.
+    Servo(ServoCommand),
+}
+
+/// The balance feedback of the last step, for display and metrics.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Feedback {
+    /// Horizontal centre of mass minus stance ankle (m).
+    pub distance: f64,
+    /// Horizontal centre-of-mass velocity (m/s).
+    pub velocity: f64,
+    /// `c_d d + c_v v` added to the swing hip target (rad).
+    pub swing_hip_correction: f64,
+    /// The swing hip's world target after feedback and clamping (rad).
+    pub swing_hip_target: f64,
+}
+
+/// How a joint is driven in a given state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Rule {
+    Relative {
+        target: f64,
+        gains: Gains,
+        ankle_feedback: bool,
+    },
+    SwingHip {
+        base: f64,
+        gains: Gains,
+    },
+    StanceHip {
+        gains: Gains,
+    },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+struct BoundState {
+    rules: Vec<Rule>,
+    torso_target: f64,
+    torso_gains: Gains,
+    stance: Side,
+}
+
+/// The controller: a gait bound to a character, and the state machine's position.
+#[derive(Clone, Debug)]
+pub struct Controller {
+    gait: Gait,
+    bound: Vec<BoundState>,
+    /// Joint parents and children, for the root-torque sum.
+    root: usize,
+    joint_parent: Vec<usize>,
+    joint_child: Vec<usize>,
+    state: usize,
+    time_in_state: f64,
+    mode: ControlMode,
+    commands: Vec<JointCommand>,
+    feedback: Feedback,
+}
+
+/// Key under which a gait names a joint's target: `swing_hip`, `stance_knee`, `lumbar`, ...
+fn target_key(role: &str, side: Option<Side>, stance: Side) -> String {
+    match side {
+        Some(s) if s == stance => format!("stance_{role}"),
+        Some(_) => format!("swing_{role}"),
+        None => role.to_string(),
+    }
+}
+
+impl Controller {
+    /// Binds a gait to a character; fails if the gait names a joint the character lacks.
+    pub fn new(
+        character: &Character,
+        gait: Gait,
+        mode: ControlMode,
+    ) -> Result<Controller, LoadError> {
+        let bound = bind(character, &gait)?;
+        Ok(Controller {
+            bound,
+            gait,
+            root: character.root,
+            joint_parent: character.joints.iter().map(|j| j.parent).collect(),
+            joint_child: character.joints.iter().map(|j| j.child).collect(),
+            state: 0,
+            time_in_state: 0.0,
+            mode,
+            commands: vec![JointCommand::Torque(0.0); character.joints.len()],
+            feedback: Feedback::default(),
+        })
+    }
+
+    /// Switches to another gait (bound to the same character), starting at its state whose
+    /// stance leg is the current one, so the legs keep their roles.
+    pub fn set_gait(&mut self, character: &Character, gait: Gait) -> Result<(), LoadError> {
+        let bound = bind(character, &gait)?;
+        let stance = self.stance();
+        self.state = gait
+            .states
+            .iter()
+            .position(|s| s.stance == stance)
+            .unwrap_or(0);
+        self.bound = bound;
+        self.gait = gait;
+        self.time_in_state = 0.0;
+        Ok(())
+    }
+
+    /// The gait being run.
+    #[must_use]
+    pub fn gait(&self) -> &Gait {
+        &self.gait
+    }
+
+    /// Index of the current state.
+    #[must_use]
+    pub fn state(&self) -> usize {
+        self.state
+    }
+
+    /// Time spent in the current state (s).
+    #[must_use]
+    pub fn time_in_state(&self) -> f64 {
+        self.time_in_state
+    }
+
+    /// The standing leg.
+    #[must_use]
+    pub fn stance(&self) -> Side {
+        self.gait.states[self.state].stance
+    }
+
+    /// Servo or torque.
+    #[must_use]
+    pub fn mode(&self) -> ControlMode {
+        self.mode
+    }
+
+    /// Changes how commands are carried out.
+    pub fn set_mode(&mut self, mode: ControlMode) {
+        self.mode = mode;
+    }
+
+    /// The last step's balance feedback.
+    #[must_use]
+    pub fn feedback(&self) -> Feedback {
+        self.feedback
+    }
+
+    /// Advances the state machine by `dt` (s) and computes this step's joint commands. Returns
+    /// `Some((from, to))` when the state changed.
+    pub fn update(&mut self, obs: &Observation, dt: f64) -> Option<(usize, usize)> {
+        self.time_in_state += dt;
+        let st = &self.gait.states[self.state];
+        let swing = st.stance.other();
+        let contact = obs.foot_contact[swing.index()];
+        let done = match st.end {
+            EndCondition::Time(d) => self.time_in_state >= d,
+            EndCondition::Contact => contact,
+            EndCondition::TimeOrContact(d) => contact || self.time_in_state >= d,
+        };
+        let mut change = None;
+        if done {
+            let from = self.state;
+            self.state = st.next;
+            self.time_in_state = 0.0;
+            change = Some((from, self.state));
+        }
+        self.compute(obs);
+        change
+    }
+
+    /// The commands of the last [`Controller::update`], one per joint.
+    #[must_use]
+    pub fn commands(&self) -> &[JointCommand] {
+        &self.commands
+    }
+
+    fn compute(&mut self, obs: &Observation) {
+        let st = &self.gait.states[self.state];
+        let bound = &self.bound[self.state];
+        let stance = bound.stance.index();
+        let d = obs.com.x - obs.ankles[stance].x;
+        let v = obs.com_velocity.x;
+        let correction = st.com_distance_gain * d + st.com_velocity_gain * v;
+        let ankle_correction = st.ankle_com_distance_gain * d + st.ankle_com_velocity_gain * v;
+        let (lo, hi) = self.gait.swing_hip_limits;
+        let root = self.root;
+        let torso_error = bound.torso_target - obs.link_angles[root];
+        let tau_torso = bound.torso_gains.stiffness * torso_error
+            - bound.torso_gains.damping * obs.link_rates[root];
+        let mut swing_target = 0.0;
+        let mut stance_hip = None;
+        let mut root_torque_sum = 0.0;
+        for (j, rule) in bound.rules.iter().enumerate() {
+            let child = self.joint_child[j];
+            let parent = self.joint_parent[j];
+            let cmd = match *rule {
+                Rule::Relative {
+                    target,
+                    gains,
+                    ankle_feedback,
+                } => {
+                    let target = if ankle_feedback {
+                        target + ankle_correction
+                    } else {
+                        target
+                    };
+                    match self.mode {
+                        ControlMode::Torque => JointCommand::Torque(pd(
+                            gains,
+                            target - obs.joint_angles[j],
+                            obs.joint_rates[j],
+                        )),
+                        ControlMode::Servo => JointCommand::Servo(servo(gains, target, 0.0)),
+                    }
+                }
+                Rule::SwingHip { base, gains } => {
+                    let world_target = (base + correction).clamp(lo, hi);
+                    swing_target = world_target;
+                    match self.mode {
+                        ControlMode::Torque => JointCommand::Torque(pd(
+                            gains,
+                            world_target - obs.link_angles[child],
+                            obs.link_rates[child],
+                        )),
+                        ControlMode::Servo => JointCommand::Servo(servo(
+                            gains,
+                            world_target - obs.link_angles[parent],
+                            -obs.link_rates[parent],
+                        )),
+                    }
+                }
+                Rule::StanceHip { gains } => {
+                    stance_hip = Some((j, gains));
+                    JointCommand::Torque(0.0)
+                }
+            };
+            if parent == root
+                && let JointCommand::Torque(t) = cmd
+            {
+                root_torque_sum += t;
+            }
+            self.commands[j] = cmd;
+        }
+        if let Some((j, gains)) = stance_hip {
+            let thigh = self.joint_child[j];
+            self.commands[j] = match self.mode {
+                ControlMode::Torque => {
+                    let t = -tau_torso - root_torque_sum;
+                    JointCommand::Torque(t.clamp(-gains.max_torque, gains.max_torque))
+                }
+                ControlMode::Servo => JointCommand::Servo(ServoCommand {
+                    target: obs.link_angles[thigh] - bound.torso_target,
+                    rate: obs.link_rates[thigh],
+                    stiffness: bound.torso_gains.stiffness,
+                    damping: bound.torso_gains.damping,
+                    max_torque: gains.max_torque,
+                }),
+            };
+        }
+        self.feedback = Feedback {
+            distance: d,
+            velocity: v,
+            swing_hip_correction: correction,
+            swing_hip_target: swing_target,
+        };
+    }
+}
+
+fn pd(g: Gains, error: f64, rate: f64) -> f64 {
+    (g.stiffness * error - g.damping * rate).clamp(-g.max_torque, g.max_torque)
+}
+
+fn servo(g: Gains, target: f64, rate: f64) -> ServoCommand {
+    ServoCommand {
+        target,
+        rate,
+        stiffness: g.stiffness,
+        damping: g.damping,
+        max_torque: g.max_torque,
+    }
+}
+
+fn bind(character: &Character, gait: &Gait) -> Result<Vec<BoundState>, LoadError> {
+    let mut out = Vec::with_capacity(gait.states.len());
+    for (i, st) in gait.states.iter().enumerate() {
+        let mut used = vec!["torso".to_string()];
+        let mut rules = Vec::with_capacity(character.joints.len());
+        for j in &character.joints {
+            let key = target_key(&j.role, j.side, st.stance);
+            let mut gains = j.gains;
+            if let Some(o) = st.gains.get(&key) {
+                gains.stiffness = o.kp;
+                gains.damping = o.kd;
+            }
+            let rule = if j.role == "hip" && j.side == Some(st.stance) {
+                Rule::StanceHip { gains }
+            } else if j.role == "hip" && j.side.is_some() {
+                Rule::SwingHip {
+                    base: st.targets.get(&key).copied().unwrap_or(0.0),
+                    gains,
+                }
+            } else {
+                Rule::Relative {
+                    target: st.targets.get(&key).copied().unwrap_or(0.0),
+                    gains,
+                    ankle_feedback: j.role == "ankle" && j.side == Some(st.stance),
+                }
+            };
+            used.push(key);
+            rules.push(rule);
+        }
+        for (table, keys) in [
+            ("targets", st.targets.keys().collect::<Vec<_>>()),
+            ("gains", st.gains.keys().collect()),
+        ] {
+            if let Some(k) = keys.into_iter().find(|k| !used.contains(*k)) {
+                return Err(LoadError::new(
+                    &gait.source,
+                    format!("states[{i}].{table}.{k}"),
+                    format!(
+                        "character {:?} has no joint for the key {k:?}",
+                        character.name
+                    ),
+                ));
+            }
+        }
+        let stance_hip = &character.joints[character.hips[st.stance.index()]];
+        let mut torso_gains = stance_hip.gains;
+        if let Some(o) = st.gains.get("torso") {
+            torso_gains.stiffness = o.kp;
+            torso_gains.damping = o.kd;
+        }
+        out.push(BoundState {
+            rules,
+            torso_target: st.targets.get("torso").copied().unwrap_or(0.0),
+            torso_gains,
+            stance: st.stance,
+        });
+    }
+    Ok(out)
+}

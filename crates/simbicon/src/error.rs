@@ -1,0 +1,120 @@
+//! Errors from loading character and gait files.
+
+use thiserror::Error;
+
+/// A character or gait file that could not be used. The message names the file, the key and
+/// what was wrong, e.g. `biped.toml: links[2].mass: must be > 0 kg, got -1`.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{file}: {key}: {message}")]
+pub struct LoadError {
+    /// The file (path, or `builtin:NAME` for an embedded one).
+    pub file: String,
+    /// The key, as a path such as `states[1].duration` (or `(file)` for the file as a whole).
+    pub key: String,
+    /// What was wrong.
+    pub message: String,
+}
+
+impl LoadError {
+    pub(crate) fn new(file: &str, key: impl Into<String>, message: impl Into<String>) -> LoadError {
+        LoadError {
+            file: file.to_string(),
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Parses TOML into `T`, reporting the key path of the first problem.
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(
+    file: &str,
+    text: &str,
+) -> Result<T, LoadError> {
+    let de = toml::Deserializer::parse(text)
+        .map_err(|e| LoadError::new(file, "(file)", e.message().to_string()))?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let key = if path.is_empty() || path == "." {
+            "(file)".to_string()
+        } else {
+            path
+        };
+        LoadError::new(file, key, e.inner().message().to_string())
+    })
+}
+
+/// Reads a file as UTF-8 text, refusing files over `limit` bytes.
+pub(crate) fn read_text(path: &std::path::Path, limit: u64) -> Result<String, LoadError> {
+    let file = path.display().to_string();
+    let meta = std::fs::metadata(path)
+        .map_err(|e| LoadError::new(&file, "(file)", format!("cannot read: {e}")))?;
+    if meta.len() > limit {
+        return Err(LoadError::new(
+            &file,
+            "(file)",
+            format!("is {} bytes; the limit is {limit}", meta.len()),
+        ));
+    }
+    let bytes = std::fs::read(path)
+        .map_err(|e| LoadError::new(&file, "(file)", format!("cannot read: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| {
+        LoadError::new(
+            &file,
+            "(file)",
+            format!("is not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        )
+    })
+}
+
+/// Largest character or gait file accepted (bytes).
+pub(crate) const MAX_FILE_BYTES: u64 = 1 << 20;
+
+pub(crate) struct Checker<'a> {
+    pub file: &'a str,
+}
+
+impl Checker<'_> {
+    pub(crate) fn finite(&self, key: &str, v: f64) -> Result<f64, LoadError> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(LoadError::new(
+                self.file,
+                key,
+                format!("must be a finite number, got {v}"),
+            ))
+        }
+    }
+    pub(crate) fn positive(&self, key: &str, v: f64, unit: &str) -> Result<f64, LoadError> {
+        self.finite(key, v)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(LoadError::new(
+                self.file,
+                key,
+                format!("must be > 0 {unit}, got {v}"),
+            ))
+        }
+    }
+    pub(crate) fn non_negative(&self, key: &str, v: f64, unit: &str) -> Result<f64, LoadError> {
+        self.finite(key, v)?;
+        if v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(LoadError::new(
+                self.file,
+                key,
+                format!("must be >= 0 {unit}, got {v}"),
+            ))
+        }
+    }
+    pub(crate) fn point(&self, key: &str, p: [f64; 2]) -> Result<glam::DVec2, LoadError> {
+        self.finite(key, p[0])?;
+        self.finite(key, p[1])?;
+        Ok(glam::DVec2::new(p[0], p[1]))
+    }
+    pub(crate) fn error(&self, key: impl Into<String>, message: impl Into<String>) -> LoadError {
+        LoadError::new(self.file, key, message)
+    }
+}

@@ -1,0 +1,357 @@
+//! Gaits as data: a finite state machine of key poses with balance-feedback gains.
+//!
+//! A gait file lists states. Each state says when it ends (after a time, when the swing foot
+//! touches the ground, or whichever comes first), which leg stands, the target angles, and the
+//! feedback gains of the swing hip. In a `symmetric` gait the listed states have the left leg
+//! standing, and mirrored copies with the right leg standing follow them: the paper's states 2
+//! and 3 mirror 0 and 1.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::character::Side;
+use crate::error::{Checker, LoadError, MAX_FILE_BYTES, parse_toml, read_text};
+
+/// When a state ends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EndCondition {
+    /// After this long in the state (s).
+    Time(f64),
+    /// When the swing foot touches the ground.
+    Contact,
+    /// After this long (s) or at swing-foot contact, whichever comes first.
+    TimeOrContact(f64),
+}
+
+/// Gain override for one target.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GainOverride {
+    /// Proportional gain kp (N m/rad).
+    pub kp: f64,
+    /// Derivative gain kd (N m s/rad).
+    pub kd: f64,
+}
+
+/// One state of the gait's state machine.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GaitState {
+    /// The standing leg.
+    pub stance: Side,
+    /// When the state ends.
+    pub end: EndCondition,
+    /// Index of the state that follows.
+    pub next: usize,
+    /// Balance feedback c_d on the swing hip: rad per m of centre of mass ahead of the stance ankle.
+    pub com_distance_gain: f64,
+    /// Balance feedback c_v on the swing hip: rad per m/s of centre-of-mass velocity.
+    pub com_velocity_gain: f64,
+    /// Optional feedback on the stance ankle target: rad per m of centre-of-mass offset.
+    pub ankle_com_distance_gain: f64,
+    /// Optional feedback on the stance ankle target: rad per m/s of centre-of-mass velocity.
+    pub ankle_com_velocity_gain: f64,
+    /// Target angles (rad) by key: `torso` and `swing_hip` are world angles, every other key
+    /// (`swing_knee`, `stance_ankle`, `lumbar`, `swing_shoulder`, ...) is relative to the parent
+    /// link. Joints without a target hold angle 0.
+    pub targets: BTreeMap<String, f64>,
+    /// Gain overrides by the same keys.
+    pub gains: BTreeMap<String, GainOverride>,
+}
+
+/// A checked gait.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gait {
+    /// Name.
+    pub name: String,
+    /// Where it was read from (for error messages).
+    pub source: String,
+    /// The states; the machine starts in state 0.
+    pub states: Vec<GaitState>,
+    /// Forward speed given to the character when it starts with this gait (m/s).
+    pub initial_speed: f64,
+    /// Range of the swing hip's world target after feedback (rad).
+    pub swing_hip_limits: (f64, f64),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGait {
+    name: String,
+    #[serde(default)]
+    symmetric: bool,
+    #[serde(default)]
+    initial_speed: Option<f64>,
+    #[serde(default)]
+    swing_hip_limits: Option<[f64; 2]>,
+    states: Vec<RawState>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawState {
+    end: RawEnd,
+    #[serde(default)]
+    duration: Option<f64>,
+    #[serde(default)]
+    stance: Option<Side>,
+    #[serde(default)]
+    next: Option<usize>,
+    #[serde(default)]
+    com_distance_gain: f64,
+    #[serde(default)]
+    com_velocity_gain: f64,
+    #[serde(default)]
+    ankle_com_distance_gain: f64,
+    #[serde(default)]
+    ankle_com_velocity_gain: f64,
+    #[serde(default)]
+    targets: BTreeMap<String, f64>,
+    #[serde(default)]
+    gains: BTreeMap<String, GainOverride>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum RawEnd {
+    Time,
+    Contact,
+    TimeOrContact,
+}
+
+const BUILTIN: &[(&str, &str)] = &[
+    ("walk", include_str!("../data/gaits/walk.toml")),
+    ("run", include_str!("../data/gaits/run.toml")),
+    (
+        "crouch_walk",
+        include_str!("../data/gaits/crouch_walk.toml"),
+    ),
+    ("in_place", include_str!("../data/gaits/in_place.toml")),
+    ("backwards", include_str!("../data/gaits/backwards.toml")),
+    (
+        "human16_walk",
+        include_str!("../data/gaits/human16_walk.toml"),
+    ),
+    (
+        "human16_in_place",
+        include_str!("../data/gaits/human16_in_place.toml"),
+    ),
+    (
+        "human16_backwards",
+        include_str!("../data/gaits/human16_backwards.toml"),
+    ),
+];
+
+impl Gait {
+    /// Names of the built-in gaits, as files (`walk`, `human16_walk`, ...).
+    #[must_use]
+    pub fn builtin_names() -> Vec<&'static str> {
+        BUILTIN.iter().map(|(n, _)| *n).collect()
+    }
+
+    /// A built-in gait for a character: `CHARACTER_NAME` if there is a version tuned for it,
+    /// else the plain `NAME` (the paper's table, tuned for biped7).
+    pub fn builtin_for(character: &str, name: &str) -> Result<Gait, LoadError> {
+        let tuned = format!("{character}_{name}");
+        let key = if BUILTIN.iter().any(|(n, _)| *n == tuned) {
+            tuned
+        } else {
+            name.to_string()
+        };
+        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == key).ok_or_else(|| {
+            LoadError::new(
+                &format!("builtin:{name}"),
+                "(file)",
+                format!(
+                    "no built-in gait named {name:?}; built-ins: {:?}",
+                    Gait::builtin_names()
+                ),
+            )
+        })?;
+        Gait::from_toml(&format!("builtin:{key}"), text)
+    }
+
+    /// A built-in name (resolved for `character`), or else a file path (relative to `base`).
+    pub fn load(name_or_path: &str, character: &str, base: &Path) -> Result<Gait, LoadError> {
+        let tuned = format!("{character}_{name_or_path}");
+        if BUILTIN
+            .iter()
+            .any(|(n, _)| *n == name_or_path || *n == tuned)
+        {
+            return Gait::builtin_for(character, name_or_path);
+        }
+        Gait::from_file(&base.join(name_or_path))
+    }
+
+    /// Reads a gait file.
+    pub fn from_file(path: &Path) -> Result<Gait, LoadError> {
+        let text = read_text(path, MAX_FILE_BYTES)?;
+        Gait::from_toml(&path.display().to_string(), &text)
+    }
+
+    /// Parses and checks a gait from TOML text; `file` names it in errors.
+    pub fn from_toml(file: &str, text: &str) -> Result<Gait, LoadError> {
+        let raw: RawGait = parse_toml(file, text)?;
+        build(file, raw)
+    }
+
+    /// Writes the gait back as TOML (all states, mirrored ones included), for saving edits.
+    #[must_use]
+    pub fn to_toml(&self) -> String {
+        let mut s = format!(
+            "name = {:?}\ninitial_speed = {}\nswing_hip_limits = [{}, {}]\n",
+            self.name, self.initial_speed, self.swing_hip_limits.0, self.swing_hip_limits.1
+        );
+        for st in &self.states {
+            s.push_str("\n[[states]]\n");
+            match st.end {
+                EndCondition::Time(d) => s.push_str(&format!("end = \"time\"\nduration = {d}\n")),
+                EndCondition::Contact => s.push_str("end = \"contact\"\n"),
+                EndCondition::TimeOrContact(d) => {
+                    s.push_str(&format!("end = \"time_or_contact\"\nduration = {d}\n"))
+                }
+            }
+            let side = if st.stance == Side::Left {
+                "left"
+            } else {
+                "right"
+            };
+            s.push_str(&format!(
+                "stance = \"{side}\"\nnext = {}\ncom_distance_gain = {}\ncom_velocity_gain = {}\nankle_com_distance_gain = {}\nankle_com_velocity_gain = {}\n",
+                st.next, st.com_distance_gain, st.com_velocity_gain, st.ankle_com_distance_gain, st.ankle_com_velocity_gain
+            ));
+            s.push_str("[states.targets]\n");
+            for (k, v) in &st.targets {
+                s.push_str(&format!("{k} = {v}\n"));
+            }
+            if !st.gains.is_empty() {
+                s.push_str("[states.gains]\n");
+                for (k, g) in &st.gains {
+                    s.push_str(&format!("{k} = {{ kp = {}, kd = {} }}\n", g.kp, g.kd));
+                }
+            }
+        }
+        s
+    }
+}
+
+fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
+    let c = Checker { file };
+    if raw.states.is_empty() {
+        return Err(c.error("states", "a gait needs at least one state"));
+    }
+    let n = raw.states.len();
+    let total = if raw.symmetric { 2 * n } else { n };
+    let mut states = Vec::with_capacity(total);
+    for (i, s) in raw.states.iter().enumerate() {
+        let key = |k: &str| format!("states[{i}].{k}");
+        let duration = |c: &Checker| -> Result<f64, LoadError> {
+            let d = s
+                .duration
+                .ok_or_else(|| c.error(key("duration"), "is required for this end condition"))?;
+            c.positive(&key("duration"), d, "s")
+        };
+        let end = match s.end {
+            RawEnd::Time => EndCondition::Time(duration(&c)?),
+            RawEnd::Contact => {
+                if s.duration.is_some() {
+                    return Err(c.error(
+                        key("duration"),
+                        "a contact state has no duration; use end = \"time_or_contact\"",
+                    ));
+                }
+                EndCondition::Contact
+            }
+            RawEnd::TimeOrContact => EndCondition::TimeOrContact(duration(&c)?),
+        };
+        let stance = if raw.symmetric {
+            if s.stance.is_some() {
+                return Err(c.error(
+                    key("stance"),
+                    "states of a symmetric gait are left-stance by definition",
+                ));
+            }
+            Side::Left
+        } else {
+            s.stance
+                .ok_or_else(|| c.error(key("stance"), "is required unless the gait is symmetric"))?
+        };
+        let next = if raw.symmetric {
+            if s.next.is_some() {
+                return Err(c.error(key("next"), "a symmetric gait runs its states in order"));
+            }
+            i + 1
+        } else {
+            let next = s.next.unwrap_or((i + 1) % n);
+            if next >= n {
+                return Err(c.error(
+                    key("next"),
+                    format!("state {next} does not exist (the gait has {n})"),
+                ));
+            }
+            next
+        };
+        for (k, v) in [
+            ("com_distance_gain", s.com_distance_gain),
+            ("com_velocity_gain", s.com_velocity_gain),
+            ("ankle_com_distance_gain", s.ankle_com_distance_gain),
+            ("ankle_com_velocity_gain", s.ankle_com_velocity_gain),
+        ] {
+            c.finite(&key(k), v)?;
+        }
+        for (k, v) in &s.targets {
+            c.finite(&format!("states[{i}].targets.{k}"), *v)?;
+            if k == "stance_hip" {
+                return Err(c.error(
+                    format!("states[{i}].targets.stance_hip"),
+                    "the stance hip carries the torso: set `torso` instead",
+                ));
+            }
+        }
+        for (k, g) in &s.gains {
+            c.non_negative(&format!("states[{i}].gains.{k}.kp"), g.kp, "N m/rad")?;
+            c.non_negative(&format!("states[{i}].gains.{k}.kd"), g.kd, "N m s/rad")?;
+        }
+        states.push(GaitState {
+            stance,
+            end,
+            next,
+            com_distance_gain: s.com_distance_gain,
+            com_velocity_gain: s.com_velocity_gain,
+            ankle_com_distance_gain: s.ankle_com_distance_gain,
+            ankle_com_velocity_gain: s.ankle_com_velocity_gain,
+            targets: s.targets.clone(),
+            gains: s.gains.clone(),
+        });
+    }
+    if raw.symmetric {
+        for i in 0..n {
+            let s = &states[i];
+            // Targets are named by role (swing/stance), so the mirror keeps them as they are.
+            let mirrored = GaitState {
+                stance: Side::Right,
+                next: (n + i + 1) % total,
+                ..s.clone()
+            };
+            states.push(mirrored);
+        }
+    }
+    let initial_speed = c.finite("initial_speed", raw.initial_speed.unwrap_or(0.3))?;
+    let limits = raw.swing_hip_limits.unwrap_or([-0.4, 1.6]);
+    c.finite("swing_hip_limits", limits[0])?;
+    c.finite("swing_hip_limits", limits[1])?;
+    if limits[0] > limits[1] {
+        return Err(c.error(
+            "swing_hip_limits",
+            format!("lower {} > upper {}", limits[0], limits[1]),
+        ));
+    }
+    Ok(Gait {
+        name: raw.name,
+        source: file.to_string(),
+        states,
+        initial_speed,
+        swing_hip_limits: (limits[0], limits[1]),
+    })
+}
