@@ -141,8 +141,9 @@ impl Biped {
         self.bodies.contains(&body)
     }
 
-    /// Fills `obs` from the world.
-    pub fn observe(&self, world: &World, obs: &mut Observation) -> Result<(), PhysicsError> {
+    /// Fills `obs` from the world. `applied` holds the explicit torque (N m) each joint was
+    /// given for the last step, added to the servo's measured torque.
+    pub fn observe(&self, world: &World, obs: &mut Observation, applied: &[f64]) -> Result<(), PhysicsError> {
         for (i, b) in self.bodies.iter().enumerate() {
             obs.link_angles[i] = world.body_angle(*b)?;
             obs.link_rates[i] = world.angular_velocity(*b)?;
@@ -150,6 +151,7 @@ impl Biped {
         for (i, j) in self.joints.iter().enumerate() {
             obs.joint_angles[i] = world.revolute_angle(*j)?;
             obs.joint_rates[i] = world.revolute_speed(*j)?;
+            obs.joint_torques[i] = world.joint_torques(*j)?.servo + applied.get(i).copied().unwrap_or(0.0);
         }
         let (com, vel) = self.center_of_mass(world)?;
         obs.com = com;
@@ -214,24 +216,32 @@ impl Biped {
         })
     }
 
-    /// Carries out one command per joint: torques for the next step, or servo settings.
-    pub fn apply(&self, world: &mut World, commands: &[JointCommand]) -> Result<(), PhysicsError> {
-        for (j, cmd) in self.joints.iter().zip(commands) {
+    /// Carries out one command per joint: torques for the next step, or servo settings. Writes
+    /// the explicit torque given to each joint (N m) into `applied`.
+    pub fn apply(&self, world: &mut World, commands: &[JointCommand], applied: &mut [f64]) -> Result<(), PhysicsError> {
+        for ((j, cmd), out) in self.joints.iter().zip(commands).zip(applied.iter_mut()) {
             match *cmd {
                 JointCommand::Torque(t) => {
                     world.set_servo(*j, None)?;
                     world.apply_joint_torque(*j, t)?;
+                    *out = t;
                 }
-                JointCommand::Servo(s) => world.set_servo(
-                    *j,
-                    Some(Servo {
-                        target_angle: s.target,
-                        target_rate: s.rate,
-                        stiffness: s.stiffness,
-                        damping: s.damping,
-                        max_torque: s.max_torque,
-                    }),
-                )?,
+                JointCommand::Servo(s) => {
+                    world.set_servo(
+                        *j,
+                        Some(Servo {
+                            target_angle: s.target,
+                            target_rate: s.rate,
+                            stiffness: s.stiffness,
+                            damping: s.damping,
+                            max_torque: s.max_torque,
+                        }),
+                    )?;
+                    if s.feedforward != 0.0 {
+                        world.apply_joint_torque(*j, s.feedforward)?;
+                    }
+                    *out = s.feedforward;
+                }
             }
         }
         Ok(())
@@ -272,6 +282,7 @@ pub struct Walker {
     biped: Biped,
     controller: Controller,
     observation: Observation,
+    applied: Vec<f64>,
     contacts_before: [bool; 2],
     fallen: bool,
     events: Vec<Event>,
@@ -295,6 +306,7 @@ impl Walker {
         let biped = Biped::spawn(world, character, &options)?;
         Ok(Walker {
             observation: Observation::for_character(character),
+            applied: vec![0.0; character.joints.len()],
             biped,
             controller,
             contacts_before: [true, true],
@@ -335,7 +347,7 @@ impl Walker {
     /// Observes, controls, steps the world by `dt` (s) and reports what happened.
     pub fn step(&mut self, world: &mut World, dt: f64) -> Result<&[Event], PhysicsError> {
         self.events.clear();
-        self.biped.observe(world, &mut self.observation)?;
+        self.biped.observe(world, &mut self.observation, &self.applied)?;
         if let Some((from, to)) = self.controller.update(&self.observation, dt) {
             self.events.push(Event::StateChanged {
                 time: world.time(),
@@ -343,7 +355,7 @@ impl Walker {
                 to,
             });
         }
-        self.biped.apply(world, self.controller.commands())?;
+        self.biped.apply(world, self.controller.commands(), &mut self.applied)?;
         world.step(dt)?;
         let contacts = self.biped.foot_contacts(world);
         for side in [Side::Left, Side::Right] {

@@ -14,7 +14,9 @@
 //! are; the swing hip's world target becomes a relative one with the parent's rate as target
 //! rate (so the damping acts on the thigh's world rate); the stance hip servo is given the
 //! target that puts the *torso* at its world angle, with the torso's gains, so the stance hip
-//! applies the torso's PD torque, as the paper's law does.
+//! applies the torso's PD torque, as the paper's law does; and the torques the swing hip (and
+//! any other joint on the root) applied in the last step are fed forward to the stance hip as
+//! an explicit torque, the `- tau_swing_hip` term of the law.
 
 use glam::DVec2;
 
@@ -52,6 +54,8 @@ pub struct Observation {
     pub ankles: [DVec2; 2],
     /// Whether each foot touches the ground, left then right.
     pub foot_contact: [bool; 2],
+    /// Torque each joint applied to its child during the last step (N m): servo plus explicit.
+    pub joint_torques: Vec<f64>,
 }
 
 impl Observation {
@@ -63,6 +67,7 @@ impl Observation {
             link_rates: vec![0.0; c.links.len()],
             joint_angles: vec![0.0; c.joints.len()],
             joint_rates: vec![0.0; c.joints.len()],
+            joint_torques: vec![0.0; c.joints.len()],
             ..Observation::default()
         }
     }
@@ -79,8 +84,11 @@ pub struct ServoCommand {
     pub stiffness: f64,
     /// kd (N m s/rad).
     pub damping: f64,
-    /// Torque limit (N m).
+    /// Torque limit of the servo (N m).
     pub max_torque: f64,
+    /// Explicit torque applied beside the servo (N m), e.g. the stance hip's compensation of the
+    /// other joints' torques on the torso.
+    pub feedforward: f64,
 }
 
 /// What one joint should do this step.
@@ -279,6 +287,7 @@ impl Controller {
         let mut swing_target = 0.0;
         let mut stance_hip = None;
         let mut root_torque_sum = 0.0;
+        let mut measured_root_torque = 0.0;
         for (j, rule) in bound.rules.iter().enumerate() {
             let child = self.joint_child[j];
             let parent = self.joint_parent[j];
@@ -323,10 +332,11 @@ impl Controller {
                     JointCommand::Torque(0.0)
                 }
             };
-            if parent == root
-                && let JointCommand::Torque(t) = cmd
-            {
-                root_torque_sum += t;
+            if parent == root && !matches!(rule, Rule::StanceHip { .. }) {
+                measured_root_torque += obs.joint_torques[j];
+                if let JointCommand::Torque(t) = cmd {
+                    root_torque_sum += t;
+                }
             }
             self.commands[j] = cmd;
         }
@@ -343,6 +353,7 @@ impl Controller {
                     stiffness: bound.torso_gains.stiffness,
                     damping: bound.torso_gains.damping,
                     max_torque: gains.max_torque,
+                    feedforward: (-measured_root_torque).clamp(-gains.max_torque, gains.max_torque),
                 }),
             };
         }
@@ -366,6 +377,7 @@ fn servo(g: Gains, target: f64, rate: f64) -> ServoCommand {
         stiffness: g.stiffness,
         damping: g.damping,
         max_torque: g.max_torque,
+        feedforward: 0.0,
     }
 }
 
