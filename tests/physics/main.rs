@@ -14,12 +14,12 @@ use glam::DVec2;
 use physics2d::{BodyDef, BodyId, BodyType, Circle, Shape, ShapeDef, World, WorldDef};
 
 /// A world with default settings (60 Hz x 4 sub-steps is the step the tests use unless said).
-pub fn world() -> World {
+pub(crate) fn world() -> World {
     World::new(WorldDef::default()).expect("default world")
 }
 
 /// A world without gravity.
-pub fn world_without_gravity() -> World {
+pub(crate) fn world_without_gravity() -> World {
     World::new(WorldDef {
         gravity: DVec2::ZERO,
         ..WorldDef::default()
@@ -28,7 +28,7 @@ pub fn world_without_gravity() -> World {
 }
 
 /// A dynamic ball.
-pub fn ball(world: &mut World, position: DVec2, radius: f64, def: ShapeDef) -> BodyId {
+pub(crate) fn ball(world: &mut World, position: DVec2, radius: f64, def: ShapeDef) -> BodyId {
     let b = world
         .create_body(&BodyDef {
             position,
@@ -49,7 +49,7 @@ pub fn ball(world: &mut World, position: DVec2, radius: f64, def: ShapeDef) -> B
 }
 
 /// A static body at the origin.
-pub fn static_body(world: &mut World) -> BodyId {
+pub(crate) fn static_body(world: &mut World) -> BodyId {
     world
         .create_body(&BodyDef {
             body_type: BodyType::Static,
@@ -59,7 +59,7 @@ pub fn static_body(world: &mut World) -> BodyId {
 }
 
 /// Steps `seconds` of simulated time at `dt`, calling `each` after every step.
-pub fn run(world: &mut World, dt: f64, seconds: f64, mut each: impl FnMut(&World)) {
+pub(crate) fn run(world: &mut World, dt: f64, seconds: f64, mut each: impl FnMut(&World)) {
     let steps = (seconds / dt).round() as usize;
     for _ in 0..steps {
         world.step(dt).expect("step");

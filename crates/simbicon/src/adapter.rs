@@ -143,7 +143,12 @@ impl Biped {
 
     /// Fills `obs` from the world. `applied` holds the explicit torque (N m) each joint was
     /// given for the last step, added to the servo's measured torque.
-    pub fn observe(&self, world: &World, obs: &mut Observation, applied: &[f64]) -> Result<(), PhysicsError> {
+    pub fn observe(
+        &self,
+        world: &World,
+        obs: &mut Observation,
+        applied: &[f64],
+    ) -> Result<(), PhysicsError> {
         for (i, b) in self.bodies.iter().enumerate() {
             obs.link_angles[i] = world.body_angle(*b)?;
             obs.link_rates[i] = world.angular_velocity(*b)?;
@@ -151,7 +156,8 @@ impl Biped {
         for (i, j) in self.joints.iter().enumerate() {
             obs.joint_angles[i] = world.revolute_angle(*j)?;
             obs.joint_rates[i] = world.revolute_speed(*j)?;
-            obs.joint_torques[i] = world.joint_torques(*j)?.servo + applied.get(i).copied().unwrap_or(0.0);
+            obs.joint_torques[i] =
+                world.joint_torques(*j)?.servo + applied.get(i).copied().unwrap_or(0.0);
         }
         let (com, vel) = self.center_of_mass(world)?;
         obs.com = com;
@@ -218,7 +224,12 @@ impl Biped {
 
     /// Carries out one command per joint: torques for the next step, or servo settings. Writes
     /// the explicit torque given to each joint (N m) into `applied`.
-    pub fn apply(&self, world: &mut World, commands: &[JointCommand], applied: &mut [f64]) -> Result<(), PhysicsError> {
+    pub fn apply(
+        &self,
+        world: &mut World,
+        commands: &[JointCommand],
+        applied: &mut [f64],
+    ) -> Result<(), PhysicsError> {
         for ((j, cmd), out) in self.joints.iter().zip(commands).zip(applied.iter_mut()) {
             match *cmd {
                 JointCommand::Torque(t) => {
@@ -347,7 +358,8 @@ impl Walker {
     /// Observes, controls, steps the world by `dt` (s) and reports what happened.
     pub fn step(&mut self, world: &mut World, dt: f64) -> Result<&[Event], PhysicsError> {
         self.events.clear();
-        self.biped.observe(world, &mut self.observation, &self.applied)?;
+        self.biped
+            .observe(world, &mut self.observation, &self.applied)?;
         if let Some((from, to)) = self.controller.update(&self.observation, dt) {
             self.events.push(Event::StateChanged {
                 time: world.time(),
@@ -355,7 +367,8 @@ impl Walker {
                 to,
             });
         }
-        self.biped.apply(world, self.controller.commands(), &mut self.applied)?;
+        self.biped
+            .apply(world, self.controller.commands(), &mut self.applied)?;
         world.step(dt)?;
         let contacts = self.biped.foot_contacts(world);
         for side in [Side::Left, Side::Right] {

@@ -1,0 +1,146 @@
+//! Character and gait files: built-ins load, and bad files get errors naming file, key and
+//! problem.
+
+use simbicon::{Character, ControlMode, Controller, Gait};
+
+const GOOD_LINK: &str = r#"
+name = "two"
+root = "body"
+push_link = "body"
+feet = ["left_foot", "right_foot"]
+
+[[links]]
+name = "body"
+mass = 10.0
+center = [0.0, 0.5]
+shape = { type = "box", center = [0.0, 0.5], half_extents = [0.1, 0.2] }
+
+[[links]]
+name = "left_foot"
+parent = "body"
+mass = 1.0
+center = [0.0, 0.05]
+shape = { type = "box", center = [0.0, 0.05], half_extents = [0.1, 0.05] }
+joint = { anchor = [0.0, 0.3], role = "ankle", side = "left", kp = 1.0, kd = 0.1, max_torque = 10.0 }
+
+[[links]]
+name = "right_foot"
+parent = "body"
+mass = 1.0
+center = [0.0, 0.05]
+shape = { type = "box", center = [0.0, 0.05], half_extents = [0.1, 0.05] }
+joint = { anchor = [0.0, 0.3], role = "ankle", side = "right", kp = 1.0, kd = 0.1, max_torque = 10.0 }
+"#;
+
+fn err(text: &str) -> simbicon::LoadError {
+    Character::from_toml("test.toml", text).expect_err("should be rejected")
+}
+
+#[test]
+fn builtins_load() {
+    for name in Character::builtin_names() {
+        let c = Character::builtin(name).expect("builtin character");
+        for gait in ["walk", "run", "crouch_walk", "in_place", "backwards"] {
+            let g = Gait::builtin_for(name, gait).expect("builtin gait");
+            Controller::new(&c, g, ControlMode::Servo).expect("binds");
+        }
+    }
+    let human = Character::builtin("human16").expect("human16");
+    assert_eq!(human.links.len(), 16);
+    assert_eq!(human.joints.len(), 15);
+    assert!((human.total_mass() - 70.0).abs() < 1e-6);
+    let biped = Character::builtin("biped7").expect("biped7");
+    assert!((biped.total_mass() - 90.0).abs() < 1e-9);
+    assert_eq!(biped.links[biped.push_link].name, "torso");
+    assert_eq!(human.links[human.push_link].name, "thorax");
+}
+
+#[test]
+fn bad_character_files_name_the_key() {
+    // The good file needs hips to be a character.
+    let e = err(GOOD_LINK);
+    assert!(e.to_string().contains("role \"hip\""), "{e}");
+
+    let e = err(&GOOD_LINK.replace("mass = 10.0", "mass = -1.0"));
+    assert_eq!(e.key, "links[0].mass", "{e}");
+    assert!(e.message.contains("> 0"), "{e}");
+    assert!(
+        e.to_string().starts_with("test.toml: links[0].mass:"),
+        "{e}"
+    );
+
+    let e = err(&GOOD_LINK.replace(
+        "parent = \"body\"\nmass = 1.0",
+        "parent = \"nobody\"\nmass = 1.0",
+    ));
+    assert_eq!(e.key, "links[1].parent", "{e}");
+    assert!(e.message.contains("nobody"));
+
+    let e = err(&GOOD_LINK.replace("mass = 10.0", "mass = \"heavy\""));
+    assert_eq!(e.key, "links[0].mass", "{e}");
+    assert!(e.message.contains("invalid type"), "{e}");
+
+    let e = err(&GOOD_LINK.replace("mass = 10.0", "mass = 10.0\ncolour = \"red\""));
+    assert_eq!(e.key, "links[0].colour", "{e}");
+
+    let e = err(&GOOD_LINK.replace("mass = 10.0", "mass = nan"));
+    assert!(e.message.contains("finite"), "{e}");
+
+    let e = err(&GOOD_LINK.replace("feet = [\"left_foot\", \"right_foot\"]", "feet = []"));
+    assert_eq!(e.key, "feet");
+
+    let e = err(&GOOD_LINK.replace("half_extents = [0.1, 0.2]", "half_extents = [0.0, 0.2]"));
+    assert_eq!(e.key, "links[0].shape.half_extents", "{e}");
+
+    let e = err("name = \"x\"\n");
+    assert!(e.message.contains("missing field"), "{e}");
+}
+
+#[test]
+fn a_cycle_of_parents_is_rejected() {
+    let text = GOOD_LINK
+        .replace(
+            "name = \"left_foot\"\nparent = \"body\"",
+            "name = \"left_foot\"\nparent = \"right_foot\"",
+        )
+        .replace(
+            "name = \"right_foot\"\nparent = \"body\"",
+            "name = \"right_foot\"\nparent = \"left_foot\"",
+        );
+    let e = err(&text);
+    assert!(e.message.contains("cycle"), "{e}");
+}
+
+#[test]
+fn bad_gait_files_name_the_key() {
+    let gait = |t: &str| Gait::from_toml("g.toml", t);
+    let good = "name = \"g\"\nsymmetric = true\n[[states]]\nend = \"time\"\nduration = 0.3\ntargets = { swing_hip = 0.4 }\n";
+    assert!(gait(good).is_ok());
+    let e =
+        gait(&good.replace("duration = 0.3", "duration = -0.3")).expect_err("negative duration");
+    assert_eq!(e.key, "states[0].duration", "{e}");
+    let e = gait(&good.replace("end = \"time\"", "end = \"sometimes\"")).expect_err("bad end");
+    assert_eq!(e.key, "states[0].end", "{e}");
+    let e = gait(&good.replace("swing_hip = 0.4", "stance_hip = 0.4")).expect_err("stance hip");
+    assert_eq!(e.key, "states[0].targets.stance_hip", "{e}");
+    let e = gait(&good.replace("duration = 0.3\n", "")).expect_err("missing duration");
+    assert_eq!(e.key, "states[0].duration", "{e}");
+    // A target the character has no joint for is caught when binding.
+    let g = gait(&good.replace("swing_hip = 0.4", "swing_tail = 0.4")).expect("parses");
+    let biped = Character::builtin("biped7").expect("biped7");
+    let e = Controller::new(&biped, g, ControlMode::Servo).expect_err("no tail");
+    assert_eq!(e.key, "states[0].targets.swing_tail", "{e}");
+}
+
+#[test]
+fn missing_and_non_utf8_files_are_errors() {
+    let dir = std::env::temp_dir().join(format!("simbicon-files-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let e = Character::from_file(&dir.join("nope.toml")).expect_err("missing");
+    assert!(e.message.contains("cannot read"), "{e}");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, [0x6e, 0x61, 0xff, 0xfe]).expect("write");
+    let e = Gait::from_file(&bad).expect_err("not utf-8");
+    assert!(e.message.contains("UTF-8"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
