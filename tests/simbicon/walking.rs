@@ -174,3 +174,30 @@ fn a_2_kg_ball_at_8_m_per_s_does_not_topple_the_walker() {
         assert_eq!(o.fell_at, None, "{character} fell");
     }
 }
+
+#[test]
+fn walking_is_deterministic() {
+    let hash = || {
+        let mut world = physics2d::World::new(physics2d::WorldDef {
+            substeps: 2,
+            ..physics2d::WorldDef::default()
+        })
+        .expect("world");
+        physics2d::samples::flat_ground(&mut world, 50.0, 1.0).expect("ground");
+        let human = simbicon::Character::builtin("human16").expect("human16");
+        let walk = simbicon::Gait::builtin_for("human16", "walk").expect("walk");
+        let mut walker = simbicon::Walker::spawn(
+            &mut world,
+            &human,
+            walk,
+            ControlMode::Servo,
+            &simbicon::SpawnOptions::default(),
+        )
+        .expect("walker");
+        for _ in 0..1200 {
+            walker.step(&mut world, 1.0 / 240.0).expect("step");
+        }
+        world.state_hash()
+    };
+    assert_eq!(hash(), hash());
+}

@@ -337,27 +337,3 @@ pub fn ragdoll_row(
         })
         .collect()
 }
-
-/// Runs a short headless demo (a ragdoll holding its pose for 2 s at 60 Hz x 4) and describes it.
-pub fn demo_report() -> Result<String, PhysicsError> {
-    let mut world = World::new(crate::WorldDef::default())?;
-    let ragdolls = ragdoll_row(&mut world, 1, 1.0)?;
-    let start = std::time::Instant::now();
-    let steps = 120;
-    let mut max_gap: f64 = 0.0;
-    for _ in 0..steps {
-        world.step(1.0 / 60.0)?;
-        for &j in &ragdolls[0].joints {
-            max_gap = max_gap.max(world.joint_separation(j)?);
-        }
-    }
-    let per_step = start.elapsed().as_secs_f64() / f64::from(steps);
-    let head = world.body_center(ragdolls[0].bodies[3])?;
-    Ok(format!(
-        "demo: 16-link ragdoll holding a standing pose, 2 s at 60 Hz x 4 sub-steps\n  head at ({:.3}, {:.3}) m, largest joint gap {:.2e} m, {:.1} us per step",
-        head.x,
-        head.y,
-        max_gap,
-        per_step * 1e6
-    ))
-}
