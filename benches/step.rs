@@ -2,7 +2,7 @@
 //!
 //! Each scene is built once, warmed up for 1 s of simulated time, then `step` is timed; the
 //! world keeps evolving while it is measured (ragdolls that topple come to rest on the ground).
-//! Run with `cargo bench`; see BENCHMARKS.md for figures.
+//! Run with `cargo bench`; BENCHMARKS.md holds the figures of the last recorded run.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use glam::DVec2;
