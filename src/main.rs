@@ -1,41 +1,260 @@
 //! `biped2d`: the user's entry point.
 //!
-//! Until the viewer and the scenario runner exist, this prints usage and runs a short headless
-//! demo: each built-in character walks 10 s with its walk gait, and the figures are printed.
+//! - `biped2d` with no arguments runs a short headless walking demo (the viewer is not built
+//!   yet);
+//! - `biped2d simulate SCENARIO [--json]` runs a scenario file and reports;
+//! - `biped2d pushmap SCENARIO` measures the largest pushes survived;
+//! - `biped2d sweep SCENARIO --param KEY --from A --to B --step S` runs one key over a range.
+//!
+//! Exit codes: 0 when the runs completed (fallen or not), 2 for an invalid scenario or
+//! arguments, 1 for anything else.
 
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use clap::{Parser, Subcommand};
 use physics2d::{World, WorldDef, samples};
 use simbicon::{Character, ControlMode, Event, Gait, SpawnOptions, Walker};
 
-const USAGE: &str = "biped2d: physics-based 2D biped walking
+#[derive(Parser)]
+#[command(
+    name = "biped2d",
+    version,
+    about = "Physics-based 2D biped walking: headless scenario runner"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
 
-usage: biped2d            run a short headless walking demo (the viewer is not built yet)
-       biped2d --help     this text
-
-The viewer and the scenario runner are in progress; see README.md.";
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scenario file headless and report what happened.
+    Simulate {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Print one JSON object instead of a summary.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The largest horizontal push survived, per push duration, moment in the step and direction.
+    Pushmap {
+        /// The scenario file: its character, gait and terrain are used.
+        scenario: PathBuf,
+        /// Push durations (s), comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "0.1,0.2,0.4")]
+        durations: Vec<f64>,
+        /// Moments per state 0, spread over its duration.
+        #[arg(long, default_value_t = 6)]
+        phases: usize,
+        /// Largest force tried (N).
+        #[arg(long, default_value_t = 2000.0)]
+        max_force: f64,
+        /// Force increment of the sweep (N).
+        #[arg(long, default_value_t = 25.0)]
+        force_step: f64,
+        /// Where to write the JSON result.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Run the scenario once for each value of one key and report survival and distance.
+    Sweep {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// The key to vary, e.g. `terrain.angle_deg` or `push[0].force`... (numbers only).
+        #[arg(long)]
+        param: String,
+        /// First value.
+        #[arg(long, allow_hyphen_values = true)]
+        from: f64,
+        /// Last value.
+        #[arg(long, allow_hyphen_values = true)]
+        to: f64,
+        /// Increment.
+        #[arg(long)]
+        step: f64,
+        /// Where to write the JSON result.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        println!("{USAGE}");
-        return ExitCode::SUCCESS;
-    }
-    if !args.is_empty() {
-        eprintln!("biped2d: unknown arguments {args:?}\n\n{USAGE}");
-        return ExitCode::from(2);
-    }
-    println!("{USAGE}\n");
-    for name in ["biped7", "human16"] {
-        match demo(name) {
-            Ok(line) => println!("{line}"),
-            Err(e) => {
-                eprintln!("biped2d: demo failed: {e}");
-                return ExitCode::FAILURE;
-            }
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => demo_all(),
+        Some(Command::Simulate { scenario, json }) => simulate(&scenario, json),
+        Some(Command::Pushmap {
+            scenario,
+            durations,
+            phases,
+            max_force,
+            force_step,
+            out,
+        }) => {
+            let options = scenario::PushMapOptions {
+                durations,
+                phases,
+                max_force,
+                force_step,
+                ..scenario::PushMapOptions::default()
+            };
+            pushmap(&scenario, options, out.as_deref())
+        }
+        Some(Command::Sweep {
+            scenario,
+            param,
+            from,
+            to,
+            step,
+            out,
+        }) => sweep(&scenario, &param, from, to, step, out.as_deref()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Invalid(message)) => {
+            eprintln!("biped2d: {message}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Other(message)) => {
+            eprintln!("biped2d: {message}");
+            ExitCode::FAILURE
         }
     }
-    ExitCode::SUCCESS
+}
+
+/// Why a command failed: bad input (exit 2) or anything else (exit 1).
+enum Failure {
+    Invalid(String),
+    Other(String),
+}
+
+impl From<simbicon::Error> for Failure {
+    fn from(e: simbicon::Error) -> Failure {
+        match e {
+            simbicon::Error::Load(l) => Failure::Invalid(l.to_string()),
+            simbicon::Error::Physics(p) => Failure::Other(p.to_string()),
+        }
+    }
+}
+
+fn load(path: &Path) -> Result<scenario::Scenario, Failure> {
+    scenario::Scenario::from_file(path).map_err(|e| Failure::Invalid(e.to_string()))
+}
+
+fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), Failure> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| Failure::Other(e.to_string()))?;
+    std::fs::write(path, text + "\n")
+        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", path.display())))
+}
+
+fn simulate(path: &Path, json: bool) -> Result<(), Failure> {
+    let s = load(path)?;
+    let report = scenario::run(&s, scenario::RunOptions::default())?;
+    if json {
+        let text = serde_json::to_string(&report).map_err(|e| Failure::Other(e.to_string()))?;
+        println!("{text}");
+        return Ok(());
+    }
+    let outcome = match report.fall_time {
+        Some(t) => format!("fell at {t:.2} s"),
+        None => "did not fall".to_string(),
+    };
+    let opt = |v: Option<f64>, unit: &str| v.map_or("-".to_string(), |x| format!("{x:.3}{unit}"));
+    println!(
+        "{}: {} with {}, {:.1} s simulated",
+        path.display(),
+        s.character.name,
+        s.gait.name,
+        report.sim_time
+    );
+    println!(
+        "  {outcome}; travelled {:.2} m at {:.3} m/s",
+        report.distance, report.mean_speed
+    );
+    println!(
+        "  {} steps, {} long, {} each; cost of transport {}",
+        report.steps,
+        opt(report.mean_step_length, " m"),
+        opt(report.mean_step_time, " s"),
+        opt(report.cost_of_transport, "")
+    );
+    println!(
+        "  largest joint error {:.4} m; final gait {}",
+        report.max_joint_error, report.final_gait
+    );
+    println!(
+        "  {:.2} s wall time, {:.0}x real time",
+        report.wall_time, report.realtime_factor
+    );
+    for w in &report.warnings {
+        println!("  warning: {w}");
+    }
+    Ok(())
+}
+
+fn pushmap(
+    path: &Path,
+    options: scenario::PushMapOptions,
+    out: Option<&Path>,
+) -> Result<(), Failure> {
+    if options.durations.is_empty()
+        || options
+            .durations
+            .iter()
+            .any(|d| !(d.is_finite() && *d > 0.0))
+    {
+        return Err(Failure::Invalid(format!(
+            "--durations must be positive seconds, got {:?}",
+            options.durations
+        )));
+    }
+    if options.phases == 0 {
+        return Err(Failure::Invalid("--phases must be at least 1".into()));
+    }
+    if !(options.force_step.is_finite()
+        && options.force_step > 0.0
+        && options.max_force.is_finite()
+        && options.max_force >= options.force_step)
+    {
+        return Err(Failure::Invalid(format!(
+            "--force-step {} and --max-force {} must be positive, step <= max",
+            options.force_step, options.max_force
+        )));
+    }
+    let s = load(path)?;
+    let map = scenario::push_map(&s, &options)?;
+    print!("{}", map.table());
+    if let Some(out) = out {
+        write_json(out, &map)?;
+        println!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
+fn sweep(
+    path: &Path,
+    param: &str,
+    from: f64,
+    to: f64,
+    step: f64,
+    out: Option<&Path>,
+) -> Result<(), Failure> {
+    let result = scenario::sweep(path, param, from, to, step)?;
+    print!("{}", result.table());
+    if let Some(out) = out {
+        write_json(out, &result)?;
+        println!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
+fn demo_all() -> Result<(), Failure> {
+    println!("biped2d: no command given; a short headless walking demo follows (see --help).\n");
+    for name in ["biped7", "human16"] {
+        println!("{}", demo(name)?);
+    }
+    Ok(())
 }
 
 /// Walks `character` for 10 s at 240 Hz x 2 sub-steps and describes the result.

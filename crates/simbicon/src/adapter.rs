@@ -355,6 +355,31 @@ impl Walker {
         self.fallen
     }
 
+    /// Switches gait (keeping the stance leg); see [`Controller::set_gait`].
+    pub fn set_gait(&mut self, gait: Gait) -> Result<(), crate::LoadError> {
+        self.controller.set_gait(self.biped.character(), gait)
+    }
+
+    /// Mechanical power of the joints in the last step: the sum over joints of |torque x joint
+    /// rate| (W), torque being the servo's plus the explicit torque applied.
+    pub fn mechanical_power(&self, world: &World) -> Result<f64, PhysicsError> {
+        let mut power = 0.0;
+        for (j, applied) in self.biped.joints().iter().zip(&self.applied) {
+            let torque = world.joint_torques(*j)?.servo + applied;
+            power += (torque * world.revolute_speed(*j)?).abs();
+        }
+        Ok(power)
+    }
+
+    /// Largest distance between the two anchors of any of the character's joints (m).
+    pub fn max_joint_separation(&self, world: &World) -> Result<f64, PhysicsError> {
+        let mut worst: f64 = 0.0;
+        for j in self.biped.joints() {
+            worst = worst.max(world.joint_separation(*j)?);
+        }
+        Ok(worst)
+    }
+
     /// Observes, controls, steps the world by `dt` (s) and reports what happened.
     pub fn step(&mut self, world: &mut World, dt: f64) -> Result<&[Event], PhysicsError> {
         self.events.clear();

@@ -16,7 +16,8 @@ pub struct LoadError {
 }
 
 impl LoadError {
-    pub(crate) fn new(file: &str, key: impl Into<String>, message: impl Into<String>) -> LoadError {
+    /// An error about `key` of `file`.
+    pub fn new(file: &str, key: impl Into<String>, message: impl Into<String>) -> LoadError {
         LoadError {
             file: file.to_string(),
             key: key.into(),
@@ -25,11 +26,9 @@ impl LoadError {
     }
 }
 
-/// Parses TOML into `T`, reporting the key path of the first problem.
-pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(
-    file: &str,
-    text: &str,
-) -> Result<T, LoadError> {
+/// Parses TOML into `T`, reporting the key path of the first problem (unknown keys are errors
+/// where `T` denies them).
+pub fn parse_toml<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T, LoadError> {
     let de = toml::Deserializer::parse(text)
         .map_err(|e| LoadError::new(file, "(file)", e.message().to_string()))?;
     serde_path_to_error::deserialize(de).map_err(|e| {
@@ -44,7 +43,7 @@ pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(
 }
 
 /// Reads a file as UTF-8 text, refusing files over `limit` bytes.
-pub(crate) fn read_text(path: &std::path::Path, limit: u64) -> Result<String, LoadError> {
+pub fn read_text(path: &std::path::Path, limit: u64) -> Result<String, LoadError> {
     let file = path.display().to_string();
     let meta = std::fs::metadata(path)
         .map_err(|e| LoadError::new(&file, "(file)", format!("cannot read: {e}")))?;
@@ -66,15 +65,18 @@ pub(crate) fn read_text(path: &std::path::Path, limit: u64) -> Result<String, Lo
     })
 }
 
-/// Largest character or gait file accepted (bytes).
-pub(crate) const MAX_FILE_BYTES: u64 = 1 << 20;
+/// Largest character, gait or scenario file accepted (bytes).
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
-pub(crate) struct Checker<'a> {
+/// Checks numbers read from a file, making errors that name the file and key.
+pub struct Checker<'a> {
+    /// The file, as named in errors.
     pub file: &'a str,
 }
 
 impl Checker<'_> {
-    pub(crate) fn finite(&self, key: &str, v: f64) -> Result<f64, LoadError> {
+    /// `v` if finite.
+    pub fn finite(&self, key: &str, v: f64) -> Result<f64, LoadError> {
         if v.is_finite() {
             Ok(v)
         } else {
@@ -85,7 +87,8 @@ impl Checker<'_> {
             ))
         }
     }
-    pub(crate) fn positive(&self, key: &str, v: f64, unit: &str) -> Result<f64, LoadError> {
+    /// `v` if finite and > 0 (`unit` names its unit in the message).
+    pub fn positive(&self, key: &str, v: f64, unit: &str) -> Result<f64, LoadError> {
         self.finite(key, v)?;
         if v > 0.0 {
             Ok(v)
@@ -97,7 +100,8 @@ impl Checker<'_> {
             ))
         }
     }
-    pub(crate) fn non_negative(&self, key: &str, v: f64, unit: &str) -> Result<f64, LoadError> {
+    /// `v` if finite and >= 0.
+    pub fn non_negative(&self, key: &str, v: f64, unit: &str) -> Result<f64, LoadError> {
         self.finite(key, v)?;
         if v >= 0.0 {
             Ok(v)
@@ -109,12 +113,14 @@ impl Checker<'_> {
             ))
         }
     }
-    pub(crate) fn point(&self, key: &str, p: [f64; 2]) -> Result<glam::DVec2, LoadError> {
+    /// A finite point (m).
+    pub fn point(&self, key: &str, p: [f64; 2]) -> Result<glam::DVec2, LoadError> {
         self.finite(key, p[0])?;
         self.finite(key, p[1])?;
         Ok(glam::DVec2::new(p[0], p[1]))
     }
-    pub(crate) fn error(&self, key: impl Into<String>, message: impl Into<String>) -> LoadError {
+    /// An error about `key`.
+    pub fn error(&self, key: impl Into<String>, message: impl Into<String>) -> LoadError {
         LoadError::new(self.file, key, message)
     }
 }

@@ -1,0 +1,34 @@
+//! # scenario
+//!
+//! Scenario files for biped2d and the headless runner behind `biped2d simulate`, `pushmap` and
+//! `sweep`. A scenario names a character, a gait, the terrain, and what happens when (pushes,
+//! thrown balls, gait commands); [`run`] simulates it and returns a [`Report`].
+//!
+//! Units are SI (m, kg, s, N, rad; slope angles in degrees where the key says `_deg`).
+//! The format is documented key by key in `scenarios/README.md` at the repository root.
+//!
+//! ```
+//! let text = r#"
+//! duration = 3.0
+//! character = "biped7"
+//! gait = "walk"
+//! "#;
+//! let s = scenario::Scenario::from_toml("demo.toml", text, std::path::Path::new("."))?;
+//! let report = scenario::run(&s, scenario::RunOptions::default())?;
+//! assert!(!report.fell && report.distance > 1.0);
+//! # Ok::<(), simbicon::Error>(())
+//! ```
+
+#![forbid(unsafe_code)]
+
+mod file;
+mod pushmap;
+mod run;
+mod sweep;
+mod terrain;
+
+pub use file::{Ball, Command, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, Push, Scenario};
+pub use pushmap::{Cell, PushMap, PushMapOptions, push_map};
+pub use run::{Report, RunOptions, Sample, run};
+pub use sweep::{Sweep, SweepPoint, set_key, sweep};
+pub use terrain::{Rng, Terrain, height_at};

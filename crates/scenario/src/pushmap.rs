@@ -1,0 +1,206 @@
+//! Push maps: the largest horizontal push a walker survives, per push duration, moment in the
+//! step and direction.
+
+use rayon::prelude::*;
+use serde::Serialize;
+use simbicon::{EndCondition, Error};
+
+use crate::file::{Push, Scenario};
+use crate::run::{RunOptions, run};
+
+/// How to sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PushMapOptions {
+    /// Push durations (s).
+    pub durations: Vec<f64>,
+    /// Moments per state: pushes start at `k / phases` of state 0's duration after it begins.
+    pub phases: usize,
+    /// Force step of the sweep (N).
+    pub force_step: f64,
+    /// Largest force tried (N).
+    pub max_force: f64,
+    /// Seconds after the push's end the walker must stay up.
+    pub survive: f64,
+    /// Earliest push time (s): the first entry into state 0 after it.
+    pub time: f64,
+}
+
+impl Default for PushMapOptions {
+    fn default() -> Self {
+        PushMapOptions {
+            durations: vec![0.1, 0.2, 0.4],
+            phases: 6,
+            force_step: 25.0,
+            max_force: 2000.0,
+            survive: 10.0,
+            time: 4.0,
+        }
+    }
+}
+
+/// One cell of the map.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Cell {
+    /// Push duration (s).
+    pub duration: f64,
+    /// Phase index (0-based).
+    pub phase: usize,
+    /// Delay after state 0 begins (s).
+    pub delay: f64,
+    /// +1 forwards, -1 backwards.
+    pub direction: i32,
+    /// Largest force survived in the sweep (N); 0 if none.
+    pub largest_survived: f64,
+    /// Smallest force that toppled the walker (N), if any.
+    pub first_fall: Option<f64>,
+}
+
+/// A push map.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PushMap {
+    /// Character name.
+    pub character: String,
+    /// Gait name.
+    pub gait: String,
+    /// Total mass (kg), to compare characters by impulse per kilogram.
+    pub mass: f64,
+    /// The cells, durations outermost, then phases, then directions.
+    pub cells: Vec<Cell>,
+    /// Simulations run.
+    pub runs: usize,
+    /// Wall time (s).
+    pub wall_time: f64,
+}
+
+/// Sweeps every cell's force from `force_step` to `max_force` (survival is not monotone, so
+/// every force is tried), in parallel over all cores.
+pub fn push_map(base: &Scenario, options: &PushMapOptions) -> Result<PushMap, Error> {
+    let start = std::time::Instant::now();
+    let state_time = match base.gait.states[0].end {
+        EndCondition::Time(d) | EndCondition::TimeOrContact(d) => d,
+        EndCondition::Contact => 0.3,
+    };
+    let forces: Vec<f64> = (1..)
+        .map(|k| k as f64 * options.force_step)
+        .take_while(|f| *f <= options.max_force + 1e-9)
+        .collect();
+    let mut jobs = Vec::new();
+    for &duration in &options.durations {
+        for phase in 0..options.phases {
+            for direction in [1, -1] {
+                for &force in &forces {
+                    jobs.push((duration, phase, direction, force));
+                }
+            }
+        }
+    }
+    let delay_of = |phase: usize| state_time * phase as f64 / options.phases as f64;
+    let results: Vec<bool> = jobs
+        .par_iter()
+        .map(|&(duration, phase, direction, force)| {
+            let mut s = base.clone();
+            s.pushes = vec![Push {
+                time: options.time,
+                state: Some(0),
+                delay: delay_of(phase),
+                force: glam::DVec2::new(f64::from(direction) * force, 0.0),
+                duration,
+                link: s.character.push_link,
+                point: glam::DVec2::ZERO,
+            }];
+            s.balls.clear();
+            // State 0 recurs every stride (about a second); leave room to reach it.
+            s.duration = options.time + 1.5 + duration + options.survive;
+            let report = run(
+                &s,
+                RunOptions {
+                    stop_at_fall: true,
+                    no_samples: true,
+                },
+            )?;
+            Ok(!report.fell)
+        })
+        .collect::<Result<Vec<bool>, Error>>()?;
+    let mut cells = Vec::new();
+    let mut i = 0;
+    for &duration in &options.durations {
+        for phase in 0..options.phases {
+            for direction in [1, -1] {
+                let mut largest = 0.0;
+                let mut first_fall = None;
+                for &force in &forces {
+                    if results[i] {
+                        largest = force;
+                    } else if first_fall.is_none() {
+                        first_fall = Some(force);
+                    }
+                    i += 1;
+                }
+                cells.push(Cell {
+                    duration,
+                    phase,
+                    delay: delay_of(phase),
+                    direction,
+                    largest_survived: largest,
+                    first_fall,
+                });
+            }
+        }
+    }
+    Ok(PushMap {
+        character: base.character.name.clone(),
+        gait: base.gait.name.clone(),
+        mass: base.character.total_mass(),
+        cells,
+        runs: jobs.len(),
+        wall_time: start.elapsed().as_secs_f64(),
+    })
+}
+
+impl PushMap {
+    /// A readable table: one row per duration and direction, one column per phase (N).
+    #[must_use]
+    pub fn table(&self) -> String {
+        let mut durations: Vec<f64> = self.cells.iter().map(|c| c.duration).collect();
+        durations.dedup();
+        let phases = self
+            .cells
+            .iter()
+            .map(|c| c.phase)
+            .max()
+            .map_or(0, |p| p + 1);
+        let mut out = format!(
+            "push map: {} {}, largest horizontal push survived (N) by moment in state 0\n",
+            self.character, self.gait
+        );
+        out.push_str("duration  direction ");
+        for p in 0..phases {
+            let delay = self
+                .cells
+                .iter()
+                .find(|c| c.phase == p)
+                .map_or(0.0, |c| c.delay);
+            out.push_str(&format!(" {:>7}", format!("+{delay:.2}s")));
+        }
+        out.push('\n');
+        for d in durations {
+            for dir in [1, -1] {
+                out.push_str(&format!(
+                    "{d:>6.2} s  {:<9} ",
+                    if dir > 0 { "forwards" } else { "backwards" }
+                ));
+                for p in 0..phases {
+                    let f = self
+                        .cells
+                        .iter()
+                        .find(|c| c.duration == d && c.phase == p && c.direction == dir)
+                        .map_or(0.0, |c| c.largest_survived);
+                    out.push_str(&format!(" {f:>7.0}"));
+                }
+                out.push('\n');
+            }
+        }
+        out.push_str(&format!("{} runs in {:.1} s\n", self.runs, self.wall_time));
+        out
+    }
+}

@@ -1,0 +1,179 @@
+//! Sweeps: the same scenario for each value of one key.
+
+use std::path::Path;
+
+use rayon::prelude::*;
+use serde::Serialize;
+use simbicon::{Error, LoadError};
+
+use crate::file::Scenario;
+use crate::run::{RunOptions, run};
+
+/// One value of the sweep.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SweepPoint {
+    /// The key's value.
+    pub value: f64,
+    /// Whether the character fell.
+    pub fell: bool,
+    /// When (s).
+    pub fall_time: Option<f64>,
+    /// Horizontal centre-of-mass travel (m).
+    pub distance: f64,
+    /// Mean speed (m/s).
+    pub mean_speed: f64,
+}
+
+/// A finished sweep.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Sweep {
+    /// The key swept, e.g. `terrain.angle_deg`.
+    pub param: String,
+    /// One entry per value.
+    pub points: Vec<SweepPoint>,
+    /// Wall time (s).
+    pub wall_time: f64,
+}
+
+/// Sets a dotted key (`terrain.angle_deg`, `push[0].time`) of a TOML table to `value`, creating
+/// tables on the way. An integer key stays an integer when `value` is whole.
+pub fn set_key(table: &mut toml::Table, key: &str, value: f64) -> Result<(), String> {
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut current = table;
+    for (i, part) in parts.iter().enumerate() {
+        let (name, index) = match part.find('[') {
+            Some(open) if part.ends_with(']') => {
+                let idx: usize = part[open + 1..part.len() - 1]
+                    .parse()
+                    .map_err(|_| format!("bad index in {part:?}"))?;
+                (&part[..open], Some(idx))
+            }
+            _ => (*part, None),
+        };
+        let last = i + 1 == parts.len();
+        if last && index.is_none() {
+            let new = match current.get(name) {
+                Some(toml::Value::Integer(_)) if value.fract() == 0.0 => {
+                    toml::Value::Integer(value as i64)
+                }
+                _ => toml::Value::Float(value),
+            };
+            current.insert(name.to_string(), new);
+            return Ok(());
+        }
+        let entry = current
+            .entry(name.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        let next = match (entry, index) {
+            (toml::Value::Table(t), None) => t,
+            (toml::Value::Array(a), Some(idx)) => match a.get_mut(idx) {
+                Some(toml::Value::Table(t)) => t,
+                _ => return Err(format!("{name}[{idx}] is not there")),
+            },
+            _ => return Err(format!("{name} is not a table")),
+        };
+        current = next;
+    }
+    Err(format!("{key:?} names no value"))
+}
+
+/// Runs `file` once per value in `from..=to` by `step`, in parallel.
+pub fn sweep(file: &Path, param: &str, from: f64, to: f64, step: f64) -> Result<Sweep, Error> {
+    let start = std::time::Instant::now();
+    let name = file.display().to_string();
+    if !(step.is_finite() && step > 0.0 && from.is_finite() && to.is_finite() && from <= to) {
+        return Err(LoadError::new(
+            &name,
+            param,
+            format!("sweep range {from}..{to} by {step} is empty or not finite"),
+        )
+        .into());
+    }
+    let text = simbicon::read_text(file, simbicon::MAX_FILE_BYTES)?;
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| LoadError::new(&name, "(file)", e.message().to_string()))?;
+    let base = file.parent().map(Path::to_path_buf).unwrap_or_default();
+    let count = ((to - from) / step + 1e-9).floor() as usize + 1;
+    let values: Vec<f64> = (0..count).map(|i| from + i as f64 * step).collect();
+    let scenarios = values
+        .iter()
+        .map(|&v| {
+            let mut t = table.clone();
+            set_key(&mut t, param, v).map_err(|m| LoadError::new(&name, param, m))?;
+            Scenario::from_table(&name, t, &base)
+        })
+        .collect::<Result<Vec<_>, LoadError>>()?;
+    let points = scenarios
+        .par_iter()
+        .zip(values.par_iter())
+        .map(|(s, &value)| {
+            let r = run(
+                s,
+                RunOptions {
+                    stop_at_fall: false,
+                    no_samples: true,
+                },
+            )?;
+            Ok(SweepPoint {
+                value,
+                fell: r.fell,
+                fall_time: r.fall_time,
+                distance: r.distance,
+                mean_speed: r.mean_speed,
+            })
+        })
+        .collect::<Result<Vec<_>, Error>>()?;
+    Ok(Sweep {
+        param: param.to_string(),
+        points,
+        wall_time: start.elapsed().as_secs_f64(),
+    })
+}
+
+impl Sweep {
+    /// A readable table.
+    #[must_use]
+    pub fn table(&self) -> String {
+        let mut out = format!(
+            "{:>12}  {:>8}  {:>10}  {:>10}\n",
+            self.param, "survived", "distance", "speed"
+        );
+        for p in &self.points {
+            let verdict = match p.fall_time {
+                Some(t) => format!("fell {t:.1}s"),
+                None => "yes".to_string(),
+            };
+            out.push_str(&format!(
+                "{:>12.3}  {verdict:>8}  {:>8.2} m  {:>6.2} m/s\n",
+                p.value, p.distance, p.mean_speed
+            ));
+        }
+        out.push_str(&format!(
+            "{} runs in {:.1} s\n",
+            self.points.len(),
+            self.wall_time
+        ));
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn set_key_edits_nested_tables_and_arrays() {
+        let mut t: toml::Table =
+            "duration = 10.0\n[terrain]\nkind = \"slope\"\ncount = 3\n[[push]]\ntime = 1.0\n"
+                .parse()
+                .expect("toml");
+        set_key(&mut t, "terrain.angle_deg", 5.0).expect("set");
+        set_key(&mut t, "terrain.count", 4.0).expect("set");
+        set_key(&mut t, "push[0].time", 2.5).expect("set");
+        assert_eq!(t["terrain"]["angle_deg"].as_float(), Some(5.0));
+        assert_eq!(t["terrain"]["count"].as_integer(), Some(4));
+        assert_eq!(t["push"][0]["time"].as_float(), Some(2.5));
+        assert!(set_key(&mut t, "push[3].time", 1.0).is_err());
+    }
+}

@@ -1,0 +1,275 @@
+//! Every shipped scenario runs and does what its header says; the `biped2d` command line
+//! reports results and rejects bad files with exit code 2 and a message naming file and key.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use scenario::{Report, RunOptions, Scenario, run};
+
+fn scenarios_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")
+}
+
+fn report(file: &str) -> Report {
+    let s = Scenario::from_file(&scenarios_dir().join(file)).expect("scenario loads");
+    run(&s, RunOptions::default()).expect("runs")
+}
+
+fn walks(file: &str, min_distance: f64) {
+    let r = report(file);
+    eprintln!(
+        "{file}: fell {:?}, {:.2} m at {:.3} m/s",
+        r.fall_time, r.distance, r.mean_speed
+    );
+    assert!(!r.fell, "{file}: fell at {:?}", r.fall_time);
+    assert!(r.distance > min_distance, "{file}: only {} m", r.distance);
+}
+
+/// The documented outcome of every shipped scenario. A new scenario needs an entry here.
+fn check(file: &str) {
+    match file {
+        "walk_biped7.toml" => {
+            walks(file, 25.0);
+            let r = report(file);
+            assert!((0.9..1.3).contains(&r.mean_speed), "speed {}", r.mean_speed);
+        }
+        "walk_human16.toml" => walks(file, 20.0),
+        "torque_control.toml" => {
+            let r = report(file);
+            assert!(!r.fell);
+            assert!((0.9..1.2).contains(&r.mean_speed), "speed {}", r.mean_speed);
+            let step = r.mean_step_length.expect("steps");
+            assert!((0.30..0.42).contains(&step), "step {step}");
+            assert_eq!(r.samples.len(), 40, "one sample per 0.5 s");
+        }
+        // 20 m along the slope, which starts 2 m ahead.
+        "slope_up.toml" => walks(file, 2.0 + 20.0 * 5f64.to_radians().cos()),
+        "slope_down.toml" => walks(file, 2.0 + 20.0 * 10f64.to_radians().cos()),
+        "step_down.toml" => walks(file, 10.0),
+        "rough_ground.toml" => walks(file, 25.0),
+        "push.toml" => walks(file, 12.0),
+        "ball.toml" => walks(file, 10.0),
+        "stairs_up.toml" => {
+            let r = report(file);
+            let t = r.fall_time.expect("the plain walk trips on stairs");
+            assert!(t < 10.0, "fell at {t}");
+        }
+        "gait_changes.toml" => {
+            let r = report(file);
+            assert!(!r.fell, "fell at {:?}", r.fall_time);
+            assert_eq!(r.final_gait, "run");
+            assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
+        }
+        other => panic!("shipped scenario {other} has no documented outcome in tests/scenarios.rs"),
+    }
+}
+
+#[test]
+fn every_shipped_scenario_does_what_it_says() {
+    let mut files: Vec<String> = std::fs::read_dir(scenarios_dir())
+        .expect("scenarios/")
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 10, "{files:?}");
+    for f in &files {
+        check(f);
+    }
+}
+
+#[test]
+fn same_scenario_same_report() {
+    let s = Scenario::from_file(&scenarios_dir().join("push.toml")).expect("loads");
+    let mut a = run(&s, RunOptions::default()).expect("runs");
+    let mut b = run(&s, RunOptions::default()).expect("runs");
+    a.wall_time = 0.0;
+    b.wall_time = 0.0;
+    a.realtime_factor = 0.0;
+    b.realtime_factor = 0.0;
+    assert_eq!(
+        serde_json::to_string(&a).expect("json"),
+        serde_json::to_string(&b).expect("json")
+    );
+}
+
+fn biped2d(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_biped2d"))
+        .args(args)
+        .output()
+        .expect("runs biped2d");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn temp_file(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("biped2d-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write");
+    p
+}
+
+#[test]
+fn simulate_prints_json_with_every_field() {
+    let file = scenarios_dir().join("ball.toml");
+    let (code, out, err) = biped2d(&["simulate", file.to_str().expect("path"), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("one JSON object");
+    for key in [
+        "fell",
+        "fall_time",
+        "distance",
+        "mean_speed",
+        "steps",
+        "mean_step_length",
+        "mean_step_time",
+        "cost_of_transport",
+        "max_joint_error",
+        "sim_time",
+        "wall_time",
+        "realtime_factor",
+        "final_gait",
+        "samples",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    let sample = &v["samples"][3];
+    for key in ["t", "com", "com_velocity", "gait", "state", "fallen"] {
+        assert!(sample.get(key).is_some(), "sample misses {key}");
+    }
+    assert_eq!(v["samples"].as_array().map(Vec::len), Some(150));
+    let (code, out, _) = biped2d(&["simulate", file.to_str().expect("path")]);
+    assert_eq!(code, 0);
+    assert!(out.contains("did not fall"), "{out}");
+}
+
+#[test]
+fn bad_scenarios_exit_2_naming_file_and_key() {
+    let cases = [
+        (
+            "wrong_type.toml",
+            "duration = \"long\"\ncharacter = \"biped7\"\ngait = \"walk\"\n",
+            "duration",
+        ),
+        (
+            "unknown_key.toml",
+            "duration = 1.0\ncharacter = \"biped7\"\ngait = \"walk\"\nspeeed = 1.0\n",
+            "speeed",
+        ),
+        (
+            "negative.toml",
+            "duration = -5.0\ncharacter = \"biped7\"\ngait = \"walk\"\n",
+            "duration",
+        ),
+        (
+            "missing_key.toml",
+            "character = \"biped7\"\ngait = \"walk\"\n",
+            "duration",
+        ),
+        (
+            "unknown_body.toml",
+            "duration = 1.0\ncharacter = \"biped7\"\ngait = \"walk\"\n[[push]]\ntime = 0.5\nforce = [1.0, 0.0]\nduration = 0.1\nbody = \"tail\"\n",
+            "push[0].body",
+        ),
+        (
+            "bad_character.toml",
+            "duration = 1.0\ncharacter = \"nobody.toml\"\ngait = \"walk\"\n",
+            "character",
+        ),
+        (
+            "terrain_key.toml",
+            "duration = 1.0\ncharacter = \"biped7\"\ngait = \"walk\"\n[terrain]\nkind = \"flat\"\nangle_deg = 3.0\n",
+            "terrain.angle_deg",
+        ),
+    ];
+    for (name, text, key) in cases {
+        let p = temp_file(name, text);
+        let (code, _, err) = biped2d(&["simulate", p.to_str().expect("path")]);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains(name), "{name}: message names the file: {err}");
+        assert!(err.contains(key), "{name}: message names {key}: {err}");
+    }
+    let (code, _, err) = biped2d(&["simulate", "/no/such/scenario.toml"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("/no/such/scenario.toml") && err.contains("cannot read"),
+        "{err}"
+    );
+}
+
+#[test]
+fn sweep_and_pushmap_commands_report() {
+    let p = temp_file(
+        "sweep.toml",
+        "duration = 8.0\ncharacter = \"biped7\"\ngait = \"walk\"\n[terrain]\nkind = \"slope\"\nstart = 2.0\nangle_deg = 0.0\n",
+    );
+    let json = p.with_file_name("sweep.json");
+    let (code, out, err) = biped2d(&[
+        "sweep",
+        p.to_str().expect("path"),
+        "--param",
+        "terrain.angle_deg",
+        "--from",
+        "-4",
+        "--to",
+        "4",
+        "--step",
+        "4",
+        "--out",
+        json.to_str().expect("path"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("terrain.angle_deg"), "{out}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).expect("json written")).expect("json");
+    assert_eq!(v["points"].as_array().map(Vec::len), Some(3));
+    assert_eq!(v["points"][2]["value"].as_f64(), Some(4.0));
+
+    let (code, _, err) = biped2d(&[
+        "sweep",
+        p.to_str().expect("path"),
+        "--param",
+        "terrain.count",
+        "--from",
+        "1",
+        "--to",
+        "2",
+        "--step",
+        "1",
+    ]);
+    assert_eq!(code, 2, "a stairs key on a slope is an error: {err}");
+
+    let map = p.with_file_name("map.json");
+    let (code, out, err) = biped2d(&[
+        "pushmap",
+        p.to_str().expect("path"),
+        "--durations",
+        "0.2",
+        "--phases",
+        "2",
+        "--max-force",
+        "300",
+        "--force-step",
+        "100",
+        "--out",
+        map.to_str().expect("path"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("forwards") && out.contains("backwards"),
+        "{out}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&map).expect("json written")).expect("json");
+    let cells = v["cells"].as_array().expect("cells");
+    assert_eq!(cells.len(), 4);
+    // biped7's walk takes 300 N for 0.2 s at either moment, forwards and backwards.
+    for c in cells {
+        assert_eq!(c["largest_survived"].as_f64(), Some(300.0), "{c}");
+    }
+}
