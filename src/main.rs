@@ -3,6 +3,7 @@
 //! - `biped2d` with no arguments runs a short headless walking demo (the viewer is not built
 //!   yet);
 //! - `biped2d simulate SCENARIO [--json]` runs a scenario file and reports;
+//! - `biped2d render SCENARIO --out FILE` draws a filmstrip (`.png`) or animation (`.gif`);
 //! - `biped2d pushmap SCENARIO` measures the largest pushes survived;
 //! - `biped2d sweep SCENARIO --param KEY --from A --to B --step S` runs one key over a range.
 //!
@@ -13,6 +14,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+
+mod render_cmd;
 use physics2d::{World, WorldDef, samples};
 use simbicon::{Character, ControlMode, Event, Gait, SpawnOptions, Walker};
 
@@ -36,6 +39,20 @@ enum Command {
         /// Print one JSON object instead of a summary.
         #[arg(long)]
         json: bool,
+    },
+    /// Draw a run: a filmstrip of poses (`--out run.png`) or an animation (`--out run.gif`).
+    Render {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// The image to write: `.png` or `.gif`.
+        #[arg(long)]
+        out: PathBuf,
+        /// Seconds between the poses of a filmstrip.
+        #[arg(long, default_value_t = 1.0)]
+        every: f64,
+        /// Image width (px).
+        #[arg(long, default_value_t = 1600)]
+        width: u32,
     },
     /// The largest horizontal push survived, per push duration, moment in the step and direction.
     Pushmap {
@@ -84,6 +101,12 @@ fn main() -> ExitCode {
     let result = match cli.command {
         None => demo_all(),
         Some(Command::Simulate { scenario, json }) => simulate(&scenario, json),
+        Some(Command::Render {
+            scenario,
+            out,
+            every,
+            width,
+        }) => render_cmd::render(&scenario, &out, every, width.clamp(64, 8000)),
         Some(Command::Pushmap {
             scenario,
             durations,
@@ -124,7 +147,7 @@ fn main() -> ExitCode {
 }
 
 /// Why a command failed: bad input (exit 2) or anything else (exit 1).
-enum Failure {
+pub(crate) enum Failure {
     Invalid(String),
     Other(String),
 }

@@ -273,3 +273,43 @@ fn sweep_and_pushmap_commands_report() {
         assert_eq!(c["largest_survived"].as_f64(), Some(300.0), "{c}");
     }
 }
+
+#[test]
+fn render_writes_a_filmstrip_and_an_animation() {
+    let p = temp_file(
+        "render.toml",
+        "duration = 2.0\ncharacter = \"biped7\"\ngait = \"walk\"\n",
+    );
+    let png = p.with_file_name("run.png");
+    let (code, out, err) = biped2d(&[
+        "render",
+        p.to_str().expect("path"),
+        "--out",
+        png.to_str().expect("path"),
+        "--every",
+        "0.5",
+        "--width",
+        "800",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("5 poses"), "{out}");
+    let bytes = std::fs::read(&png).expect("png written");
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let width = u32::from_be_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
+    assert_eq!(width, 800);
+    let gif = p.with_file_name("run.gif");
+    let (code, out, err) = biped2d(&[
+        "render",
+        p.to_str().expect("path"),
+        "--out",
+        gif.to_str().expect("path"),
+        "--width",
+        "320",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("41 frames"), "{out}");
+    let bytes = std::fs::read(&gif).expect("gif written");
+    assert_eq!(&bytes[..6], b"GIF89a");
+    let (code, _, err) = biped2d(&["render", p.to_str().expect("path"), "--out", "/tmp/run.bmp"]);
+    assert_eq!(code, 2, "{err}");
+}

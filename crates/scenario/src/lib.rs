@@ -29,6 +29,12 @@ mod terrain;
 
 pub use file::{Ball, Command, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, Push, Scenario};
 pub use pushmap::{Cell, PushMap, PushMapOptions, push_map};
-pub use run::{Report, RunOptions, Sample, run};
+pub use run::{Report, RunOptions, Sample, run, run_observed};
 pub use sweep::{Sweep, SweepPoint, set_key, sweep};
 pub use terrain::{Rng, Terrain, height_at};
+
+/// How far the generated terrain reaches each side of the start (m) for a run of `duration` (s).
+#[must_use]
+pub fn terrain_reach(duration: f64) -> f64 {
+    duration * 4.0 + 30.0
+}

@@ -71,13 +71,22 @@ pub struct RunOptions {
 
 /// Runs `scenario` to its end (or the fall, with `stop_at_fall`).
 pub fn run(scenario: &Scenario, options: RunOptions) -> Result<Report, Error> {
+    run_observed(scenario, options, &mut |_, _| Ok(()))
+}
+
+/// Like [`run`], calling `observe(world, walker)` after every step (for drawing).
+pub fn run_observed(
+    scenario: &Scenario,
+    options: RunOptions,
+    observe: &mut dyn FnMut(&World, &Walker) -> Result<(), Error>,
+) -> Result<Report, Error> {
     let start_wall = std::time::Instant::now();
     let s = scenario;
     let mut world = World::new(WorldDef {
         substeps: s.substeps,
         ..WorldDef::default()
     })?;
-    let reach = s.duration * 4.0 + 30.0;
+    let reach = crate::terrain_reach(s.duration);
     let outline = s
         .terrain
         .outline(s.start_x - reach, s.start_x + reach, s.seed);
@@ -210,6 +219,7 @@ pub fn run(scenario: &Scenario, options: RunOptions) -> Result<Report, Error> {
                 }
             }
         }
+        observe(&world, &walker)?;
         max_joint_error = max_joint_error.max(walker.max_joint_separation(&world)?);
         if fall_time.is_none() {
             energy += walker.mechanical_power(&world)? * s.time_step;

@@ -294,6 +294,8 @@ pub struct Walker {
     controller: Controller,
     observation: Observation,
     applied: Vec<f64>,
+    /// Zero torque on every joint: what a fallen walker gets.
+    limp: Vec<JointCommand>,
     contacts_before: [bool; 2],
     fallen: bool,
     events: Vec<Event>,
@@ -318,6 +320,7 @@ impl Walker {
         Ok(Walker {
             observation: Observation::for_character(character),
             applied: vec![0.0; character.joints.len()],
+            limp: vec![JointCommand::Torque(0.0); character.joints.len()],
             biped,
             controller,
             contacts_before: [true, true],
@@ -380,7 +383,9 @@ impl Walker {
         Ok(worst)
     }
 
-    /// Observes, controls, steps the world by `dt` (s) and reports what happened.
+    /// Observes, controls, steps the world by `dt` (s) and reports what happened. Once fallen the
+    /// character goes limp (zero joint torques, limits still on) instead of thrashing on the
+    /// ground.
     pub fn step(&mut self, world: &mut World, dt: f64) -> Result<&[Event], PhysicsError> {
         self.events.clear();
         self.biped
@@ -392,8 +397,12 @@ impl Walker {
                 to,
             });
         }
-        self.biped
-            .apply(world, self.controller.commands(), &mut self.applied)?;
+        let commands = if self.fallen {
+            &self.limp
+        } else {
+            self.controller.commands()
+        };
+        self.biped.apply(world, commands, &mut self.applied)?;
         world.step(dt)?;
         let contacts = self.biped.foot_contacts(world);
         for side in [Side::Left, Side::Right] {

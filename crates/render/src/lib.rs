@@ -1,0 +1,17 @@
+//! # render
+//!
+//! Draws physics2d shapes to a [`tiny_skia::Pixmap`]: a pure function of what is drawn and a
+//! [`Camera`], with no window or UI in it, so the viewer, `biped2d render` and golden-image tests
+//! share it.
+//!
+//! World coordinates are metres with +y up; pixels have +y down. [`Camera`] is the one place
+//! that maps between them.
+
+#![forbid(unsafe_code)]
+
+mod camera;
+mod draw;
+
+pub use camera::Camera;
+pub use draw::{Item, Palette, Snapshot, draw_ground, draw_items, snapshot_bodies};
+pub use tiny_skia::{Color, Pixmap};

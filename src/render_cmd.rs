@@ -1,0 +1,204 @@
+//! `biped2d render SCENARIO --out FILE`: a filmstrip (`.png`) or an animation (`.gif`) of a run,
+//! drawn with the same renderer as the viewer.
+
+use std::path::Path;
+
+use glam::DVec2;
+use physics2d::{BodyType, World, WorldDef};
+use render::{Camera, Color, Item, Palette, Pixmap, draw_ground, draw_items, snapshot_bodies};
+use scenario::{RunOptions, Scenario, run_observed, terrain_reach};
+use simbicon::Walker;
+
+use crate::Failure;
+
+fn link_color(name: &str, fade: f32) -> Color {
+    let (r, g, b) = if name.starts_with("left") {
+        (52.0, 101.0, 164.0)
+    } else if name.starts_with("right") {
+        (230.0, 145.0, 56.0)
+    } else {
+        (150.0, 156.0, 166.0)
+    };
+    let mix = |c: f32| (c * fade + 255.0 * (1.0 - fade)) as u8;
+    Color::from_rgba8(mix(r), mix(g), mix(b), 255)
+}
+
+/// The walker's links and anything else that moves (balls), as drawn items.
+fn items(world: &World, walker: &Walker, fade: f32) -> Result<Vec<Item>, Failure> {
+    let links = &walker.biped().character().links;
+    let mut snap = snapshot_bodies(world, walker.biped().bodies(), |i| {
+        link_color(&links[i].name, fade)
+    })
+    .map_err(|e| Failure::Other(e.to_string()))?;
+    // Draw the far limbs (left) first so the near ones cover them.
+    snap.items.sort_by_key(|it| {
+        if it.color == link_color("left", fade) {
+            0
+        } else {
+            1
+        }
+    });
+    for b in world.body_ids() {
+        if world
+            .body_type(b)
+            .map_err(|e| Failure::Other(e.to_string()))?
+            == BodyType::Dynamic
+            && !walker.biped().bodies().contains(&b)
+        {
+            let extra = snapshot_bodies(world, &[b], |_| Color::from_rgba8(200, 60, 60, 255))
+                .map_err(|e| Failure::Other(e.to_string()))?;
+            snap.items.extend(extra.items);
+        }
+    }
+    Ok(snap.items)
+}
+
+/// A world holding only the scenario's terrain, to draw the ground from.
+fn terrain_world(s: &Scenario) -> Result<World, Failure> {
+    let mut w = World::new(WorldDef::default()).map_err(|e| Failure::Other(e.to_string()))?;
+    let reach = terrain_reach(s.duration);
+    s.terrain
+        .build(
+            &mut w,
+            s.start_x - reach,
+            s.start_x + reach,
+            s.seed,
+            s.friction,
+        )
+        .map_err(|e| Failure::Other(e.to_string()))?;
+    Ok(w)
+}
+
+/// Renders a run of the scenario at `path` into `out` (`.png` filmstrip or `.gif`).
+pub fn render(path: &Path, out: &Path, every: f64, width: u32) -> Result<(), Failure> {
+    let s = Scenario::from_file(path).map_err(|e| Failure::Invalid(e.to_string()))?;
+    if !(every.is_finite() && every > 0.0) {
+        return Err(Failure::Invalid(format!(
+            "--every must be positive seconds, got {every}"
+        )));
+    }
+    match out.extension().and_then(|e| e.to_str()) {
+        Some("png") => filmstrip(&s, out, every, width),
+        Some("gif") => animation(&s, out, width),
+        _ => Err(Failure::Invalid(format!(
+            "{}: --out must end in .png or .gif",
+            out.display()
+        ))),
+    }
+}
+
+fn filmstrip(s: &Scenario, out: &Path, every: f64, width: u32) -> Result<(), Failure> {
+    let mut frames: Vec<Vec<Item>> = Vec::new();
+    let mut next = 0.0;
+    let mut lo = DVec2::splat(f64::MAX);
+    let mut hi = DVec2::splat(f64::MIN);
+    let report = run_observed(
+        s,
+        RunOptions {
+            stop_at_fall: false,
+            no_samples: true,
+        },
+        &mut |world, walker| {
+            if world.time() + 1e-9 >= next {
+                next += every;
+                let fade = 0.45 + 0.55 * (world.time() / s.duration) as f32;
+                let it = items(world, walker, fade.min(1.0)).map_err(|f| match f {
+                    Failure::Invalid(m) | Failure::Other(m) => {
+                        simbicon::Error::Load(simbicon::LoadError::new("render", "(frame)", m))
+                    }
+                })?;
+                for i in &it {
+                    let aabb = i.shape.aabb(i.transform);
+                    lo = lo.min(aabb.min);
+                    hi = hi.max(aabb.max);
+                }
+                frames.push(it);
+            }
+            Ok(())
+        },
+    )?;
+    lo.y = lo.y.min(0.0) - 0.3;
+    hi.y += 0.2;
+    let aspect = (hi.y - lo.y + 0.6) / (hi.x - lo.x + 0.6);
+    let height = ((f64::from(width) * aspect).ceil() as u32).clamp(120, 4000);
+    let camera = Camera::framing(lo, hi, 0.3, width, height);
+    let mut pixmap = Pixmap::new(width, height)
+        .ok_or_else(|| Failure::Invalid(format!("cannot make a {width} x {height} image")))?;
+    let palette = Palette::default();
+    draw_ground(&mut pixmap, &terrain_world(s)?, &camera, &palette)
+        .map_err(|e| Failure::Other(e.to_string()))?;
+    for f in &frames {
+        draw_items(&mut pixmap, f, &camera, &palette);
+    }
+    pixmap
+        .save_png(out)
+        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", out.display())))?;
+    println!(
+        "wrote {}: {} poses, one every {every} s; {}",
+        out.display(),
+        frames.len(),
+        match report.fall_time {
+            Some(t) => format!("fell at {t:.2} s"),
+            None => "no fall".to_string(),
+        }
+    );
+    Ok(())
+}
+
+fn animation(s: &Scenario, out: &Path, width: u32) -> Result<(), Failure> {
+    let height = (width * 9 / 16).max(90);
+    let file = std::fs::File::create(out)
+        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", out.display())))?;
+    let mut encoder = gif::Encoder::new(file, width as u16, height as u16, &[])
+        .map_err(|e| Failure::Other(e.to_string()))?;
+    encoder
+        .set_repeat(gif::Repeat::Infinite)
+        .map_err(|e| Failure::Other(e.to_string()))?;
+    let ground = terrain_world(s)?;
+    let palette = Palette::default();
+    let fps = 20.0;
+    let mut next = 0.0;
+    let mut count = 0;
+    let mut pixmap =
+        Pixmap::new(width, height).ok_or_else(|| Failure::Invalid("bad image size".into()))?;
+    let to_err =
+        |m: String| simbicon::Error::Load(simbicon::LoadError::new("render", "(frame)", m));
+    run_observed(
+        s,
+        RunOptions {
+            stop_at_fall: false,
+            no_samples: true,
+        },
+        &mut |world, walker| {
+            if world.time() + 1e-9 < next {
+                return Ok(());
+            }
+            next += 1.0 / fps;
+            let (com, _) = walker.biped().center_of_mass(world)?;
+            let camera = Camera {
+                center: DVec2::new(com.x, com.y + 0.1),
+                scale: f64::from(height) / 2.6,
+                width,
+                height,
+            };
+            draw_ground(&mut pixmap, &ground, &camera, &palette)?;
+            let it = items(world, walker, 1.0).map_err(|f| match f {
+                Failure::Invalid(m) | Failure::Other(m) => to_err(m),
+            })?;
+            draw_items(&mut pixmap, &it, &camera, &palette);
+            let mut rgba = pixmap.data().to_vec();
+            let mut frame = gif::Frame::from_rgba_speed(width as u16, height as u16, &mut rgba, 20);
+            frame.delay = (100.0 / fps) as u16;
+            encoder
+                .write_frame(&frame)
+                .map_err(|e| to_err(e.to_string()))?;
+            count += 1;
+            Ok(())
+        },
+    )?;
+    println!(
+        "wrote {}: {count} frames at {fps} frames per second",
+        out.display()
+    );
+    Ok(())
+}
