@@ -70,7 +70,7 @@ enum Command {
         /// Force increment of the sweep (N).
         #[arg(long, default_value_t = 25.0)]
         force_step: f64,
-        /// Where to write the JSON result.
+        /// Where to write the chart (`.png`, with the JSON beside it) or only the JSON (`.json`).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -90,7 +90,7 @@ enum Command {
         /// Increment.
         #[arg(long)]
         step: f64,
-        /// Where to write the JSON result.
+        /// Where to write the chart (`.png`, with the JSON beside it) or only the JSON (`.json`).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -168,7 +168,32 @@ fn load(path: &Path) -> Result<scenario::Scenario, Failure> {
 fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), Failure> {
     let text = serde_json::to_string_pretty(value).map_err(|e| Failure::Other(e.to_string()))?;
     std::fs::write(path, text + "\n")
-        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", path.display())))
+        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", path.display())))?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// Writes the JSON at `out` (`.json`), or a chart at `out` (`.png`) and the JSON beside it.
+fn write_outputs(
+    out: &Path,
+    value: &impl serde::Serialize,
+    chart: impl FnOnce() -> Option<render::Pixmap>,
+) -> Result<(), Failure> {
+    match out.extension().and_then(|e| e.to_str()) {
+        Some("json") => write_json(out, value),
+        Some("png") => {
+            let pixmap = chart().ok_or_else(|| Failure::Other("cannot draw the chart".into()))?;
+            pixmap
+                .save_png(out)
+                .map_err(|e| Failure::Other(format!("cannot write {}: {e}", out.display())))?;
+            println!("wrote {}", out.display());
+            write_json(&out.with_extension("json"), value)
+        }
+        _ => Err(Failure::Invalid(format!(
+            "{}: --out must end in .png or .json",
+            out.display()
+        ))),
+    }
 }
 
 fn simulate(path: &Path, json: bool) -> Result<(), Failure> {
@@ -249,8 +274,7 @@ fn pushmap(
     let map = scenario::push_map(&s, &options)?;
     print!("{}", map.table());
     if let Some(out) = out {
-        write_json(out, &map)?;
-        println!("wrote {}", out.display());
+        write_outputs(out, &map, || pushmap_chart(&map))?;
     }
     Ok(())
 }
@@ -266,10 +290,68 @@ fn sweep(
     let result = scenario::sweep(path, param, from, to, step)?;
     print!("{}", result.table());
     if let Some(out) = out {
-        write_json(out, &result)?;
-        println!("wrote {}", out.display());
+        let points: Vec<(f64, f64, bool)> = result
+            .points
+            .iter()
+            .map(|p| (p.value, p.distance, !p.fell))
+            .collect();
+        let title = format!(
+            "SWEEP {}: DISTANCE TRAVELLED",
+            path.file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        );
+        write_outputs(out, &result, || {
+            render::sweep_chart(&title, param, &points, 1200)
+        })?;
     }
     Ok(())
+}
+
+/// One panel per push duration; per phase a forwards and a backwards bar (N).
+fn pushmap_chart(map: &scenario::PushMap) -> Option<render::Pixmap> {
+    let mut durations: Vec<f64> = map.cells.iter().map(|c| c.duration).collect();
+    durations.dedup();
+    let panels: Vec<render::BarPanel> = durations
+        .iter()
+        .map(|&d| {
+            let mut phases: Vec<usize> = map
+                .cells
+                .iter()
+                .filter(|c| c.duration == d)
+                .map(|c| c.phase)
+                .collect();
+            phases.dedup();
+            render::BarPanel {
+                title: format!("{d} S PUSHES"),
+                groups: phases
+                    .iter()
+                    .map(|&p| {
+                        let value = |dir: i32| {
+                            map.cells
+                                .iter()
+                                .find(|c| c.duration == d && c.phase == p && c.direction == dir)
+                                .map_or(0.0, |c| c.largest_survived)
+                        };
+                        let delay = map
+                            .cells
+                            .iter()
+                            .find(|c| c.phase == p)
+                            .map_or(0.0, |c| c.delay);
+                        render::BarGroup {
+                            label: format!("+{delay:.2}S"),
+                            values: vec![value(1), value(-1)],
+                        }
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    let title = format!(
+        "PUSH MAP: {} {}, LARGEST PUSH SURVIVED",
+        map.character, map.gait
+    );
+    render::bar_chart(&title, "N", &["FORWARDS", "BACKWARDS"], &panels, 1200)
 }
 
 fn demo_all() -> Result<(), Failure> {

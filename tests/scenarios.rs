@@ -54,6 +54,11 @@ fn check(file: &str) {
             let t = r.fall_time.expect("the plain walk trips on stairs");
             assert!(t < 10.0, "fell at {t}");
         }
+        "stand.toml" => {
+            let r = report(file);
+            assert!(!r.fell, "fell at {:?}", r.fall_time);
+            assert!(r.distance.abs() < 0.2, "moved {} m", r.distance);
+        }
         "gait_changes.toml" => {
             let r = report(file);
             assert!(!r.fell, "fell at {:?}", r.fall_time);

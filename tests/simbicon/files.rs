@@ -40,7 +40,14 @@ fn err(text: &str) -> simbicon::LoadError {
 fn builtins_load() {
     for name in Character::builtin_names() {
         let c = Character::builtin(name).expect("builtin character");
-        for gait in ["walk", "run", "crouch_walk", "in_place", "backwards"] {
+        for gait in [
+            "walk",
+            "run",
+            "crouch_walk",
+            "in_place",
+            "backwards",
+            "stand",
+        ] {
             let g = Gait::builtin_for(name, gait).expect("builtin gait");
             Controller::new(&c, g, ControlMode::Servo).expect("binds");
         }
@@ -143,4 +150,15 @@ fn missing_and_non_utf8_files_are_errors() {
     let e = Gait::from_file(&bad).expect_err("not utf-8");
     assert!(e.message.contains("UTF-8"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_saved_gait_reads_back_the_same() {
+    for name in ["walk", "stand", "run"] {
+        let g = Gait::builtin_for("human16", name).expect("builtin");
+        let again = Gait::from_toml("saved.toml", &g.to_toml()).expect("saved gait parses");
+        assert_eq!(again.states, g.states, "{name}");
+        assert_eq!(again.initial_speed, g.initial_speed);
+        assert_eq!(again.swing_hip_limits, g.swing_hip_limits);
+    }
 }

@@ -10,8 +10,12 @@
 #![forbid(unsafe_code)]
 
 mod camera;
+mod chart;
 mod draw;
+mod font;
 
 pub use camera::Camera;
+pub use chart::{BarGroup, BarPanel, bar_chart, sweep_chart};
 pub use draw::{Item, Palette, Snapshot, draw_ground, draw_items, snapshot_bodies};
+pub use font::{draw_text, text_width};
 pub use tiny_skia::{Color, Pixmap};

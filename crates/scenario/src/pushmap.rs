@@ -78,7 +78,7 @@ pub fn push_map(base: &Scenario, options: &PushMapOptions) -> Result<PushMap, Er
     let start = std::time::Instant::now();
     let state_time = match base.gait.states[0].end {
         EndCondition::Time(d) | EndCondition::TimeOrContact(d) => d,
-        EndCondition::Contact => 0.3,
+        EndCondition::Contact | EndCondition::Never => 0.3,
     };
     let forces: Vec<f64> = (1..)
         .map(|k| k as f64 * options.force_step)

@@ -253,6 +253,7 @@ impl Controller {
             EndCondition::Time(d) => self.time_in_state >= d,
             EndCondition::Contact => contact,
             EndCondition::TimeOrContact(d) => contact || self.time_in_state >= d,
+            EndCondition::Never => false,
         };
         let mut change = None;
         if done {

@@ -23,6 +23,8 @@ pub enum EndCondition {
     Contact,
     /// After this long (s) or at swing-foot contact, whichever comes first.
     TimeOrContact(f64),
+    /// Never: the state holds until the gait is changed (standing).
+    Never,
 }
 
 /// Gain override for one target.
@@ -118,6 +120,7 @@ enum RawEnd {
     Time,
     Contact,
     TimeOrContact,
+    Never,
 }
 
 const BUILTIN: &[(&str, &str)] = &[
@@ -129,6 +132,7 @@ const BUILTIN: &[(&str, &str)] = &[
     ),
     ("in_place", include_str!("../data/gaits/in_place.toml")),
     ("backwards", include_str!("../data/gaits/backwards.toml")),
+    ("stand", include_str!("../data/gaits/stand.toml")),
     (
         "human16_walk",
         include_str!("../data/gaits/human16_walk.toml"),
@@ -211,6 +215,7 @@ impl Gait {
                 EndCondition::TimeOrContact(d) => {
                     s.push_str(&format!("end = \"time_or_contact\"\nduration = {d}\n"))
                 }
+                EndCondition::Never => s.push_str("end = \"never\"\n"),
             }
             let side = if st.stance == Side::Left {
                 "left"
@@ -264,6 +269,12 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
                 EndCondition::Contact
             }
             RawEnd::TimeOrContact => EndCondition::TimeOrContact(duration(&c)?),
+            RawEnd::Never => {
+                if s.duration.is_some() {
+                    return Err(c.error(key("duration"), "a state that never ends has no duration"));
+                }
+                EndCondition::Never
+            }
         };
         let stance = if raw.symmetric {
             if s.stance.is_some() {
