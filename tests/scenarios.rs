@@ -54,6 +54,18 @@ fn check(file: &str) {
             let t = r.fall_time.expect("the plain walk trips on stairs");
             assert!(t < 10.0, "fell at {t}");
         }
+        "speed_command.toml" => {
+            let r = report(file);
+            assert!(!r.fell, "fell at {:?}", r.fall_time);
+            assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+            let late: Vec<_> = r.samples.iter().filter(|s| s.t >= 15.0).collect();
+            let (a, b) = (late[0], late[late.len() - 1]);
+            let speed = (b.com[0] - a.com[0]) / (b.t - a.t);
+            assert!(
+                (speed - 0.5).abs() < 0.15,
+                "mean speed {speed} m/s over the last 5 s"
+            );
+        }
         "stand.toml" => {
             let r = report(file);
             assert!(!r.fell, "fell at {:?}", r.fall_time);

@@ -158,7 +158,9 @@ pub fn run_observed(
                 gait_name = g.name.clone();
                 walker.set_gait(g.clone())?;
             }
-            if let Some(speed) = cmd.speed {
+            if let Some(speed) = cmd.speed
+                && !walker.controller_mut().set_desired_speed(speed)
+            {
                 warnings.push(format!(
                     "t = {:.3} s: gait {:?} takes no speed command; speed {speed} m/s ignored",
                     cmd.time, gait_name

@@ -152,6 +152,7 @@ pub struct Controller {
     mode: ControlMode,
     commands: Vec<JointCommand>,
     feedback: Feedback,
+    desired_speed: f64,
 }
 
 /// Key under which a gait names a joint's target: `swing_hip`, `stance_knee`, `lumbar`, ...
@@ -182,6 +183,7 @@ impl Controller {
             mode,
             commands: vec![JointCommand::Torque(0.0); character.joints.len()],
             feedback: Feedback::default(),
+            desired_speed: 0.0,
         })
     }
 
@@ -236,6 +238,19 @@ impl Controller {
         self.mode = mode;
     }
 
+    /// Sets the desired forward speed (m/s) for gaits that take one; returns whether the current
+    /// gait does.
+    pub fn set_desired_speed(&mut self, speed: f64) -> bool {
+        self.desired_speed = speed;
+        self.gait.takes_speed
+    }
+
+    /// The desired forward speed (m/s); used only by gaits that take one.
+    #[must_use]
+    pub fn desired_speed(&self) -> f64 {
+        self.desired_speed
+    }
+
     /// The last step's balance feedback.
     #[must_use]
     pub fn feedback(&self) -> Feedback {
@@ -278,7 +293,13 @@ impl Controller {
         let stance = bound.stance.index();
         let d = obs.com.x - obs.ankles[stance].x;
         let v = obs.com_velocity.x;
-        let correction = st.com_distance_gain * d + st.com_velocity_gain * v;
+        // Gaits that take a speed feed back the speed error instead of the speed.
+        let v_error = v - if self.gait.takes_speed {
+            self.desired_speed
+        } else {
+            0.0
+        };
+        let correction = st.com_distance_gain * d + st.com_velocity_gain * v_error;
         let ankle_correction = st.ankle_com_distance_gain * d + st.ankle_com_velocity_gain * v;
         let (lo, hi) = self.gait.swing_hip_limits;
         let root = self.root;

@@ -75,6 +75,9 @@ pub struct Gait {
     pub initial_speed: f64,
     /// Range of the swing hip's world target after feedback (rad).
     pub swing_hip_limits: (f64, f64),
+    /// Whether the gait takes a desired speed: its velocity feedback then acts on
+    /// `v - v_desired` instead of `v` (SIMBICON's speed control).
+    pub takes_speed: bool,
 }
 
 #[derive(Deserialize)]
@@ -87,6 +90,8 @@ struct RawGait {
     initial_speed: Option<f64>,
     #[serde(default)]
     swing_hip_limits: Option<[f64; 2]>,
+    #[serde(default)]
+    takes_speed: bool,
     states: Vec<RawState>,
 }
 
@@ -204,8 +209,12 @@ impl Gait {
     #[must_use]
     pub fn to_toml(&self) -> String {
         let mut s = format!(
-            "name = {:?}\ninitial_speed = {}\nswing_hip_limits = [{}, {}]\n",
-            self.name, self.initial_speed, self.swing_hip_limits.0, self.swing_hip_limits.1
+            "name = {:?}\ninitial_speed = {}\nswing_hip_limits = [{}, {}]\ntakes_speed = {}\n",
+            self.name,
+            self.initial_speed,
+            self.swing_hip_limits.0,
+            self.swing_hip_limits.1,
+            self.takes_speed
         );
         for st in &self.states {
             s.push_str("\n[[states]]\n");
@@ -364,5 +373,6 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
         states,
         initial_speed,
         swing_hip_limits: (limits[0], limits[1]),
+        takes_speed: raw.takes_speed,
     })
 }
