@@ -1,7 +1,7 @@
 //! `biped2d`: the user's entry point.
 //!
-//! - `biped2d` with no arguments runs a short headless walking demo (the viewer is not built
-//!   yet);
+//! - `biped2d` with no arguments, or `biped2d view [SCENARIO]`, opens the viewer;
+//! - `biped2d demo` runs a short headless walking demo;
 //! - `biped2d simulate SCENARIO [--json]` runs a scenario file and reports;
 //! - `biped2d render SCENARIO --out FILE` draws a filmstrip (`.png`) or animation (`.gif`);
 //! - `biped2d pushmap SCENARIO` measures the largest pushes survived;
@@ -32,6 +32,13 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Open the viewer (the default), optionally on a scenario's character, gait and terrain.
+    View {
+        /// A scenario file.
+        scenario: Option<PathBuf>,
+    },
+    /// Walk each built-in character for 10 s headless and print the figures.
+    Demo,
     /// Run a scenario file headless and report what happened.
     Simulate {
         /// The scenario file (TOML).
@@ -99,7 +106,9 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => demo_all(),
+        None => view(None),
+        Some(Command::View { scenario }) => view(scenario.as_deref()),
+        Some(Command::Demo) => demo_all(),
         Some(Command::Simulate { scenario, json }) => simulate(&scenario, json),
         Some(Command::Render {
             scenario,
@@ -354,8 +363,14 @@ fn pushmap_chart(map: &scenario::PushMap) -> Option<render::Pixmap> {
     render::bar_chart(&title, "N", &["FORWARDS", "BACKWARDS"], &panels, 1200)
 }
 
+fn view(scenario: Option<&Path>) -> Result<(), Failure> {
+    if let Some(p) = scenario {
+        load(p)?;
+    }
+    viewer::run(scenario).map_err(Failure::Other)
+}
+
 fn demo_all() -> Result<(), Failure> {
-    println!("biped2d: no command given; a short headless walking demo follows (see --help).\n");
     for name in ["biped7", "human16"] {
         println!("{}", demo(name)?);
     }

@@ -1,5 +1,61 @@
 //! # viewer
 //!
-//! The interactive egui/eframe viewer. Not built yet: see the project's open issue "viewer".
-//! This crate is a workspace member so the layout is in place.
+//! The interactive biped2d viewer (egui/eframe). The scene is drawn by the `render` crate into
+//! a tiny-skia pixmap and shown as a texture; the simulation ([`Sim`]) and the camera
+//! ([`View`]) hold no egui, so they are tested on their own.
+//!
+//! `biped2d` with no arguments opens it; `biped2d view SCENARIO` opens a scenario's character,
+//! gait and terrain.
+
 #![forbid(unsafe_code)]
+
+mod app;
+mod sim;
+mod view;
+
+use std::path::Path;
+
+pub use app::{Controls, TerrainKind, ViewerApp};
+/// The egui version the viewer is built with, for tests and embedders.
+pub use eframe::egui;
+pub use sim::{ActivePush, HISTORY_SECONDS, HistoryPoint, Settings, Sim};
+pub use view::{View, slingshot_velocity};
+
+/// Opens the viewer window (blocks until it closes). With a scenario file, starts from its
+/// character, gait and terrain.
+pub fn run(scenario: Option<&Path>) -> Result<(), String> {
+    let settings = match scenario {
+        None => Settings::default(),
+        Some(path) => {
+            let s = scenario::Scenario::from_file(path).map_err(|e| e.to_string())?;
+            let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+            let table: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+            let name = |k: &str| {
+                table
+                    .get(k)
+                    .and_then(|v| v.as_str())
+                    .unwrap_or_default()
+                    .to_string()
+            };
+            let base = path.parent().unwrap_or(Path::new("."));
+            let resolve = |n: String| {
+                if n.ends_with(".toml") {
+                    base.join(n).display().to_string()
+                } else {
+                    n
+                }
+            };
+            Settings::from_scenario(&s, &resolve(name("character")), &resolve(name("gait")))
+        }
+    };
+    let sim = Sim::new(settings, 0.0).map_err(|e| e.to_string())?;
+    let app = ViewerApp::new(sim);
+    let options = eframe::NativeOptions {
+        viewport: eframe::egui::ViewportBuilder::default()
+            .with_inner_size([1280.0, 820.0])
+            .with_title("biped2d"),
+        ..eframe::NativeOptions::default()
+    };
+    eframe::run_native("biped2d", options, Box::new(|_cc| Ok(Box::new(app))))
+        .map_err(|e| e.to_string())
+}

@@ -1,0 +1,515 @@
+//! The simulation behind the viewer, with no UI in it: a world, a walker, the terrain and what
+//! a person does to them (pushes, drags, thrown balls), advanced in fixed steps.
+
+use std::collections::VecDeque;
+
+use glam::DVec2;
+use physics2d::{
+    BodyDef, BodyId, Circle, DragJointDef, JointId, Polygon, Shape, ShapeDef, World, WorldDef,
+};
+use scenario::{Scenario, Terrain, height_at, terrain_reach};
+use simbicon::{Character, ControlMode, Event, Gait, SpawnOptions, Walker};
+
+/// Everything that defines a run; changing any of it rebuilds the simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// Built-in character name, or a file path.
+    pub character: String,
+    /// Built-in gait name, or a file path.
+    pub gait: String,
+    /// The ground.
+    pub terrain: Terrain,
+    /// Ground friction (dimensionless).
+    pub friction: f64,
+    /// Seed of the random terrain.
+    pub seed: u64,
+    /// Control and physics step (s).
+    pub time_step: f64,
+    /// Physics sub-steps per step.
+    pub substeps: u32,
+    /// Servo or torque control.
+    pub control: ControlMode,
+    /// Desired forward speed (m/s) for gaits that take one.
+    pub desired_speed: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            character: "human16".into(),
+            gait: "walk".into(),
+            terrain: Terrain::Flat,
+            friction: 1.0,
+            seed: 0,
+            time_step: scenario::DEFAULT_TIME_STEP,
+            substeps: scenario::DEFAULT_SUBSTEPS,
+            control: ControlMode::Servo,
+            desired_speed: 0.0,
+        }
+    }
+}
+
+impl Settings {
+    /// The settings a scenario file describes (its schedule of pushes and balls is not replayed).
+    #[must_use]
+    pub fn from_scenario(s: &Scenario, character: &str, gait: &str) -> Settings {
+        Settings {
+            character: character.to_string(),
+            gait: gait.to_string(),
+            terrain: s.terrain.clone(),
+            friction: s.friction,
+            seed: s.seed,
+            time_step: s.time_step,
+            substeps: s.substeps,
+            control: s.control,
+            desired_speed: 0.0,
+        }
+    }
+}
+
+/// A push in progress.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActivePush {
+    /// The body pushed.
+    pub body: BodyId,
+    /// Force (N).
+    pub force: DVec2,
+    /// Time left (s).
+    pub remaining: f64,
+}
+
+/// One plotted moment.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct HistoryPoint {
+    /// Time (s).
+    pub t: f64,
+    /// Forward speed of the centre of mass (m/s).
+    pub speed: f64,
+    /// The watched joint's angle (rad).
+    pub angle: f64,
+    /// The watched joint's servo target (rad), when it has one.
+    pub target: f64,
+    /// The watched joint's torque (N m).
+    pub torque: f64,
+}
+
+/// The simulation.
+pub struct Sim {
+    /// What it was built from.
+    pub settings: Settings,
+    /// The physics world.
+    pub world: World,
+    /// The character and its controller.
+    pub walker: Walker,
+    /// The static ground body.
+    pub ground: BodyId,
+    /// The ground's outline (m), for drawing and spawning.
+    pub outline: Vec<DVec2>,
+    /// Pushes acting now.
+    pub pushes: Vec<ActivePush>,
+    /// The mouse drag, if any.
+    pub drag: Option<JointId>,
+    /// Thrown balls and boxes.
+    pub projectiles: Vec<BodyId>,
+    /// Foot strikes so far.
+    pub steps: usize,
+    /// Where the character started (m).
+    pub start_x: f64,
+    /// When it fell (s), if it did.
+    pub fell_at: Option<f64>,
+    /// Index of the joint whose angle, target and torque are plotted.
+    pub watched_joint: usize,
+    /// The last 10 s, one point per step.
+    pub history: VecDeque<HistoryPoint>,
+    /// Unspent real time (s) carried between frames.
+    accumulator: f64,
+}
+
+/// How many seconds the plots keep.
+pub const HISTORY_SECONDS: f64 = 10.0;
+
+fn load(settings: &Settings) -> Result<(Character, Gait), simbicon::Error> {
+    let base = std::path::Path::new(".");
+    let character = Character::load(&settings.character, base)?;
+    let gait = Gait::load(&settings.gait, &character.name, base)?;
+    Ok((character, gait))
+}
+
+impl Sim {
+    /// Builds a world from `settings` with the character standing at `x` (m).
+    pub fn new(settings: Settings, x: f64) -> Result<Sim, simbicon::Error> {
+        let (character, gait) = load(&settings)?;
+        let mut world = World::new(WorldDef {
+            substeps: settings.substeps,
+            ..WorldDef::default()
+        })?;
+        let reach = terrain_reach(600.0);
+        let outline = settings
+            .terrain
+            .outline(x - reach, x + reach, settings.seed);
+        let ground = settings.terrain.build(
+            &mut world,
+            x - reach,
+            x + reach,
+            settings.seed,
+            settings.friction,
+        )?;
+        let spawn = SpawnOptions {
+            position: DVec2::new(x, height_at(&outline, x)),
+            velocity: DVec2::new(gait.initial_speed, 0.0),
+            ..SpawnOptions::default()
+        };
+        let mut walker = Walker::spawn(&mut world, &character, gait, settings.control, &spawn)?;
+        walker
+            .controller_mut()
+            .set_desired_speed(settings.desired_speed);
+        let watched_joint = character.hips[0];
+        Ok(Sim {
+            settings,
+            world,
+            walker,
+            ground,
+            outline,
+            pushes: Vec::new(),
+            drag: None,
+            projectiles: Vec::new(),
+            steps: 0,
+            start_x: x,
+            fell_at: None,
+            watched_joint,
+            history: VecDeque::new(),
+            accumulator: 0.0,
+        })
+    }
+
+    /// Starts again from the beginning with the same settings.
+    pub fn reset(&mut self) -> Result<(), simbicon::Error> {
+        *self = Sim::new(self.settings.clone(), 0.0)?;
+        Ok(())
+    }
+
+    /// Puts the character back on its feet where it is now, keeping the world's clock at zero.
+    pub fn stand_up(&mut self) -> Result<(), simbicon::Error> {
+        let x = self.center_of_mass().0.x;
+        let watched = self.watched_joint;
+        *self = Sim::new(self.settings.clone(), x)?;
+        self.watched_joint = watched;
+        Ok(())
+    }
+
+    /// Rebuilds with new settings, keeping the character's position.
+    pub fn apply_settings(&mut self, settings: Settings) -> Result<(), simbicon::Error> {
+        let x = self.center_of_mass().0.x;
+        *self = Sim::new(settings, x)?;
+        Ok(())
+    }
+
+    /// Switches the gait without rebuilding (legs keep their roles).
+    pub fn set_gait(&mut self, gait: &str) -> Result<(), simbicon::Error> {
+        let character = self.walker.biped().character().name.clone();
+        let g = Gait::load(gait, &character, std::path::Path::new("."))?;
+        self.walker.set_gait(g)?;
+        self.settings.gait = gait.to_string();
+        Ok(())
+    }
+
+    /// Sets the desired speed (m/s); returns whether the gait takes one.
+    pub fn set_desired_speed(&mut self, speed: f64) -> bool {
+        self.settings.desired_speed = speed;
+        self.walker.controller_mut().set_desired_speed(speed)
+    }
+
+    /// Replaces the ground (the character stays where it is).
+    pub fn set_terrain(&mut self, terrain: Terrain, seed: u64) -> Result<(), simbicon::Error> {
+        self.world.destroy_body(self.ground)?;
+        let x = self.center_of_mass().0.x;
+        let reach = terrain_reach(600.0);
+        self.outline = terrain.outline(x - reach, x + reach, seed);
+        self.ground = terrain.build(
+            &mut self.world,
+            x - reach,
+            x + reach,
+            seed,
+            self.settings.friction,
+        )?;
+        self.settings.terrain = terrain;
+        self.settings.seed = seed;
+        Ok(())
+    }
+
+    /// Whole-body centre of mass (m) and velocity (m/s).
+    #[must_use]
+    pub fn center_of_mass(&self) -> (DVec2, DVec2) {
+        self.walker
+            .biped()
+            .center_of_mass(&self.world)
+            .unwrap_or_default()
+    }
+
+    /// Pushes a link (index) with `force` (N) for `duration` (s).
+    pub fn push(&mut self, link: usize, force: DVec2, duration: f64) {
+        if let Some(&body) = self.walker.biped().bodies().get(link) {
+            self.pushes.push(ActivePush {
+                body,
+                force,
+                remaining: duration,
+            });
+        }
+    }
+
+    /// Throws a ball (radius m, mass kg) from `position` (m) at `velocity` (m/s).
+    pub fn throw_ball(
+        &mut self,
+        position: DVec2,
+        velocity: DVec2,
+        radius: f64,
+        mass: f64,
+    ) -> Result<(), simbicon::Error> {
+        self.throw(
+            position,
+            velocity,
+            Shape::Circle(Circle {
+                center: DVec2::ZERO,
+                radius,
+            }),
+            mass,
+        )
+    }
+
+    /// Throws a box of half-size `half` (m) and mass (kg).
+    pub fn throw_box(
+        &mut self,
+        position: DVec2,
+        velocity: DVec2,
+        half: f64,
+        mass: f64,
+    ) -> Result<(), simbicon::Error> {
+        self.throw(
+            position,
+            velocity,
+            Shape::Polygon(Polygon::make_box(half, half)?),
+            mass,
+        )
+    }
+
+    fn throw(
+        &mut self,
+        position: DVec2,
+        velocity: DVec2,
+        shape: Shape,
+        mass: f64,
+    ) -> Result<(), simbicon::Error> {
+        let body = self.world.create_body(&BodyDef {
+            position,
+            linear_velocity: velocity,
+            ..BodyDef::default()
+        })?;
+        let unit = shape.mass_data(1.0).mass;
+        let density = if unit > 0.0 { mass / unit } else { 1.0 };
+        self.world.create_shape(
+            body,
+            &ShapeDef {
+                density,
+                ..ShapeDef::default()
+            },
+            shape,
+        )?;
+        self.projectiles.push(body);
+        // Keep the world small: the oldest projectiles go first.
+        while self.projectiles.len() > 60 {
+            let old = self.projectiles.remove(0);
+            self.world.destroy_body(old)?;
+        }
+        Ok(())
+    }
+
+    /// The dynamic body under a world point (m), if any.
+    #[must_use]
+    pub fn body_at(&self, p: DVec2) -> Option<BodyId> {
+        let shapes = self.world.shapes_at_point(p).ok()?;
+        shapes
+            .into_iter()
+            .filter_map(|s| self.world.shape_body(s).ok())
+            .find(|b| self.world.body_type(*b) == Ok(physics2d::BodyType::Dynamic))
+    }
+
+    /// Starts dragging the body under `p` (m); returns whether there was one.
+    pub fn begin_drag(&mut self, p: DVec2) -> bool {
+        self.end_drag();
+        let Some(body) = self.body_at(p) else {
+            return false;
+        };
+        let Ok(xf) = self.world.body_transform(body) else {
+            return false;
+        };
+        let mass = if self.walker.biped().bodies().contains(&body) {
+            self.walker.biped().character().total_mass()
+        } else {
+            self.world.body_mass(body).unwrap_or(1.0)
+        };
+        let def = DragJointDef {
+            body,
+            local_anchor: xf.inv_apply(p),
+            target: p,
+            hertz: 5.0,
+            damping_ratio: 0.7,
+            max_force: 1.5 * mass * 9.8,
+        };
+        self.drag = self.world.create_drag_joint(&def).ok();
+        self.drag.is_some()
+    }
+
+    /// Moves the drag target (m).
+    pub fn drag_to(&mut self, p: DVec2) {
+        if let Some(j) = self.drag
+            && self.world.set_drag_target(j, p).is_err()
+        {
+            self.drag = None;
+        }
+    }
+
+    /// Lets go.
+    pub fn end_drag(&mut self) {
+        if let Some(j) = self.drag.take() {
+            let _ = self.world.destroy_joint(j);
+        }
+    }
+
+    /// Advances one fixed step.
+    pub fn step(&mut self) -> Result<(), simbicon::Error> {
+        let dt = self.settings.time_step;
+        for p in &mut self.pushes {
+            self.world.apply_force_to_center(p.body, p.force)?;
+            p.remaining -= dt;
+        }
+        self.pushes.retain(|p| p.remaining > 1e-9);
+        let events = self.walker.step(&mut self.world, dt)?;
+        for e in events {
+            match e {
+                Event::FootStrike { .. } => self.steps += 1,
+                Event::Fell { time } => self.fell_at = Some(*time),
+                Event::StateChanged { .. } => {}
+            }
+        }
+        self.record();
+        Ok(())
+    }
+
+    fn record(&mut self) {
+        let (_, v) = self.center_of_mass();
+        let joint = self.walker.biped().joints()[self.watched_joint];
+        let angle = self.world.revolute_angle(joint).unwrap_or(0.0);
+        let target = self
+            .world
+            .servo(joint)
+            .ok()
+            .flatten()
+            .map_or(f64::NAN, |s| s.target_angle);
+        let torque = self
+            .walker
+            .observation()
+            .joint_torques
+            .get(self.watched_joint)
+            .copied()
+            .unwrap_or(0.0);
+        self.history.push_back(HistoryPoint {
+            t: self.world.time(),
+            speed: v.x,
+            angle,
+            target,
+            torque,
+        });
+        while self
+            .history
+            .front()
+            .is_some_and(|h| h.t < self.world.time() - HISTORY_SECONDS)
+        {
+            self.history.pop_front();
+        }
+    }
+
+    /// Advances by `real_dt` (s) of wall time scaled by `rate` (1 = real time), in fixed steps,
+    /// at most 0.25 s of simulated time per call. Returns the steps taken.
+    pub fn advance(&mut self, real_dt: f64, rate: f64) -> Result<usize, simbicon::Error> {
+        self.accumulator = (self.accumulator + real_dt * rate).min(0.25);
+        let mut n = 0;
+        while self.accumulator >= self.settings.time_step {
+            self.step()?;
+            self.accumulator -= self.settings.time_step;
+            n += 1;
+        }
+        Ok(n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_push_changes_the_velocity() {
+        let mut sim = Sim::new(Settings::default(), 0.0).expect("sim");
+        for _ in 0..240 {
+            sim.step().expect("step");
+        }
+        let v0 = sim.center_of_mass().1.x;
+        let link = sim.walker.biped().character().push_link;
+        sim.push(link, DVec2::new(300.0, 0.0), 0.2);
+        for _ in 0..48 {
+            sim.step().expect("step");
+        }
+        let v1 = sim.center_of_mass().1.x;
+        assert!(v1 > v0 + 0.3, "velocity {v0} -> {v1}");
+    }
+
+    #[test]
+    fn dragging_moves_the_body_and_letting_go_ends_it() {
+        let mut sim = Sim::new(Settings::default(), 0.0).expect("sim");
+        let head = sim.walker.biped().body("head").expect("head");
+        let p = sim.world.body_center(head).expect("c");
+        assert!(sim.begin_drag(p));
+        for i in 0..240 {
+            sim.drag_to(p + DVec2::new(0.002 * f64::from(i), 0.0));
+            sim.step().expect("step");
+        }
+        let moved = sim.world.body_center(head).expect("c").x - p.x;
+        assert!(moved > 0.2, "head moved {moved} m");
+        sim.end_drag();
+        assert!(sim.drag.is_none());
+        assert!(!sim.world.has_non_finite());
+    }
+
+    #[test]
+    fn terrain_changes_live() {
+        let mut sim = Sim::new(Settings::default(), 0.0).expect("sim");
+        sim.set_terrain(
+            Terrain::Slope {
+                start: 1.0,
+                angle_deg: 10.0,
+            },
+            0,
+        )
+        .expect("slope");
+        assert!(height_at(&sim.outline, 5.0) > 0.5);
+        sim.step().expect("step");
+        let balls_before = sim.projectiles.len();
+        sim.throw_ball(DVec2::new(2.0, 1.0), DVec2::new(-5.0, 0.0), 0.1, 2.0)
+            .expect("ball");
+        assert_eq!(sim.projectiles.len(), balls_before + 1);
+    }
+
+    #[test]
+    fn stand_up_after_a_fall() {
+        let mut sim = Sim::new(Settings::default(), 0.0).expect("sim");
+        let link = sim.walker.biped().character().push_link;
+        sim.push(link, DVec2::new(3000.0, 0.0), 0.3);
+        for _ in 0..720 {
+            sim.step().expect("step");
+        }
+        assert!(sim.fell_at.is_some());
+        let x = sim.center_of_mass().0.x;
+        sim.stand_up().expect("stand up");
+        assert!(sim.fell_at.is_none());
+        assert!((sim.center_of_mass().0.x - x).abs() < 0.2);
+    }
+}

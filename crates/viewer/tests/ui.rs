@@ -1,0 +1,123 @@
+//! The real viewer UI driven headless with egui_kittest: buttons, keys, the canvas.
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use viewer::{Settings, Sim, TerrainKind, ViewerApp};
+
+const DT: f64 = 1.0 / 60.0;
+
+fn harness() -> Harness<'static, ViewerApp> {
+    let sim = Sim::new(Settings::default(), 0.0).expect("sim");
+    Harness::builder()
+        .with_size(egui::Vec2::new(1280.0, 800.0))
+        .build_ui_state(
+            |ui, app: &mut ViewerApp| app.ui(ui, DT),
+            ViewerApp::new(sim),
+        )
+}
+
+use viewer::egui;
+
+#[test]
+fn pause_button_pauses_and_plays() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert!(!h.state().controls.paused);
+    let t0 = h.state().sim.world.time();
+    h.get_by_label("Pause").click();
+    h.run_steps(3);
+    assert!(h.state().controls.paused);
+    let t1 = h.state().sim.world.time();
+    h.run_steps(5);
+    assert_eq!(h.state().sim.world.time(), t1, "paused: time stands still");
+    assert!(t1 > t0);
+    h.get_by_label("Play").click();
+    h.run_steps(3);
+    assert!(h.state().sim.world.time() > t1);
+}
+
+#[test]
+fn push_button_speeds_the_character_up() {
+    let mut h = harness();
+    h.run_steps(120);
+    let v0 = h.state().sim.center_of_mass().1.x;
+    h.get_by_label("Push forward").click();
+    h.run_steps(15);
+    let v1 = h.state().sim.center_of_mass().1.x;
+    assert!(v1 > v0 + 0.3, "speed {v0} -> {v1} m/s");
+}
+
+#[test]
+fn arrow_key_pushes_and_space_pauses() {
+    let mut h = harness();
+    h.run_steps(120);
+    let v0 = h.state().sim.center_of_mass().1.x;
+    h.key_press(egui::Key::ArrowLeft);
+    h.run_steps(15);
+    assert!(h.state().sim.center_of_mass().1.x < v0 - 0.3);
+    h.key_press(egui::Key::Space);
+    h.run_steps(1);
+    assert!(h.state().controls.paused);
+}
+
+#[test]
+fn choosing_a_slope_changes_the_terrain() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("slope").click();
+    h.run_steps(2);
+    assert_eq!(h.state().controls.terrain, TerrainKind::Slope);
+    // Raise the slider with the keyboard: focus it, then arrow keys.
+    h.query_all_by_label("slope deg")
+        .next()
+        .expect("the slope slider")
+        .focus();
+    for _ in 0..10 {
+        h.key_press(egui::Key::ArrowRight);
+        h.run_steps(1);
+    }
+    let app = h.state();
+    assert!(
+        app.controls.slope_deg > 0.0,
+        "slope {}",
+        app.controls.slope_deg
+    );
+    let ahead = scenario::height_at(&app.sim.outline, app.sim.center_of_mass().0.x + 10.0);
+    assert!(ahead > 0.05, "the ground ahead rises: {ahead} m");
+}
+
+#[test]
+fn switching_gait_from_the_menu() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Gait").click();
+    h.run_steps(2);
+    h.get_by_label("in_place").click();
+    h.run_steps(2);
+    assert_eq!(h.state().sim.settings.gait, "in_place");
+    assert_eq!(h.state().sim.walker.controller().gait().name, "in_place");
+}
+
+#[test]
+fn dragging_the_head_on_the_canvas_moves_it() {
+    let mut h = harness();
+    h.run_steps(30);
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    let head = h.state().sim.walker.biped().body("head").expect("head");
+    let start = h.state().sim.world.body_center(head).expect("head");
+    let pos = h.state().screen_position(start).expect("on screen");
+    h.get_by_label("Play").click();
+    h.run_steps(1);
+    h.drag_at(pos);
+    for i in 1..=30 {
+        h.hover_at(pos + egui::Vec2::new(4.0 * i as f32, -2.0 * i as f32));
+        h.run_steps(1);
+    }
+    assert!(h.state().sim.drag.is_some(), "a drag joint holds the head");
+    let moved = h.state().sim.world.body_center(head).expect("head") - start;
+    h.drop_at(pos + egui::Vec2::new(120.0, -60.0));
+    h.run_steps(2);
+    assert!(h.state().sim.drag.is_none(), "let go");
+    assert!(moved.x > 0.1, "head moved {moved:?}");
+}
