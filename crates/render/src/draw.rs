@@ -229,3 +229,75 @@ pub fn draw_items(pixmap: &mut Pixmap, items: &[Item], camera: &Camera, palette:
         }
     }
 }
+
+/// Overlay: a filled dot of `radius` px at a world point (m).
+pub fn draw_dot(pixmap: &mut Pixmap, camera: &Camera, p: DVec2, radius: f32, color: Color) {
+    let (x, y) = camera.to_screen(p);
+    if let Some(path) = PathBuilder::from_circle(x, y, radius) {
+        pixmap.fill_path(
+            &path,
+            &paint(color),
+            FillRule::Winding,
+            tiny_skia::Transform::identity(),
+            None,
+        );
+    }
+}
+
+/// Overlay: a ring of `radius` px at a world point (m).
+pub fn draw_ring(pixmap: &mut Pixmap, camera: &Camera, p: DVec2, radius: f32, color: Color) {
+    let (x, y) = camera.to_screen(p);
+    if let Some(path) = PathBuilder::from_circle(x, y, radius) {
+        let stroke = Stroke {
+            width: 2.0,
+            ..Stroke::default()
+        };
+        pixmap.stroke_path(
+            &path,
+            &paint(color),
+            &stroke,
+            tiny_skia::Transform::identity(),
+            None,
+        );
+    }
+}
+
+/// Overlay: an arrow from `from` to `to` (m), `width` px wide.
+pub fn draw_arrow(
+    pixmap: &mut Pixmap,
+    camera: &Camera,
+    from: DVec2,
+    to: DVec2,
+    width: f32,
+    color: Color,
+) {
+    let (ax, ay) = camera.to_screen(from);
+    let (bx, by) = camera.to_screen(to);
+    let (dx, dy) = (bx - ax, by - ay);
+    let len = (dx * dx + dy * dy).sqrt();
+    if len < 1.0 {
+        return;
+    }
+    let (ux, uy) = (dx / len, dy / len);
+    let head = (4.0 * width).min(0.5 * len);
+    let mut pb = PathBuilder::new();
+    pb.move_to(ax, ay);
+    pb.line_to(bx, by);
+    pb.move_to(bx - head * (ux - 0.5 * uy), by - head * (uy + 0.5 * ux));
+    pb.line_to(bx, by);
+    pb.line_to(bx - head * (ux + 0.5 * uy), by - head * (uy - 0.5 * ux));
+    if let Some(path) = pb.finish() {
+        let stroke = Stroke {
+            width,
+            line_cap: LineCap::Round,
+            ..Stroke::default()
+        };
+        pixmap.stroke_path(
+            &path,
+            &paint(color),
+            &stroke,
+            tiny_skia::Transform::identity(),
+            None,
+        );
+    }
+}

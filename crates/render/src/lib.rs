@@ -16,6 +16,9 @@ mod font;
 
 pub use camera::Camera;
 pub use chart::{BarGroup, BarPanel, bar_chart, sweep_chart};
-pub use draw::{Item, Palette, Snapshot, draw_ground, draw_items, snapshot_bodies};
+pub use draw::{
+    Item, Palette, Snapshot, draw_arrow, draw_dot, draw_ground, draw_items, draw_ring,
+    snapshot_bodies,
+};
 pub use font::{draw_text, text_width};
 pub use tiny_skia::{Color, Pixmap};

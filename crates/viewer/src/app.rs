@@ -2,10 +2,12 @@
 
 use eframe::egui::{
     self, Color32, Key, PointerButton, Pos2, Rect, Sense, Stroke, TextureHandle, TextureOptions,
-    Vec2,
 };
 use glam::DVec2;
-use render::{Camera, Palette, Pixmap, draw_ground, draw_items, snapshot_bodies};
+use render::{
+    Camera, Palette, Pixmap, draw_arrow, draw_dot, draw_ground, draw_items, draw_ring,
+    snapshot_bodies,
+};
 use scenario::Terrain;
 use simbicon::ControlMode;
 
@@ -639,8 +641,63 @@ impl ViewerApp {
             }
             draw_items(pixmap, &snap.items, &camera, &palette);
         }
+        self.draw_overlays(&camera);
         self.camera = Some(camera);
         self.pixmap.as_ref()
+    }
+
+    /// World-space overlays, drawn into the pixmap: pushes, centre of mass and velocity, the
+    /// stance ankle, contacts.
+    fn draw_overlays(&mut self, camera: &Camera) {
+        let Some(pixmap) = self.pixmap.as_mut() else {
+            return;
+        };
+        let red = render::Color::from_rgba8(200, 40, 40, 255);
+        for p in &self.sim.pushes {
+            if let Ok(c) = self.sim.world.body_center(p.body) {
+                let tail = c - p.force.normalize_or_zero() * (0.2 + p.force.length() / 1000.0);
+                draw_arrow(pixmap, camera, tail, c, 3.0, red);
+            }
+        }
+        if self.controls.show_com {
+            let (com, v) = self.sim.center_of_mass();
+            draw_dot(pixmap, camera, com, 4.0, render::Color::BLACK);
+            draw_arrow(
+                pixmap,
+                camera,
+                com,
+                com + 0.3 * v,
+                2.0,
+                render::Color::BLACK,
+            );
+            let stance = self.sim.walker.controller().stance().index();
+            let ankle = self.sim.walker.observation().ankles[stance];
+            draw_ring(
+                pixmap,
+                camera,
+                ankle,
+                6.0,
+                render::Color::from_rgba8(120, 40, 160, 255),
+            );
+        }
+        if self.controls.show_contacts {
+            let per_step = self.sim.settings.time_step / f64::from(self.sim.settings.substeps);
+            for c in self.sim.world.contacts() {
+                for p in c.points() {
+                    draw_dot(pixmap, camera, p.point, 3.0, red);
+                    // 1 cm of line per 10 N.
+                    let force = p.normal_impulse / per_step;
+                    draw_arrow(
+                        pixmap,
+                        camera,
+                        p.point,
+                        p.point + c.normal * (force * 0.001).min(0.5),
+                        1.5,
+                        red,
+                    );
+                }
+            }
+        }
     }
 
     fn screenshot(&mut self) {
@@ -753,52 +810,6 @@ impl ViewerApp {
                 [to_screen(c), pos],
                 Stroke::new(1.5, Color32::from_rgb(40, 160, 90)),
             );
-        }
-        // Pushes in progress.
-        for p in &self.sim.pushes {
-            if let Ok(c) = self.sim.world.body_center(p.body) {
-                let tail = c - p.force.normalize_or_zero() * (0.2 + p.force.length() / 1000.0);
-                painter.arrow(
-                    to_screen(tail),
-                    to_screen(c) - to_screen(tail),
-                    Stroke::new(3.0, Color32::from_rgb(200, 40, 40)),
-                );
-            }
-        }
-        if self.controls.show_com {
-            let (com, v) = self.sim.center_of_mass();
-            let s = to_screen(com);
-            painter.circle_filled(s, 5.0, Color32::BLACK);
-            painter.arrow(
-                s,
-                to_screen(com + 0.3 * v) - s,
-                Stroke::new(2.0, Color32::BLACK),
-            );
-            let stance = self.sim.walker.controller().stance().index();
-            let ankle = self.sim.walker.observation().ankles[stance];
-            painter.circle_stroke(
-                to_screen(ankle),
-                7.0,
-                Stroke::new(2.0, Color32::from_rgb(120, 40, 160)),
-            );
-        }
-        if self.controls.show_contacts {
-            for c in self.sim.world.contacts() {
-                for p in c.points() {
-                    let s = to_screen(p.point);
-                    painter.circle_filled(s, 3.0, Color32::from_rgb(220, 30, 30));
-                    let force = p.normal_impulse / self.sim.settings.time_step
-                        * f64::from(self.sim.settings.substeps);
-                    painter.line_segment(
-                        [
-                            s,
-                            s + Vec2::new(c.normal.x as f32, -c.normal.y as f32)
-                                * (force as f32 * 0.05).min(60.0),
-                        ],
-                        Stroke::new(1.5, Color32::from_rgb(220, 30, 30)),
-                    );
-                }
-            }
         }
     }
 }
