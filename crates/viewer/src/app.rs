@@ -60,6 +60,8 @@ pub struct Controls {
     pub show_com: bool,
     /// Show contact points.
     pub show_contacts: bool,
+    /// Show the servo targets as a ghost pose.
+    pub show_targets: bool,
 }
 
 impl Default for Controls {
@@ -79,6 +81,7 @@ impl Default for Controls {
             throw_boxes: false,
             show_com: true,
             show_contacts: false,
+            show_targets: false,
         }
     }
 }
@@ -139,7 +142,16 @@ pub struct ViewerApp {
     camera: Option<Camera>,
     canvas_rect: Option<Rect>,
     screenshots: u32,
+    /// The last seconds as drawn items, for "Save GIF": (time, centre of mass, items).
+    recent: std::collections::VecDeque<(f64, DVec2, Vec<render::Item>)>,
+    /// The gait being edited in the table, if the editor is open.
+    pub edited_gait: Option<simbicon::Gait>,
+    /// Path typed in the file box.
+    pub file_path: String,
 }
+
+/// Seconds of recent frames kept for the GIF export.
+pub const GIF_SECONDS: f64 = 5.0;
 
 impl ViewerApp {
     /// A viewer around a simulation.
@@ -181,6 +193,9 @@ impl ViewerApp {
             camera: None,
             canvas_rect: None,
             screenshots: 0,
+            recent: std::collections::VecDeque::new(),
+            edited_gait: None,
+            file_path: String::new(),
         }
     }
 
@@ -481,6 +496,14 @@ impl ViewerApp {
         }
 
         ui.separator();
+        self.gait_editor(ui);
+        ui.separator();
+        self.files(ui);
+        ui.separator();
+        ui.checkbox(
+            &mut self.controls.show_targets,
+            "Joint targets (ghost limbs)",
+        );
         ui.checkbox(
             &mut self.controls.show_com,
             "Centre of mass, velocity, stance ankle",
@@ -612,6 +635,11 @@ impl ViewerApp {
         if resize {
             self.pixmap = Pixmap::new(width, height);
         }
+        let ghosts = if self.controls.show_targets {
+            self.ghost_items()
+        } else {
+            Vec::new()
+        };
         let pixmap = self.pixmap.as_mut()?;
         let palette = Palette::default();
         if let Err(e) = draw_ground(pixmap, &self.sim.world, &camera, &palette) {
@@ -628,6 +656,7 @@ impl ViewerApp {
                 render::Color::from_rgba8(150, 156, 166, 255)
             }
         };
+        draw_items(pixmap, &ghosts, &camera, &palette);
         if let Ok(mut snap) =
             snapshot_bodies(&self.sim.world, self.sim.walker.biped().bodies(), color)
         {
@@ -640,6 +669,24 @@ impl ViewerApp {
                 snap.items.extend(extra.items);
             }
             draw_items(pixmap, &snap.items, &camera, &palette);
+            let t = self.sim.world.time();
+            if self
+                .recent
+                .back()
+                .is_none_or(|(last, _, _)| t >= last + 0.05 || t < *last)
+            {
+                if self.recent.back().is_some_and(|(last, _, _)| t < *last) {
+                    self.recent.clear();
+                }
+                self.recent.push_back((t, com, snap.items));
+                while self
+                    .recent
+                    .front()
+                    .is_some_and(|(first, _, _)| *first < t - GIF_SECONDS)
+                {
+                    self.recent.pop_front();
+                }
+            }
         }
         self.draw_overlays(&camera);
         self.camera = Some(camera);
@@ -697,6 +744,217 @@ impl ViewerApp {
                     );
                 }
             }
+        }
+    }
+
+    /// The pose the servos are driving towards, as translucent items: each link placed by its
+    /// servo's target angle relative to its parent's target pose, from the root as it is.
+    pub fn ghost_items(&self) -> Vec<render::Item> {
+        let biped = self.sim.walker.biped();
+        let c = biped.character();
+        let world = &self.sim.world;
+        let n = c.links.len();
+        let mut angle: Vec<Option<f64>> = vec![None; n];
+        let mut xf: Vec<Option<physics2d::Transform>> = vec![None; n];
+        let Ok(root) = world.body_transform(biped.bodies()[c.root]) else {
+            return Vec::new();
+        };
+        angle[c.root] = world.body_angle(biped.bodies()[c.root]).ok();
+        xf[c.root] = Some(root);
+        for _ in 0..n {
+            for (j, joint) in c.joints.iter().enumerate() {
+                if xf[joint.child].is_some() {
+                    continue;
+                }
+                let (Some(pa), Some(pxf)) = (angle[joint.parent], xf[joint.parent]) else {
+                    continue;
+                };
+                let Ok(Some(servo)) = world.servo(biped.joints()[j]) else {
+                    return Vec::new();
+                };
+                let a = pa + servo.target_angle;
+                let anchor = pxf.apply(joint.anchor - c.links[joint.parent].center);
+                let q = physics2d::Rot::from_angle(a);
+                let p = anchor - q.rotate(joint.anchor - c.links[joint.child].center);
+                angle[joint.child] = Some(a);
+                xf[joint.child] = Some(physics2d::Transform { p, q });
+            }
+        }
+        let ghost = render::Color::from_rgba8(60, 170, 90, 70);
+        let mut items = Vec::new();
+        for (i, b) in biped.bodies().iter().enumerate() {
+            let Some(transform) = xf[i] else { continue };
+            if i == c.root {
+                continue;
+            }
+            for s in world.body_shapes(*b).unwrap_or_default() {
+                if let Ok(shape) = world.shape(s) {
+                    items.push(render::Item {
+                        shape: *shape,
+                        transform,
+                        color: ghost,
+                    });
+                }
+            }
+        }
+        items
+    }
+
+    /// Writes the last seconds as an animated GIF; returns the file name.
+    pub fn save_gif(&mut self, path: &std::path::Path) -> Result<usize, String> {
+        let (width, height) = (480u32, 300u32);
+        let file = std::fs::File::create(path)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let mut encoder =
+            gif::Encoder::new(file, width as u16, height as u16, &[]).map_err(|e| e.to_string())?;
+        encoder
+            .set_repeat(gif::Repeat::Infinite)
+            .map_err(|e| e.to_string())?;
+        let mut pixmap = Pixmap::new(width, height).ok_or("bad size")?;
+        let palette = Palette::default();
+        for (_, com, items) in &self.recent {
+            let camera = Camera {
+                center: DVec2::new(com.x, com.y.max(0.9)),
+                scale: f64::from(height) / 2.4,
+                width,
+                height,
+            };
+            draw_ground(&mut pixmap, &self.sim.world, &camera, &palette)
+                .map_err(|e| e.to_string())?;
+            draw_items(&mut pixmap, items, &camera, &palette);
+            let mut rgba = pixmap.data().to_vec();
+            let mut frame = gif::Frame::from_rgba_speed(width as u16, height as u16, &mut rgba, 20);
+            frame.delay = 5;
+            encoder.write_frame(&frame).map_err(|e| e.to_string())?;
+        }
+        Ok(self.recent.len())
+    }
+
+    fn files(&mut self, ui: &mut egui::Ui) {
+        ui.label("Files (path relative to the working folder)");
+        ui.text_edit_singleline(&mut self.file_path);
+        let path = std::path::PathBuf::from(self.file_path.trim());
+        ui.horizontal_wrapped(|ui| {
+            if ui.button("Open scenario").clicked() {
+                let r = scenario::Scenario::from_file(&path)
+                    .map_err(simbicon::Error::from)
+                    .and_then(|s| {
+                        let settings = Settings::from_scenario(&s, &s.character.name, &s.gait.name);
+                        let settings = Settings {
+                            character: if s.character.name == "biped7"
+                                || s.character.name == "human16"
+                            {
+                                settings.character.clone()
+                            } else {
+                                path.display().to_string()
+                            },
+                            ..settings
+                        };
+                        self.sim.apply_settings(settings)
+                    });
+                self.try_do(r);
+            }
+            if ui.button("Load character").clicked() {
+                let settings = Settings {
+                    character: path.display().to_string(),
+                    ..self.sim.settings.clone()
+                };
+                let r = self.sim.apply_settings(settings);
+                self.try_do(r);
+            }
+            if ui.button("Load gait").clicked() {
+                let r = self.sim.set_gait(&path.display().to_string());
+                self.try_do(r);
+            }
+            if ui.button("Save gait").clicked() {
+                let gait = self.sim.walker.controller().gait().to_toml();
+                match std::fs::write(&path, gait) {
+                    Ok(()) => self.message = Some(format!("saved the gait to {}", path.display())),
+                    Err(e) => self.error = Some(format!("cannot write {}: {e}", path.display())),
+                }
+            }
+            if ui.button("Save GIF (last 5 s)").clicked() {
+                let target = if path.as_os_str().is_empty() {
+                    std::path::PathBuf::from("biped2d.gif")
+                } else {
+                    path.clone()
+                };
+                match self.save_gif(&target) {
+                    Ok(n) => {
+                        self.message = Some(format!("saved {} ({n} frames)", target.display()))
+                    }
+                    Err(e) => self.error = Some(e),
+                }
+            }
+        });
+    }
+
+    fn gait_editor(&mut self, ui: &mut egui::Ui) {
+        let open = self.edited_gait.is_some();
+        if ui.selectable_label(open, "Edit the gait table").clicked() {
+            self.edited_gait = if open {
+                None
+            } else {
+                Some(self.sim.walker.controller().gait().clone())
+            };
+        }
+        let Some(gait) = self.edited_gait.as_mut() else {
+            return;
+        };
+        let mut apply = false;
+        for (i, st) in gait.states.iter_mut().enumerate() {
+            ui.collapsing(
+                format!("state {i} ({:?} stance, next {})", st.stance, st.next),
+                |ui| {
+                    match &mut st.end {
+                        simbicon::EndCondition::Time(d)
+                        | simbicon::EndCondition::TimeOrContact(d) => {
+                            ui.add(
+                                egui::DragValue::new(d)
+                                    .speed(0.005)
+                                    .range(0.01..=5.0)
+                                    .prefix("duration ")
+                                    .suffix(" s"),
+                            );
+                        }
+                        simbicon::EndCondition::Contact => {
+                            ui.label("ends at swing-foot contact");
+                        }
+                        simbicon::EndCondition::Never => {
+                            ui.label("never ends");
+                        }
+                    }
+                    ui.add(
+                        egui::DragValue::new(&mut st.com_distance_gain)
+                            .speed(0.01)
+                            .prefix("c_d ")
+                            .suffix(" rad/m"),
+                    );
+                    ui.add(
+                        egui::DragValue::new(&mut st.com_velocity_gain)
+                            .speed(0.01)
+                            .prefix("c_v ")
+                            .suffix(" rad s/m"),
+                    );
+                    egui::Grid::new(format!("targets{i}")).show(ui, |ui| {
+                        for (key, value) in st.targets.iter_mut() {
+                            ui.label(key.as_str());
+                            ui.add(egui::DragValue::new(value).speed(0.005).suffix(" rad"));
+                            ui.end_row();
+                        }
+                    });
+                },
+            );
+        }
+        ui.horizontal(|ui| {
+            apply = ui.button("Apply to the walker").clicked();
+            if ui.button("Revert").clicked() {
+                self.edited_gait = Some(self.sim.walker.controller().gait().clone());
+            }
+        });
+        if apply && let Some(g) = self.edited_gait.clone() {
+            let r = self.sim.walker.set_gait(g).map_err(simbicon::Error::from);
+            self.try_do(r);
         }
     }
 

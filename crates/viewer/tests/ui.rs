@@ -121,3 +121,62 @@ fn dragging_the_head_on_the_canvas_moves_it() {
     assert!(h.state().sim.drag.is_none(), "let go");
     assert!(moved.x > 0.1, "head moved {moved:?}");
 }
+
+#[test]
+fn ghost_limbs_gif_export_and_files() {
+    let mut h = harness();
+    h.run_steps(120);
+    // The ghost pose has one item per shape of every link but the root.
+    let ghosts = h.state().ghost_items();
+    let links = h.state().sim.walker.biped().character().links.len();
+    assert_eq!(ghosts.len(), links - 1);
+    h.get_by_label("Joint targets (ghost limbs)").click();
+    h.run_steps(2);
+    assert!(h.state().controls.show_targets);
+
+    let dir = std::env::temp_dir().join(format!("viewer-files-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let gif = dir.join("last.gif");
+    let frames = h.state_mut().save_gif(&gif).expect("gif");
+    assert!(frames >= 30, "{frames} frames kept");
+    assert_eq!(&std::fs::read(&gif).expect("gif")[..6], b"GIF89a");
+
+    // Save the running gait through the panel, then load a bad path: the error shows, the
+    // scene stays.
+    let saved = dir.join("saved_gait.toml");
+    h.state_mut().file_path = saved.display().to_string();
+    h.get_by_label("Save gait").click();
+    h.run_steps(2);
+    let text = std::fs::read_to_string(&saved).expect("saved");
+    simbicon::Gait::from_toml("saved", &text).expect("the saved gait parses");
+    let before = h.state().sim.settings.gait.clone();
+    h.state_mut().file_path = dir.join("missing.toml").display().to_string();
+    h.get_by_label("Load gait").click();
+    h.run_steps(2);
+    assert!(
+        h.state()
+            .error
+            .as_deref()
+            .is_some_and(|e| e.contains("missing.toml")),
+        "{:?}",
+        h.state().error
+    );
+    assert_eq!(h.state().sim.settings.gait, before);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn editing_the_gait_table_changes_the_walker() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Edit the gait table").click();
+    h.run_steps(2);
+    let edited = h.state_mut().edited_gait.as_mut().expect("editor open");
+    edited.states[0].com_velocity_gain = 0.77;
+    h.get_by_label("Apply to the walker").click();
+    h.run_steps(2);
+    assert_eq!(
+        h.state().sim.walker.controller().gait().states[0].com_velocity_gain,
+        0.77
+    );
+}
