@@ -6,7 +6,6 @@
 
 mod analytic;
 mod api;
-mod determinism;
 mod ragdoll;
 mod scenes;
 

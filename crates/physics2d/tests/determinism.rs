@@ -2,7 +2,7 @@
 //!
 //! CI runs this file in both profiles (`.ci/run`). If a change to the engine alters the
 //! physics on purpose, the golden hash below changes: run
-//! `cargo test --test physics determinism -- --nocapture`, check the scene still behaves, and
+//! `cargo test -p physics2d --test determinism -- --nocapture`, check the scene still behaves, and
 //! paste the printed hash into `GOLDEN_HASH`.
 
 use glam::DVec2;
