@@ -866,6 +866,14 @@ impl ViewerApp {
                 let r = self.sim.set_gait(&path.display().to_string());
                 self.try_do(r);
             }
+            if ui.button("Save scenario").clicked() {
+                match std::fs::write(&path, self.sim.settings.to_scenario_toml(30.0)) {
+                    Ok(()) => {
+                        self.message = Some(format!("saved the scenario to {}", path.display()))
+                    }
+                    Err(e) => self.error = Some(format!("cannot write {}: {e}", path.display())),
+                }
+            }
             if ui.button("Save gait").clicked() {
                 let gait = self.sim.walker.controller().gait().to_toml();
                 match std::fs::write(&path, gait) {

@@ -50,6 +50,50 @@ impl Default for Settings {
 }
 
 impl Settings {
+    /// The settings as a scenario file of `duration` seconds (TOML), to open later with
+    /// `biped2d view` or run with `biped2d simulate`.
+    #[must_use]
+    pub fn to_scenario_toml(&self, duration: f64) -> String {
+        let control = match self.control {
+            ControlMode::Servo => "servo",
+            ControlMode::Torque => "torque",
+        };
+        let mut s = format!(
+            "# Saved by the biped2d viewer.\nduration = {duration:?}\ncharacter = {:?}\ngait = {:?}\ntime_step = {:?}\nsubsteps = {}\ncontrol = \"{control}\"\nseed = {}\n",
+            self.character, self.gait, self.time_step, self.substeps, self.seed
+        );
+        let terrain = match self.terrain {
+            Terrain::Flat => "kind = \"flat\"\n".to_string(),
+            Terrain::Slope { start, angle_deg } => {
+                format!("kind = \"slope\"\nstart = {start:?}\nangle_deg = {angle_deg:?}\n")
+            }
+            Terrain::Step { start, height } => {
+                format!("kind = \"step\"\nstart = {start:?}\nheight = {height:?}\n")
+            }
+            Terrain::Stairs {
+                start,
+                rise,
+                run,
+                count,
+            } => format!(
+                "kind = \"stairs\"\nstart = {start:?}\nrise = {rise:?}\nrun = {run:?}\ncount = {count}\n"
+            ),
+            Terrain::Random {
+                start,
+                max_height,
+                min_length,
+                max_length,
+            } => format!(
+                "kind = \"random\"\nstart = {start:?}\nmax_height = {max_height:?}\nmin_length = {min_length:?}\nmax_length = {max_length:?}\n"
+            ),
+        };
+        s.push_str(&format!(
+            "\n[terrain]\n{terrain}friction = {:?}\n",
+            self.friction
+        ));
+        s
+    }
+
     /// The settings a scenario file describes (its schedule of pushes and balls is not replayed).
     #[must_use]
     pub fn from_scenario(s: &Scenario, character: &str, gait: &str) -> Settings {
@@ -496,6 +540,27 @@ mod tests {
         sim.throw_ball(DVec2::new(2.0, 1.0), DVec2::new(-5.0, 0.0), 0.1, 2.0)
             .expect("ball");
         assert_eq!(sim.projectiles.len(), balls_before + 1);
+    }
+
+    #[test]
+    fn saved_settings_read_back_as_a_scenario() {
+        let settings = Settings {
+            terrain: Terrain::Stairs {
+                start: 1.5,
+                rise: 0.1,
+                run: 0.3,
+                count: 10,
+            },
+            gait: "in_place".into(),
+            ..Settings::default()
+        };
+        let text = settings.to_scenario_toml(12.0);
+        let s = Scenario::from_toml("saved.toml", &text, std::path::Path::new("."))
+            .expect("a valid scenario");
+        assert_eq!(s.terrain, settings.terrain);
+        assert_eq!(s.gait.name, "in_place");
+        assert_eq!(s.duration, 12.0);
+        assert_eq!(s.substeps, settings.substeps);
     }
 
     #[test]
