@@ -11,28 +11,16 @@ use simbicon::Walker;
 
 use crate::Failure;
 
-fn link_color(name: &str, fade: f32) -> Color {
-    let (r, g, b) = if name.starts_with("left") {
-        (52.0, 101.0, 164.0)
-    } else if name.starts_with("right") {
-        (230.0, 145.0, 56.0)
-    } else {
-        (150.0, 156.0, 166.0)
-    };
-    let mix = |c: f32| (c * fade + 255.0 * (1.0 - fade)) as u8;
-    Color::from_rgba8(mix(r), mix(g), mix(b), 255)
-}
-
 /// The walker's links and anything else that moves (balls), as drawn items.
 fn items(world: &World, walker: &Walker, fade: f32) -> Result<Vec<Item>, Failure> {
     let links = &walker.biped().character().links;
     let mut snap = snapshot_bodies(world, walker.biped().bodies(), |i| {
-        link_color(&links[i].name, fade)
+        render::limb_color(&links[i].name, fade)
     })
     .map_err(|e| Failure::Other(e.to_string()))?;
     // Draw the far limbs (left) first so the near ones cover them.
     snap.items.sort_by_key(|it| {
-        if it.color == link_color("left", fade) {
+        if it.color == render::limb_color("left", fade) {
             0
         } else {
             1

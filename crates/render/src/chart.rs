@@ -44,6 +44,26 @@ fn rect(pixmap: &mut Pixmap, x: f32, y: f32, w: f32, h: f32, color: Color) {
     }
 }
 
+/// Horizontal grid lines with their values every `step` from 0 to `ymax`, the plot spanning
+/// `plot_h` px up from `base`.
+fn y_axis(pm: &mut Pixmap, left: f32, plot_w: f32, base: f32, plot_h: f32, ymax: f64, step: f64) {
+    let mut v = 0.0;
+    while v <= ymax + 1e-9 {
+        let y = base - (v / ymax) as f32 * plot_h;
+        rect(pm, left, y, plot_w, 1.0, grid());
+        let label = format!("{v:.0}");
+        draw_text(
+            pm,
+            &label,
+            left - 8.0 - text_width(&label, 1.5),
+            y - 5.0,
+            1.5,
+            ink(),
+        );
+        v += step;
+    }
+}
+
 fn nice_step(max: f64) -> f64 {
     let raw = max / 5.0;
     let mag = 10f64.powf(raw.log10().floor());
@@ -88,21 +108,7 @@ pub fn bar_chart(
         draw_text(&mut pm, &panel.title, left, y0, 2.0, ink());
         let base = y0 + 20.0 + panel_h;
         let to_y = |v: f64| base - (v / ymax) as f32 * panel_h;
-        let mut v = 0.0;
-        while v <= ymax + 1e-9 {
-            let y = to_y(v);
-            rect(&mut pm, left, y, plot_w, 1.0, grid());
-            let label = format!("{v:.0}");
-            draw_text(
-                &mut pm,
-                &label,
-                left - 8.0 - text_width(&label, 1.5),
-                y - 5.0,
-                1.5,
-                ink(),
-            );
-            v += step;
-        }
+        y_axis(&mut pm, left, plot_w, base, panel_h, ymax, step);
         draw_text(&mut pm, unit, 10.0, y0 + 20.0, 1.5, ink());
         let n = panel.groups.len().max(1) as f32;
         let group_w = plot_w / n;
@@ -154,21 +160,7 @@ pub fn sweep_chart(
     let max = points.iter().map(|p| p.1.abs()).fold(1.0, f64::max);
     let step = nice_step(max);
     let ymax = (max / step).ceil() * step;
-    let mut v = 0.0;
-    while v <= ymax + 1e-9 {
-        let y = base - (v / ymax) as f32 * plot_h;
-        rect(&mut pm, left, y, plot_w, 1.0, grid());
-        let label = format!("{v:.0}");
-        draw_text(
-            &mut pm,
-            &label,
-            left - 8.0 - text_width(&label, 1.5),
-            y - 5.0,
-            1.5,
-            ink(),
-        );
-        v += step;
-    }
+    y_axis(&mut pm, left, plot_w, base, plot_h, ymax, step);
     draw_text(&mut pm, "M", 10.0, 70.0, 1.5, ink());
     let n = points.len().max(1) as f32;
     let w = plot_w / n;

@@ -48,6 +48,22 @@ impl Default for Palette {
     }
 }
 
+/// The colour of a character's link by its name: left limbs blue, right limbs orange, the rest
+/// grey, lightened towards white by `1 - fade` (fade in 0..=1).
+#[must_use]
+pub fn limb_color(name: &str, fade: f32) -> Color {
+    let (r, g, b) = if name.starts_with("left") {
+        (52.0, 101.0, 164.0)
+    } else if name.starts_with("right") {
+        (230.0, 145.0, 56.0)
+    } else {
+        (150.0, 156.0, 166.0)
+    };
+    let f = fade.clamp(0.0, 1.0);
+    let mix = |c: f32| (c * f + 255.0 * (1.0 - f)) as u8;
+    Color::from_rgba8(mix(r), mix(g), mix(b), 255)
+}
+
 /// The shapes of `bodies` as they are now, coloured by `color`.
 pub fn snapshot_bodies(
     world: &World,

@@ -51,15 +51,7 @@ fn scene(character: &str) -> Pixmap {
     let palette = Palette::default();
     draw_ground(&mut pixmap, &world, &camera, &palette).expect("ground");
     let links = &c.links;
-    let color = |i: usize| {
-        if links[i].name.starts_with("left") {
-            Color::from_rgba8(52, 101, 164, 255)
-        } else if links[i].name.starts_with("right") {
-            Color::from_rgba8(230, 145, 56, 255)
-        } else {
-            Color::from_rgba8(150, 156, 166, 255)
-        }
-    };
+    let color = |i: usize| render::limb_color(&links[i].name, 1.0);
     let snap = snapshot_bodies(&world, biped.bodies(), color).expect("snapshot");
     draw_items(&mut pixmap, &snap.items, &camera, &palette);
     // Overlays as the viewer draws them: centre of mass with a velocity arrow, the left ankle.

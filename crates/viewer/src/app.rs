@@ -646,16 +646,7 @@ impl ViewerApp {
             self.error = Some(e.to_string());
         }
         let links = &self.sim.walker.biped().character().links;
-        let color = |i: usize| {
-            let name = &links[i].name;
-            if name.starts_with("left") {
-                render::Color::from_rgba8(52, 101, 164, 255)
-            } else if name.starts_with("right") {
-                render::Color::from_rgba8(230, 145, 56, 255)
-            } else {
-                render::Color::from_rgba8(150, 156, 166, 255)
-            }
-        };
+        let color = |i: usize| render::limb_color(&links[i].name, 1.0);
         draw_items(pixmap, &ghosts, &camera, &palette);
         if let Ok(mut snap) =
             snapshot_bodies(&self.sim.world, self.sim.walker.biped().bodies(), color)
