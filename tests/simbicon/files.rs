@@ -162,3 +162,36 @@ fn a_saved_gait_reads_back_the_same() {
         assert_eq!(again.swing_hip_limits, g.swing_hip_limits);
     }
 }
+
+#[test]
+fn scaled_characters_keep_their_joints_together() {
+    let human = Character::builtin("human16").expect("human16");
+    let long = human.scaled(1.2, 1.5).expect("scaled");
+    let hip = |c: &Character| c.joints[c.hips[0]].anchor.y;
+    assert!((hip(&long) - 1.2 * hip(&human)).abs() < 1e-12);
+    assert!((long.links[long.root].mass - 1.5 * human.links[human.root].mass).abs() < 1e-12);
+    // The head rose with the hips.
+    let head = |c: &Character| c.links[c.link_index("head").expect("head")].center.y;
+    assert!((head(&long) - head(&human) - 0.2 * hip(&human)).abs() < 1e-12);
+    assert!(human.scaled(3.0, 1.0).is_err());
+    // It still walks.
+    let mut world = physics2d::World::new(physics2d::WorldDef {
+        substeps: 2,
+        ..physics2d::WorldDef::default()
+    })
+    .expect("world");
+    physics2d::samples::flat_ground(&mut world, 50.0, 1.0).expect("ground");
+    let walk = Gait::builtin_for("human16", "walk").expect("walk");
+    let mut walker = simbicon::Walker::spawn(
+        &mut world,
+        &long,
+        walk,
+        ControlMode::Servo,
+        &simbicon::SpawnOptions::default(),
+    )
+    .expect("walker");
+    for _ in 0..(240 * 10) {
+        walker.step(&mut world, 1.0 / 240.0).expect("step");
+    }
+    assert!(!walker.has_fallen(), "the long-legged human fell");
+}

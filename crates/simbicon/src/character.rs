@@ -278,6 +278,91 @@ impl Character {
     pub fn total_mass(&self) -> f64 {
         self.links.iter().map(|l| l.mass).sum()
     }
+
+    /// A copy with legs `leg_scale` times as long (heights below the hips scale, everything
+    /// above moves up with them; leg masses scale with length and inertias with its cube) and
+    /// the root link `torso_mass_scale` times as heavy. For body-proportion experiments; both
+    /// factors must be in 0.5..=2.
+    pub fn scaled(&self, leg_scale: f64, torso_mass_scale: f64) -> Result<Character, LoadError> {
+        let file = format!("{} (scaled)", self.name);
+        for (key, v) in [
+            ("leg_scale", leg_scale),
+            ("torso_mass_scale", torso_mass_scale),
+        ] {
+            if !(v.is_finite() && (0.5..=2.0).contains(&v)) {
+                return Err(LoadError::new(
+                    &file,
+                    key,
+                    format!("must be between 0.5 and 2, got {v}"),
+                ));
+            }
+        }
+        let hip_y = self.joints[self.hips[0]].anchor.y;
+        let is_leg = |mut i: usize| loop {
+            if let Some(j) = self.joints.iter().find(|j| j.child == i) {
+                if self.hips.iter().any(|&h| self.joints[h].child == i) {
+                    return true;
+                }
+                i = j.parent;
+            } else {
+                return false;
+            }
+        };
+        let map = |p: DVec2, leg: bool| {
+            if leg {
+                DVec2::new(p.x, p.y * leg_scale)
+            } else {
+                p + DVec2::new(0.0, hip_y * (leg_scale - 1.0))
+            }
+        };
+        let mut out = self.clone();
+        for (i, link) in out.links.iter_mut().enumerate() {
+            let leg = is_leg(i);
+            link.center = map(link.center, leg);
+            link.shape = match &link.shape {
+                LinkShape::Box {
+                    center,
+                    half_extents,
+                } => LinkShape::Box {
+                    center: map(*center, leg),
+                    half_extents: if leg {
+                        DVec2::new(half_extents.x, half_extents.y * leg_scale)
+                    } else {
+                        *half_extents
+                    },
+                },
+                LinkShape::Capsule {
+                    point1,
+                    point2,
+                    radius,
+                } => LinkShape::Capsule {
+                    point1: map(*point1, leg),
+                    point2: map(*point2, leg),
+                    radius: *radius,
+                },
+                LinkShape::Circle { center, radius } => LinkShape::Circle {
+                    center: map(*center, leg),
+                    radius: *radius,
+                },
+                LinkShape::Polygon { points } => LinkShape::Polygon {
+                    points: points.iter().map(|p| map(*p, leg)).collect(),
+                },
+            };
+            if leg {
+                link.mass *= leg_scale;
+                link.inertia *= leg_scale.powi(3);
+            }
+            if i == out.root {
+                link.mass *= torso_mass_scale;
+                link.inertia *= torso_mass_scale;
+            }
+        }
+        // Both maps agree at the hips, so a hip's anchor may take either.
+        for j in &mut out.joints {
+            j.anchor = map(j.anchor, is_leg(j.child));
+        }
+        Ok(out)
+    }
 }
 
 fn build(file: &str, raw: RawCharacter) -> Result<Character, LoadError> {

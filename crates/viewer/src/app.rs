@@ -369,6 +369,34 @@ impl ViewerApp {
                 self.sim.set_desired_speed(speed);
             }
         }
+        ui.horizontal(|ui| {
+            let mut legs = self.sim.settings.leg_scale;
+            let mut torso = self.sim.settings.torso_mass_scale;
+            let a = ui.add(
+                egui::DragValue::new(&mut legs)
+                    .range(0.5..=2.0)
+                    .speed(0.01)
+                    .prefix("legs x"),
+            );
+            let b = ui.add(
+                egui::DragValue::new(&mut torso)
+                    .range(0.5..=2.0)
+                    .speed(0.01)
+                    .prefix("torso mass x"),
+            );
+            if (a.changed() || b.changed())
+                && (legs != self.sim.settings.leg_scale
+                    || torso != self.sim.settings.torso_mass_scale)
+            {
+                let settings = Settings {
+                    leg_scale: legs,
+                    torso_mass_scale: torso,
+                    ..self.sim.settings.clone()
+                };
+                let r = self.sim.apply_settings(settings);
+                self.try_do(r);
+            }
+        });
         let mut torque = self.sim.settings.control == ControlMode::Torque;
         if ui
             .checkbox(&mut torque, "Explicit PD torques (needs a small step)")
@@ -939,6 +967,47 @@ impl ViewerApp {
                         for (key, value) in st.targets.iter_mut() {
                             ui.label(key.as_str());
                             ui.add(egui::DragValue::new(value).speed(0.005).suffix(" rad"));
+                            match st.gains.get_mut(key) {
+                                Some(g) => {
+                                    ui.add(
+                                        egui::DragValue::new(&mut g.kp)
+                                            .speed(1.0)
+                                            .range(0.0..=5000.0)
+                                            .prefix("kp "),
+                                    );
+                                    ui.add(
+                                        egui::DragValue::new(&mut g.kd)
+                                            .speed(0.1)
+                                            .range(0.0..=500.0)
+                                            .prefix("kd "),
+                                    );
+                                }
+                                None => {
+                                    ui.label("default gains");
+                                }
+                            }
+                            ui.end_row();
+                        }
+                        // Overrides of joints without a target (e.g. the torso's gains).
+                        for (key, g) in st
+                            .gains
+                            .iter_mut()
+                            .filter(|(k, _)| !st.targets.contains_key(*k))
+                        {
+                            ui.label(key.as_str());
+                            ui.label("");
+                            ui.add(
+                                egui::DragValue::new(&mut g.kp)
+                                    .speed(1.0)
+                                    .range(0.0..=5000.0)
+                                    .prefix("kp "),
+                            );
+                            ui.add(
+                                egui::DragValue::new(&mut g.kd)
+                                    .speed(0.1)
+                                    .range(0.0..=500.0)
+                                    .prefix("kd "),
+                            );
                             ui.end_row();
                         }
                     });

@@ -31,6 +31,10 @@ pub struct Settings {
     pub control: ControlMode,
     /// Desired forward speed (m/s) for gaits that take one.
     pub desired_speed: f64,
+    /// Leg length factor (0.5..=2; see `Character::scaled`).
+    pub leg_scale: f64,
+    /// Torso (root link) mass factor (0.5..=2).
+    pub torso_mass_scale: f64,
 }
 
 impl Default for Settings {
@@ -45,6 +49,8 @@ impl Default for Settings {
             substeps: scenario::DEFAULT_SUBSTEPS,
             control: ControlMode::Servo,
             desired_speed: 0.0,
+            leg_scale: 1.0,
+            torso_mass_scale: 1.0,
         }
     }
 }
@@ -107,6 +113,8 @@ impl Settings {
             substeps: s.substeps,
             control: s.control,
             desired_speed: 0.0,
+            leg_scale: 1.0,
+            torso_mass_scale: 1.0,
         }
     }
 }
@@ -174,7 +182,10 @@ pub const HISTORY_SECONDS: f64 = 10.0;
 
 fn load(settings: &Settings) -> Result<(Character, Gait), simbicon::Error> {
     let base = std::path::Path::new(".");
-    let character = Character::load(&settings.character, base)?;
+    let mut character = Character::load(&settings.character, base)?;
+    if settings.leg_scale != 1.0 || settings.torso_mass_scale != 1.0 {
+        character = character.scaled(settings.leg_scale, settings.torso_mass_scale)?;
+    }
     let gait = Gait::load(&settings.gait, &character.name, base)?;
     Ok((character, gait))
 }
@@ -561,6 +572,34 @@ mod tests {
         assert_eq!(s.gait.name, "in_place");
         assert_eq!(s.duration, 12.0);
         assert_eq!(s.substeps, settings.substeps);
+    }
+
+    #[test]
+    fn body_proportions_rebuild_the_character() {
+        let normal = Sim::new(Settings::default(), 0.0).expect("sim");
+        let long = Sim::new(
+            Settings {
+                leg_scale: 1.2,
+                torso_mass_scale: 1.3,
+                ..Settings::default()
+            },
+            0.0,
+        )
+        .expect("sim");
+        let pelvis = |s: &Sim| {
+            s.world
+                .body_center(s.walker.biped().body("pelvis").expect("pelvis"))
+                .expect("c")
+                .y
+        };
+        assert!(
+            pelvis(&long) > pelvis(&normal) + 0.15,
+            "{} vs {}",
+            pelvis(&long),
+            pelvis(&normal)
+        );
+        let mass = |s: &Sim| s.walker.biped().character().total_mass();
+        assert!(mass(&long) > mass(&normal));
     }
 
     #[test]
