@@ -1,5 +1,6 @@
-//! Golden images of the renderer: biped7 and human16 standing at the foot of a 10 degree slope,
-//! with the viewer's overlays (centre of mass and velocity, stance ankle).
+//! Golden images of the renderer: biped7 and human16 standing on a 10 degree slope (settled
+//! there for 0.5 s by the standing gait), with the viewer's overlays (centre of mass and
+//! velocity, stance ankle).
 //!
 //! The images are compared pixel by pixel with `tests/golden/*.png` (a channel may differ by at
 //! most 2 levels on at most 0.1 % of pixels, for anti-aliasing differences across machines). To
@@ -37,16 +38,27 @@ fn scene(character: &str) -> Pixmap {
         )
         .expect("slope");
     let c = simbicon::Character::builtin(character).expect("character");
-    let biped = simbicon::Biped::spawn(
+    // Stand the character on the slope: spawn it just above the slope under its heels and let
+    // the standing gait settle it for 0.5 s.
+    let x = 0.6;
+    let start = DVec2::new(x, (x + 0.2) * a.tan() + 0.03);
+    let stand = simbicon::Gait::builtin_for(character, "stand").expect("stand");
+    let mut walker = simbicon::Walker::spawn(
         &mut world,
         &c,
+        stand,
+        simbicon::ControlMode::Servo,
         &simbicon::SpawnOptions {
-            position: DVec2::new(-0.6, 0.0),
+            position: start,
             ..Default::default()
         },
     )
     .expect("spawn");
-    let camera = Camera::framing(DVec2::new(-1.5, -0.2), DVec2::new(1.5, 1.9), 0.1, 480, 360);
+    for _ in 0..120 {
+        walker.step(&mut world, 1.0 / 240.0).expect("step");
+    }
+    let biped = walker.biped();
+    let camera = Camera::framing(DVec2::new(-0.9, -0.1), DVec2::new(2.1, 2.2), 0.1, 480, 360);
     let mut pixmap = Pixmap::new(480, 360).expect("pixmap");
     let palette = Palette::default();
     draw_ground(&mut pixmap, &world, &camera, &palette).expect("ground");
@@ -65,7 +77,7 @@ fn scene(character: &str) -> Pixmap {
         2.0,
         Color::BLACK,
     );
-    let ankle = c.joints[c.ankles[0]].anchor + DVec2::new(-0.6, 0.0);
+    let ankle = walker.observation().ankles[0];
     draw_ring(
         &mut pixmap,
         &camera,
@@ -114,11 +126,11 @@ fn check(name: &str, pixmap: &Pixmap) {
 }
 
 #[test]
-fn human16_at_the_foot_of_a_slope() {
+fn human16_standing_on_a_slope() {
     check("human16_slope", &scene("human16"));
 }
 
 #[test]
-fn biped7_at_the_foot_of_a_slope() {
+fn biped7_standing_on_a_slope() {
     check("biped7_slope", &scene("biped7"));
 }
