@@ -84,6 +84,16 @@ pub fn snapshot_bodies(
     Ok(Snapshot { items })
 }
 
+/// A straight path between two world points (m), in pixels.
+fn line_path(camera: &Camera, a: DVec2, b: DVec2) -> Option<tiny_skia::Path> {
+    let (ax, ay) = camera.to_screen(a);
+    let (bx, by) = camera.to_screen(b);
+    let mut pb = PathBuilder::new();
+    pb.move_to(ax, ay);
+    pb.line_to(bx, by);
+    pb.finish()
+}
+
 fn paint(color: Color) -> Paint<'static> {
     let mut p = Paint::default();
     p.set_color(color);
@@ -133,10 +143,7 @@ pub fn draw_ground(
                         None,
                     );
                 }
-                let mut pb = PathBuilder::new();
-                pb.move_to(a.0, a.1);
-                pb.line_to(c.0, c.1);
-                if let Some(path) = pb.finish() {
+                if let Some(path) = line_path(camera, p1, p2) {
                     pixmap.stroke_path(
                         &path,
                         &paint(palette.ground_line),
@@ -177,21 +184,17 @@ pub fn draw_items(pixmap: &mut Pixmap, items: &[Item], camera: &Camera, palette:
                     pixmap.stroke_path(&path, &paint(palette.outline), &outline, id, None);
                 }
                 // A spoke shows the rotation.
-                let (ex, ey) = camera.to_screen(xf.apply(c.center + DVec2::new(c.radius, 0.0)));
-                let mut pb = PathBuilder::new();
-                pb.move_to(x, y);
-                pb.line_to(ex, ey);
-                if let Some(path) = pb.finish() {
+                let spoke = line_path(
+                    camera,
+                    xf.apply(c.center),
+                    xf.apply(c.center + DVec2::new(c.radius, 0.0)),
+                );
+                if let Some(path) = spoke {
                     pixmap.stroke_path(&path, &paint(palette.outline), &outline, id, None);
                 }
             }
             Shape::Capsule(c) => {
-                let (ax, ay) = camera.to_screen(xf.apply(c.center1));
-                let (bx, by) = camera.to_screen(xf.apply(c.center2));
-                let mut pb = PathBuilder::new();
-                pb.move_to(ax, ay);
-                pb.line_to(bx, by);
-                if let Some(path) = pb.finish() {
+                if let Some(path) = line_path(camera, xf.apply(c.center1), xf.apply(c.center2)) {
                     let width = 2.0 * c.radius as f32 * scale;
                     let border = Stroke {
                         width: width + 2.4,
@@ -224,12 +227,7 @@ pub fn draw_items(pixmap: &mut Pixmap, items: &[Item], camera: &Camera, palette:
                 }
             }
             Shape::Segment(s) => {
-                let (ax, ay) = camera.to_screen(xf.apply(s.point1));
-                let (bx, by) = camera.to_screen(xf.apply(s.point2));
-                let mut pb = PathBuilder::new();
-                pb.move_to(ax, ay);
-                pb.line_to(bx, by);
-                if let Some(path) = pb.finish() {
+                if let Some(path) = line_path(camera, xf.apply(s.point1), xf.apply(s.point2)) {
                     pixmap.stroke_path(
                         &path,
                         &paint(item.color),

@@ -149,6 +149,18 @@ impl Biped {
         obs: &mut Observation,
         applied: &[f64],
     ) -> Result<(), PhysicsError> {
+        self.observe_motion(world, obs, applied)?;
+        obs.foot_contact = self.ground_contacts(world).feet;
+        Ok(())
+    }
+
+    /// Everything of [`Biped::observe`] but the foot contacts.
+    fn observe_motion(
+        &self,
+        world: &World,
+        obs: &mut Observation,
+        applied: &[f64],
+    ) -> Result<(), PhysicsError> {
         for (i, b) in self.bodies.iter().enumerate() {
             obs.link_angles[i] = world.body_angle(*b)?;
             obs.link_rates[i] = world.angular_velocity(*b)?;
@@ -168,58 +180,54 @@ impl Biped {
             let local = ankle.anchor - self.character.links[ankle.child].center;
             obs.ankles[side.index()] = world.body_transform(foot)?.apply(local);
         }
-        obs.foot_contact = self.foot_contacts(world);
         Ok(())
     }
 
-    /// Whether each foot (left, right) touches something that is not part of the character.
+    /// One pass over the world's contacts: which feet touch something that is not part of the
+    /// character, and whether any other link touches a static body.
     #[must_use]
-    pub fn foot_contacts(&self, world: &World) -> [bool; 2] {
+    pub fn ground_contacts(&self, world: &World) -> GroundContacts {
         let feet = [
             self.bodies[self.character.feet[0]],
             self.bodies[self.character.feet[1]],
         ];
-        let mut out = [false, false];
+        let mut out = GroundContacts::default();
         for c in world.contacts() {
-            for (s, foot) in feet.iter().enumerate() {
-                let other = if c.body_a == *foot {
-                    c.body_b
-                } else if c.body_b == *foot {
-                    c.body_a
-                } else {
-                    continue;
-                };
-                if !self.is_mine(other) {
-                    out[s] = true;
-                }
+            let (mine, other) = if self.is_mine(c.body_a) {
+                (c.body_a, c.body_b)
+            } else if self.is_mine(c.body_b) {
+                (c.body_b, c.body_a)
+            } else {
+                continue;
+            };
+            if self.is_mine(other) {
+                continue;
+            }
+            if let Some(s) = feet.iter().position(|f| *f == mine) {
+                out.feet[s] = true;
+            } else if world.body_type(other) == Ok(BodyType::Static) {
+                out.link_on_ground = true;
             }
         }
         out
     }
 
+    /// Whether each foot (left, right) touches something that is not part of the character.
+    #[must_use]
+    pub fn foot_contacts(&self, world: &World) -> [bool; 2] {
+        self.ground_contacts(world).feet
+    }
+
+    fn tilted_over(&self, world: &World) -> bool {
+        world
+            .body_angle(self.bodies[self.character.root])
+            .is_ok_and(|a| a.abs() > std::f64::consts::FRAC_PI_2)
+    }
+
     /// Fallen: a link other than a foot touches a static body, or the root tilts past 90 degrees.
     #[must_use]
     pub fn fallen(&self, world: &World) -> bool {
-        if let Ok(angle) = world.body_angle(self.bodies[self.character.root])
-            && angle.abs() > std::f64::consts::FRAC_PI_2
-        {
-            return true;
-        }
-        let feet = [
-            self.bodies[self.character.feet[0]],
-            self.bodies[self.character.feet[1]],
-        ];
-        world.contacts().any(|c| {
-            let (mine, other) = if self.is_mine(c.body_a) {
-                (c.body_a, c.body_b)
-            } else {
-                (c.body_b, c.body_a)
-            };
-            self.is_mine(mine)
-                && !feet.contains(&mine)
-                && !self.is_mine(other)
-                && world.body_type(other) == Ok(BodyType::Static)
-        })
+        self.tilted_over(world) || self.ground_contacts(world).link_on_ground
     }
 
     /// Carries out one command per joint: torques for the next step, or servo settings. Writes
@@ -259,6 +267,15 @@ impl Biped {
     }
 }
 
+/// What the character touches, from [`Biped::ground_contacts`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GroundContacts {
+    /// Each foot (left, right) touches something that is not part of the character.
+    pub feet: [bool; 2],
+    /// A link other than a foot touches a static body.
+    pub link_on_ground: bool,
+}
+
 /// Something that happened in a step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Event {
@@ -296,7 +313,10 @@ pub struct Walker {
     applied: Vec<f64>,
     /// Zero torque on every joint: what a fallen walker gets.
     limp: Vec<JointCommand>,
+    /// Foot contacts after the last step, for strike events (starts true: no strike at spawn).
     contacts_before: [bool; 2],
+    /// Foot contacts after the last step as the controller sees them (none before the first).
+    observed_contacts: [bool; 2],
     fallen: bool,
     events: Vec<Event>,
 }
@@ -324,6 +344,7 @@ impl Walker {
             biped,
             controller,
             contacts_before: [true, true],
+            observed_contacts: [false, false],
             fallen: false,
             events: Vec::with_capacity(8),
         })
@@ -388,8 +409,10 @@ impl Walker {
     /// ground.
     pub fn step(&mut self, world: &mut World, dt: f64) -> Result<&[Event], PhysicsError> {
         self.events.clear();
+        // The world has not changed since the contacts were read after the last step.
         self.biped
-            .observe(world, &mut self.observation, &self.applied)?;
+            .observe_motion(world, &mut self.observation, &self.applied)?;
+        self.observation.foot_contact = self.observed_contacts;
         if let Some((from, to)) = self.controller.update(&self.observation, dt) {
             self.events.push(Event::StateChanged {
                 time: world.time(),
@@ -404,7 +427,8 @@ impl Walker {
         };
         self.biped.apply(world, commands, &mut self.applied)?;
         world.step(dt)?;
-        let contacts = self.biped.foot_contacts(world);
+        let ground = self.biped.ground_contacts(world);
+        let contacts = ground.feet;
         for side in [Side::Left, Side::Right] {
             let i = side.index();
             if contacts[i] && !self.contacts_before[i] {
@@ -417,7 +441,8 @@ impl Walker {
             }
         }
         self.contacts_before = contacts;
-        if !self.fallen && self.biped.fallen(world) {
+        self.observed_contacts = contacts;
+        if !self.fallen && (ground.link_on_ground || self.biped.tilted_over(world)) {
             self.fallen = true;
             self.events.push(Event::Fell { time: world.time() });
         }

@@ -43,7 +43,7 @@ mod controller;
 mod error;
 mod gait;
 
-pub use adapter::{Biped, Event, SpawnOptions, Walker};
+pub use adapter::{Biped, Event, GroundContacts, SpawnOptions, Walker};
 pub use character::{Character, Gains, Joint, Link, LinkShape, Side};
 pub use controller::{ControlMode, Controller, Feedback, JointCommand, Observation, ServoCommand};
 pub use error::{Checker, LoadError, MAX_FILE_BYTES, parse_toml, read_text};

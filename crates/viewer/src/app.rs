@@ -611,29 +611,23 @@ impl ViewerApp {
         };
         let height = (ui.available_height() - 8.0).max(150.0);
         let width = (ui.available_width() / 3.0 - 8.0).max(100.0);
+        let plot = |id: &str| {
+            Plot::new(id)
+                .width(width)
+                .height(height)
+                .legend(Legend::default())
+        };
         ui.horizontal(|ui| {
-            Plot::new("speed")
-                .width(width)
-                .height(height)
-                .legend(Legend::default())
-                .show(ui, |p| {
-                    p.line(Line::new("COM speed (m/s)", series(&|x| x.speed)));
-                });
-            Plot::new("angle")
-                .width(width)
-                .height(height)
-                .legend(Legend::default())
-                .show(ui, |p| {
-                    p.line(Line::new("angle (rad)", series(&|x| x.angle)));
-                    p.line(Line::new("servo target (rad)", series(&|x| x.target)));
-                });
-            Plot::new("torque")
-                .width(width)
-                .height(height)
-                .legend(Legend::default())
-                .show(ui, |p| {
-                    p.line(Line::new("torque (N m)", series(&|x| x.torque)));
-                });
+            plot("speed").show(ui, |p| {
+                p.line(Line::new("COM speed (m/s)", series(&|x| x.speed)))
+            });
+            plot("angle").show(ui, |p| {
+                p.line(Line::new("angle (rad)", series(&|x| x.angle)));
+                p.line(Line::new("servo target (rad)", series(&|x| x.target)));
+            });
+            plot("torque").show(ui, |p| {
+                p.line(Line::new("torque (N m)", series(&|x| x.torque)))
+            });
         });
     }
 
