@@ -112,18 +112,71 @@ impl World {
             pair_buffer,
             ..
         } = self;
+        let mut moved = false;
         for shape in shapes.iter_mut().filter(|s| s.alive) {
             let body = &bodies[shape.body as usize];
             if body.body_type != crate::BodyType::Static {
                 shape.aabb = shape
-                    .geometry
+                    .core
                     .aabb(body.transform())
                     .expanded(crate::SPECULATIVE_DISTANCE);
+                if !shape.fat_aabb.contains(&shape.aabb) {
+                    shape.fat_aabb = shape.aabb.expanded(crate::AABB_MARGIN);
+                    moved = true;
+                }
             }
         }
+        if moved || broad_phase.dirty {
+            Self::find_pairs(
+                shapes,
+                bodies,
+                joints,
+                broad_phase,
+                contacts,
+                contacts_scratch,
+                pair_buffer,
+            );
+        }
+
+        for c in contacts.iter_mut() {
+            let (sa, sb) = (&shapes[c.shape_a as usize], &shapes[c.shape_b as usize]);
+            c.friction = (sa.friction * sb.friction).sqrt();
+            if !sa.aabb.overlaps(&sb.aabb) {
+                // Farther apart than twice the speculative distance: no manifold points.
+                c.manifold = Manifold::default();
+                continue;
+            }
+            let xa = bodies[c.body_a as usize].transform();
+            let xb = bodies[c.body_b as usize].transform();
+            let ca = place(&sa.core, xa.p, xa.q);
+            let cb = place(&sb.core, xb.p, xb.q);
+            let mut m = collide(&ca, &cb);
+            // Carry impulses over by feature id.
+            for p in &mut m.points[..m.count] {
+                if let Some(o) = c.manifold.points().iter().find(|o| o.id == p.id) {
+                    p.normal_impulse = o.normal_impulse;
+                    p.tangent_impulse = o.tangent_impulse;
+                }
+            }
+            c.manifold = m;
+        }
+    }
+
+    /// The pairs whose broad-phase boxes overlap, merged with the existing contacts (sorted by
+    /// key, so persisting contacts keep their manifolds and impulses).
+    #[allow(clippy::too_many_arguments)]
+    fn find_pairs(
+        shapes: &[ShapeRecord],
+        bodies: &[Body],
+        joints: &[JointRecord],
+        broad_phase: &mut crate::collision::broad_phase::BroadPhase,
+        contacts: &mut Vec<Contact>,
+        contacts_scratch: &mut Vec<Contact>,
+        pair_buffer: &mut Vec<u64>,
+    ) {
         pair_buffer.clear();
         broad_phase.update_pairs(
-            |s| shapes[s as usize].aabb,
+            |s| shapes[s as usize].fat_aabb,
             |a, b| {
                 if should_collide(shapes, bodies, joints, a, b) {
                     pair_buffer.push(pair_key(a, b));
@@ -158,24 +211,6 @@ impl World {
             }
         }
         std::mem::swap(contacts, contacts_scratch);
-
-        for c in contacts.iter_mut() {
-            let (sa, sb) = (&shapes[c.shape_a as usize], &shapes[c.shape_b as usize]);
-            c.friction = (sa.friction * sb.friction).sqrt();
-            let xa = bodies[c.body_a as usize].transform();
-            let xb = bodies[c.body_b as usize].transform();
-            let ca = place(&sa.core, xa.p, xa.q);
-            let cb = place(&sb.core, xb.p, xb.q);
-            let mut m = collide(&ca, &cb);
-            // Carry impulses over by feature id.
-            for p in &mut m.points[..m.count] {
-                if let Some(o) = c.manifold.points().iter().find(|o| o.id == p.id) {
-                    p.normal_impulse = o.normal_impulse;
-                    p.tangent_impulse = o.tangent_impulse;
-                }
-            }
-            c.manifold = m;
-        }
     }
 
     /// Touching shape pairs (a manifold point within the linear slop, 0.005 m), as of the last

@@ -13,7 +13,7 @@ use glam::DVec2;
 use crate::contact::Contact;
 use crate::math::{cross, cross_sv, right_perp};
 use crate::softness::Softness;
-use crate::solver::{BodyState, StepContext};
+use crate::solver::{BodyState, StepContext, state_pair};
 
 #[derive(Clone, Copy, Debug, Default)]
 struct ConstraintPoint {
@@ -121,7 +121,7 @@ impl ContactConstraint {
     }
 
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
-        let (mut sa, mut sb) = (states[self.body_a as usize], states[self.body_b as usize]);
+        let (sa, sb) = state_pair(states, self.body_a, self.body_b);
         let tangent = right_perp(self.normal);
         for cp in &self.points[..self.count] {
             let p = cp.normal_impulse * self.normal + cp.tangent_impulse * tangent;
@@ -130,12 +130,10 @@ impl ContactConstraint {
             sb.w += self.inv_i_b * cross(cp.anchor_b, p);
             sb.v += self.inv_mass_b * p;
         }
-        states[self.body_a as usize] = sa;
-        states[self.body_b as usize] = sb;
     }
 
     pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
-        let (mut sa, mut sb) = (states[self.body_a as usize], states[self.body_b as usize]);
+        let (sa, sb) = state_pair(states, self.body_a, self.body_b);
         let (ma, ia, mb, ib) = (self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b);
         let normal = self.normal;
         let tangent = right_perp(normal);
@@ -190,15 +188,13 @@ impl ContactConstraint {
         sa.w = wa;
         sb.v = vb;
         sb.w = wb;
-        states[self.body_a as usize] = sa;
-        states[self.body_b as usize] = sb;
     }
 
     pub(crate) fn apply_restitution(&mut self, states: &mut [BodyState], ctx: &StepContext) {
         if self.restitution == 0.0 {
             return;
         }
-        let (mut sa, mut sb) = (states[self.body_a as usize], states[self.body_b as usize]);
+        let (sa, sb) = state_pair(states, self.body_a, self.body_b);
         let (ma, ia, mb, ib) = (self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b);
         let normal = self.normal;
         for cp in &mut self.points[..self.count] {
@@ -219,8 +215,6 @@ impl ContactConstraint {
             sb.v += mb * p;
             sb.w += ib * cross(rb, p);
         }
-        states[self.body_a as usize] = sa;
-        states[self.body_b as usize] = sb;
     }
 
     /// Writes the impulses back into the contact's manifold for the next step's warm start.

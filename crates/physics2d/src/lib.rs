@@ -82,3 +82,8 @@ pub const LINEAR_SLOP: f64 = 0.005;
 
 /// Contact points are kept while the gap is below this (m): speculative contacts.
 pub const SPECULATIVE_DISTANCE: f64 = 4.0 * LINEAR_SLOP;
+
+/// How far the broad phase's box of a moving shape reaches beyond its tight box (m), as
+/// Box2D's `B2_AABB_MARGIN`: pairs are searched again only when a shape leaves its enlarged
+/// box.
+pub const AABB_MARGIN: f64 = 0.1;

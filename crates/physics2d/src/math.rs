@@ -54,18 +54,51 @@ impl Rot {
         s.atan2(c)
     }
 
-    /// Advances the rotation by a small angle `delta` (rad) and renormalises, as Box2D's
-    /// `b2IntegrateRotation` does.
+    /// Advances the rotation by a small angle `delta` (rad; the solver caps it at pi/4 per
+    /// sub-step). Sine and cosine come from their Taylor series to the 11th and 12th power: to
+    /// rounding for |delta| < 0.1, within 1e-11 at pi/4, and without a `sin_cos` call, so a body
+    /// rotated by sub-steps h w stays the rotation by the summed angle.
     #[must_use]
     #[inline]
     pub fn integrate(self, delta: f64) -> Rot {
-        let c = self.c - delta * self.s;
-        let s = self.s + delta * self.c;
-        let mag = (c * c + s * s).sqrt();
-        let inv = if mag > 0.0 { 1.0 / mag } else { 0.0 };
+        let x2 = delta * delta;
+        let s = delta
+            * (1.0
+                - x2 / 6.0
+                    * (1.0
+                        - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0)))));
+        let c = 1.0
+            - x2 / 2.0
+                * (1.0
+                    - x2 / 12.0
+                        * (1.0
+                            - x2 / 30.0
+                                * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0 * (1.0 - x2 / 132.0)))));
+        self.then(Rot { c, s })
+    }
+
+    /// The rotation `self` followed by `other` (angles add).
+    #[must_use]
+    #[inline]
+    pub fn then(self, other: Rot) -> Rot {
         Rot {
-            c: c * inv,
-            s: s * inv,
+            c: self.c * other.c - self.s * other.s,
+            s: self.s * other.c + self.c * other.s,
+        }
+    }
+
+    /// The same rotation scaled back to unit length (identity if degenerate).
+    #[must_use]
+    #[inline]
+    pub fn normalized(self) -> Rot {
+        let mag = (self.c * self.c + self.s * self.s).sqrt();
+        if mag > 0.0 {
+            Rot {
+                c: self.c / mag,
+                s: self.s / mag,
+            }
+        } else {
+            Rot::IDENTITY
         }
     }
 
@@ -170,6 +203,19 @@ pub fn solve22(k11: f64, k12: f64, k22: f64, b: DVec2) -> DVec2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn integrate_is_the_rotation_by_the_angle() {
+        let start = Rot::from_angle(0.4);
+        for (delta, tol) in [(1e-3, 1e-16), (0.1, 1e-15), (-0.5, 1e-13), (0.785, 1e-11)] {
+            let got = start.integrate(delta);
+            let want = Rot::from_angle(0.4 + delta);
+            assert!(
+                (got.c - want.c).abs() < tol && (got.s - want.s).abs() < tol,
+                "{delta}"
+            );
+        }
+    }
 
     #[test]
     fn relative_angle_matches_difference() {

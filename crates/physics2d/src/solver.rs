@@ -23,6 +23,8 @@ pub(crate) struct BodyState {
     pub dp: DVec2,
     /// Rotation since the step began.
     pub dq: Rot,
+    /// Angle turned since the step began (rad): `dq` is the rotation by it.
+    pub da: f64,
 }
 
 impl BodyState {
@@ -31,7 +33,26 @@ impl BodyState {
         w: 0.0,
         dp: DVec2::ZERO,
         dq: Rot::IDENTITY,
+        da: 0.0,
     };
+}
+
+/// The states of two different bodies, borrowed together (`a != b`).
+#[inline]
+pub(crate) fn state_pair(
+    states: &mut [BodyState],
+    a: u32,
+    b: u32,
+) -> (&mut BodyState, &mut BodyState) {
+    let (a, b) = (a as usize, b as usize);
+    debug_assert_ne!(a, b, "a constraint joins two different bodies");
+    if a < b {
+        let (lo, hi) = states.split_at_mut(b);
+        (&mut lo[a], &mut hi[0])
+    } else {
+        let (lo, hi) = states.split_at_mut(a);
+        (&mut hi[0], &mut lo[b])
+    }
 }
 
 /// Per-body numbers for velocity integration, computed once per step.
@@ -234,6 +255,7 @@ impl World {
                 }
                 s.dp += h * s.v;
                 s.dq = s.dq.integrate(h * s.w);
+                s.da += h * s.w;
             }
             // Relax without bias.
             for &j in joint_order.iter() {

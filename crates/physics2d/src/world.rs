@@ -202,8 +202,10 @@ impl World {
             b.linear_velocity = s.v;
             b.angular_velocity = s.w;
             b.center += s.dp;
-            b.angle += s.dq.angle();
-            b.rot = Rot::from_angle(b.angle);
+            b.angle += s.da;
+            // The sub-steps' rotation is exactly the rotation by `da` (see `Rot::integrate`):
+            // compose instead of calling sin_cos, renormalised against rounding drift.
+            b.rot = b.rot.then(s.dq).normalized();
             b.origin = b.center - b.rot.rotate(b.local_center);
             b.force = DVec2::ZERO;
             b.torque = 0.0;
@@ -232,7 +234,7 @@ impl World {
             let (p1, _) = sweep.at(0.0);
             let mut swept: Option<Aabb> = None;
             for &s in &b.shapes {
-                let shape = &self.shapes[s as usize].geometry;
+                let shape = &self.shapes[s as usize].core;
                 let box1 = shape.aabb(crate::math::Transform { p: p1, q: sweep.q1 });
                 let box2 = shape.aabb(b.transform());
                 let u = box1.union(&box2);

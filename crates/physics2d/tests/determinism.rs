@@ -9,7 +9,7 @@ use glam::DVec2;
 use physics2d::samples::{self, RagdollOptions};
 use physics2d::{Circle, Shape, ShapeDef, World, WorldDef};
 
-const GOLDEN_HASH: u64 = 0x864b_5b45_ad3c_4daf;
+const GOLDEN_HASH: u64 = 0x1889_143e_c5ef_e0e4;
 
 fn scene_hash() -> u64 {
     let mut w = World::new(WorldDef::default()).expect("world");

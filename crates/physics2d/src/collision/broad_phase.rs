@@ -4,6 +4,10 @@
 //! order from the last step is nearly right and an insertion sort restores it in close to
 //! linear time; the sweep then reports every pair whose boxes overlap. Static-static pairs are
 //! never reported.
+//!
+//! The boxes are enlarged ("fat", as Box2D's): the pair set only changes when a shape leaves
+//! its enlarged box or the world's structure changes (shapes, joints, body types), so the
+//! collide stage runs the sweep only then (`dirty`, or a shape that moved out of its box).
 
 use super::Aabb;
 
@@ -18,6 +22,8 @@ struct Proxy {
 #[derive(Debug, Default)]
 pub(crate) struct BroadPhase {
     proxies: Vec<Proxy>,
+    /// Set when proxies or the rules for pairs changed since the last sweep.
+    pub dirty: bool,
 }
 
 impl BroadPhase {
@@ -27,10 +33,12 @@ impl BroadPhase {
             shape,
             is_static,
         });
+        self.dirty = true;
     }
 
     pub(crate) fn remove(&mut self, shape: u32) {
         self.proxies.retain(|p| p.shape != shape);
+        self.dirty = true;
     }
 
     pub(crate) fn set_static(&mut self, shape: u32, is_static: bool) {
@@ -39,6 +47,7 @@ impl BroadPhase {
                 p.is_static = is_static;
             }
         }
+        self.dirty = true;
     }
 
     /// Refreshes every proxy's box from `aabb_of(shape)`, re-sorts and calls `pair(a, b)` for
@@ -48,6 +57,7 @@ impl BroadPhase {
         aabb_of: impl Fn(u32) -> Aabb,
         mut pair: impl FnMut(u32, u32),
     ) {
+        self.dirty = false;
         for p in &mut self.proxies {
             p.aabb = aabb_of(p.shape);
         }
@@ -96,6 +106,7 @@ impl BroadPhase {
                 p.aabb = aabb;
             }
         }
+        self.dirty = true;
     }
 }
 

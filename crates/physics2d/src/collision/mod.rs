@@ -35,6 +35,16 @@ impl Aabb {
             && other.min.y <= self.max.y
     }
 
+    /// Whether `other` lies inside this box (touching counts).
+    #[must_use]
+    #[inline]
+    pub fn contains(&self, other: &Aabb) -> bool {
+        self.min.x <= other.min.x
+            && self.min.y <= other.min.y
+            && other.max.x <= self.max.x
+            && other.max.y <= self.max.y
+    }
+
     /// Whether the box contains a point (m).
     #[must_use]
     pub fn contains_point(&self, p: DVec2) -> bool {

@@ -12,7 +12,7 @@ pub(crate) use revolute::{BodyFrame, RevoluteJoint};
 
 use crate::error::{PhysicsError, check_finite, check_non_negative, check_vec};
 use crate::id::{BodyId, JointId};
-use crate::solver::{BodyState, StepContext};
+use crate::solver::{BodyState, StepContext, state_pair};
 use crate::world::World;
 
 /// Everything needed to create a revolute joint.
@@ -136,10 +136,8 @@ impl JointRecord {
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
         match &self.kind {
             JointKind::Revolute(j) => {
-                let (mut sa, mut sb) = (states[self.body_a as usize], states[self.body_b as usize]);
-                j.warm_start(&mut sa, &mut sb);
-                states[self.body_a as usize] = sa;
-                states[self.body_b as usize] = sb;
+                let (sa, sb) = state_pair(states, self.body_a, self.body_b);
+                j.warm_start(sa, sb);
             }
             JointKind::Drag(j) => j.warm_start(&mut states[self.body_b as usize]),
         }
@@ -148,10 +146,8 @@ impl JointRecord {
     pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
         match &mut self.kind {
             JointKind::Revolute(j) => {
-                let (mut sa, mut sb) = (states[self.body_a as usize], states[self.body_b as usize]);
-                j.solve(&mut sa, &mut sb, ctx, use_bias);
-                states[self.body_a as usize] = sa;
-                states[self.body_b as usize] = sb;
+                let (sa, sb) = state_pair(states, self.body_a, self.body_b);
+                j.solve(sa, sb, ctx, use_bias);
             }
             JointKind::Drag(j) => j.solve(&mut states[self.body_b as usize], ctx),
         }
@@ -283,6 +279,8 @@ impl World {
             self.bodies[a as usize].joints.push(index);
         }
         self.bodies[b as usize].joints.push(index);
+        // Contacts between the joined bodies may have to go.
+        self.broad_phase.dirty = true;
         JointId {
             index,
             generation: self.joints[index as usize].generation,
@@ -302,6 +300,8 @@ impl World {
         }
         self.joints[i].alive = false;
         self.free_joints.push(i as u32);
+        // The two bodies may collide again.
+        self.broad_phase.dirty = true;
         Ok(())
     }
 

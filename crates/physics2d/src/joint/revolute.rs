@@ -164,10 +164,10 @@ impl RevoluteJoint {
         sb.w += self.inv_i_b * (cross(rb, i.linear) + axial);
     }
 
-    /// Current joint angle (rad) from the sub-step's rotation deltas.
+    /// Current joint angle (rad) from the angles turned since the step began.
     #[inline]
     fn angle(&self, sa: &BodyState, sb: &BodyState) -> f64 {
-        self.delta_angle + sb.dq.relative_angle(sa.dq)
+        self.delta_angle + (sb.da - sa.da)
     }
 
     pub(crate) fn solve(
@@ -180,11 +180,12 @@ impl RevoluteJoint {
         let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
         let (mut va, mut wa, mut vb, mut wb) = (sa.v, sa.w, sb.v, sb.w);
         let fixed_rotation = ia + ib == 0.0;
+        let angle = self.angle(sa, sb);
 
         if let Some(servo) = self.servo
             && !fixed_rotation
         {
-            let c = self.angle(sa, sb) - servo.target_angle;
+            let c = angle - servo.target_angle;
             let s = self.servo_softness;
             let cdot = wb - wa - servo.target_rate;
             let impulse = -s.mass_scale * self.axial_mass * (cdot + s.bias_rate * c)
@@ -209,7 +210,6 @@ impl RevoluteJoint {
         }
 
         if self.enable_limit && !fixed_rotation {
-            let angle = self.angle(sa, sb);
             let row = |c: f64, accumulated: &mut f64, cdot: f64| -> f64 {
                 let (bias, mass_scale, impulse_scale) = if c > 0.0 {
                     (c * ctx.inv_h, 1.0, 0.0)

@@ -7,10 +7,8 @@
 
 use glam::DVec2;
 
-use crate::{
-    BodyDef, BodyId, Capsule, Circle, Filter, JointId, MassData, PhysicsError, Polygon, Servo,
-    Shape, ShapeDef, World,
-};
+use super::scene::Scene;
+use crate::{BodyId, JointId, PhysicsError, World};
 
 /// Total mass of the human (kg).
 pub const HUMAN_MASS: f64 = 70.0;
@@ -295,66 +293,9 @@ pub fn spawn_ragdoll(
     spec: &RagdollSpec,
     options: &RagdollOptions,
 ) -> Result<Ragdoll, PhysicsError> {
-    let mut bodies = Vec::with_capacity(spec.links.len());
-    for link in &spec.links {
-        let body = world.create_body(&BodyDef {
-            position: options.position + link.center,
-            linear_velocity: options.velocity,
-            ..BodyDef::default()
-        })?;
-        let c = link.center;
-        let shape = match link.shape {
-            LinkShape::Capsule { a, b, radius } => Shape::Capsule(Capsule {
-                center1: a - c,
-                center2: b - c,
-                radius,
-            }),
-            LinkShape::Box { center, half } => {
-                Shape::Polygon(Polygon::make_offset_box(half.x, half.y, center - c, 0.0)?)
-            }
-            LinkShape::Circle { center, radius } => Shape::Circle(Circle {
-                center: center - c,
-                radius,
-            }),
-        };
-        let def = ShapeDef {
-            friction: options.friction,
-            filter: Filter {
-                group: options.group,
-                ..Filter::default()
-            },
-            ..ShapeDef::default()
-        };
-        world.create_shape(body, &def, shape)?;
-        world.set_mass_data(
-            body,
-            MassData {
-                mass: link.mass,
-                center: DVec2::ZERO,
-                inertia: link.inertia,
-            },
-        )?;
-        bodies.push(body);
-    }
-    let mut joints = Vec::with_capacity(spec.joints.len());
-    for j in &spec.joints {
-        let (a, b) = (bodies[j.parent], bodies[j.child]);
-        let mut def = world.revolute_def_at(a, b, options.position + j.anchor)?;
-        def.enable_limit = options.limits;
-        def.lower_angle = j.limits.0;
-        def.upper_angle = j.limits.1;
-        if options.servos {
-            def.servo = Some(Servo {
-                target_angle: 0.0,
-                target_rate: 0.0,
-                stiffness: j.stiffness,
-                damping: j.damping,
-                max_torque: j.max_torque,
-            });
-        }
-        joints.push(world.create_revolute_joint(&def)?);
-    }
-    Ok(Ragdoll { bodies, joints })
+    let mut scene = Scene::default();
+    let parts = scene.ragdoll(spec, options);
+    Ok(parts.resolve(&scene.build(world)?))
 }
 
 #[cfg(test)]

@@ -5,6 +5,8 @@
 //! folder does, so every consumer builds exactly the same scene.
 
 mod human;
+mod scene;
+mod scenes;
 
 use glam::DVec2;
 
@@ -13,9 +15,12 @@ pub use human::{
     human16, spawn_ragdoll,
 };
 
+pub use scene::{Scene, SceneBody, SceneHandles, SceneJoint, SceneShape};
+pub use scenes::RagdollParts;
+
 use crate::{
-    BodyDef, BodyId, BodyType, Capsule, Circle, JointId, PhysicsError, Polygon, RevoluteJointDef,
-    Segment, Shape, ShapeDef, World,
+    BodyDef, BodyId, BodyType, Capsule, JointId, PhysicsError, RevoluteJointDef, Shape, ShapeDef,
+    World,
 };
 
 /// A static body with a flat segment from `x = -half_width` to `+half_width` at `y = 0` (m).
@@ -24,22 +29,9 @@ pub fn flat_ground(
     half_width: f64,
     friction: f64,
 ) -> Result<BodyId, PhysicsError> {
-    let ground = world.create_body(&BodyDef {
-        body_type: BodyType::Static,
-        ..BodyDef::default()
-    })?;
-    world.create_shape(
-        ground,
-        &ShapeDef {
-            friction,
-            ..ShapeDef::default()
-        },
-        Shape::Segment(Segment {
-            point1: DVec2::new(-half_width, 0.0),
-            point2: DVec2::new(half_width, 0.0),
-        }),
-    )?;
-    Ok(ground)
+    let mut scene = Scene::default();
+    scene.flat_ground(half_width, friction);
+    first_body(scene.build(world)?)
 }
 
 /// A static box ground whose top face is at `y = 0`, centred on `x` (m).
@@ -49,43 +41,20 @@ pub fn box_ground(
     half_width: f64,
     friction: f64,
 ) -> Result<BodyId, PhysicsError> {
-    let ground = world.create_body(&BodyDef {
-        body_type: BodyType::Static,
-        position: DVec2::new(center_x, -1.0),
-        ..BodyDef::default()
-    })?;
-    world.create_shape(
-        ground,
-        &ShapeDef {
-            friction,
-            ..ShapeDef::default()
-        },
-        Shape::Polygon(Polygon::make_box(half_width, 1.0)?),
-    )?;
-    Ok(ground)
+    let mut scene = Scene::default();
+    scene.box_ground(center_x, half_width, friction);
+    first_body(scene.build(world)?)
 }
 
-fn dynamic_box(
-    world: &mut World,
-    position: DVec2,
-    half: f64,
-    density: f64,
-    friction: f64,
-) -> Result<BodyId, PhysicsError> {
-    let b = world.create_body(&BodyDef {
-        position,
-        ..BodyDef::default()
-    })?;
-    world.create_shape(
-        b,
-        &ShapeDef {
-            friction,
-            density,
-            ..ShapeDef::default()
-        },
-        Shape::Polygon(Polygon::make_box(half, half)?),
-    )?;
-    Ok(b)
+fn first_body(handles: SceneHandles) -> Result<BodyId, PhysicsError> {
+    handles
+        .bodies
+        .first()
+        .copied()
+        .ok_or_else(|| PhysicsError::OutOfRange {
+            what: "scene",
+            reason: "no body was built".into(),
+        })
 }
 
 /// Solver2D's vertical stack: `count` boxes of half-size 0.5 m, friction 0.3, alternating
@@ -95,13 +64,13 @@ pub fn vertical_stack(
     origin: DVec2,
     count: usize,
 ) -> Result<Vec<BodyId>, PhysicsError> {
-    let mut out = Vec::with_capacity(count);
+    let mut scene = Scene::default();
     for i in 0..count {
         let offset = if i % 2 == 0 { -0.01 } else { 0.01 };
         let p = origin + DVec2::new(offset, 0.5 + i as f64);
-        out.push(dynamic_box(world, p, 0.5, 1.0, 0.3)?);
+        scene.dynamic_box(p, 0.5, 1.0, 0.3);
     }
-    Ok(out)
+    Ok(scene.build(world)?.bodies)
 }
 
 /// A pyramid of boxes of half-size `half` (m) with `base` boxes in the bottom row, resting on
@@ -114,32 +83,20 @@ pub fn pyramid(
     half: f64,
     spacing: f64,
 ) -> Result<Vec<BodyId>, PhysicsError> {
-    let mut out = Vec::with_capacity(base * (base + 1) / 2);
-    let pitch = 2.0 * half + spacing;
-    for row in 0..base {
-        let n = base - row;
-        let x0 = origin.x - 0.5 * (n as f64 - 1.0) * pitch;
-        let y = origin.y + half + row as f64 * pitch;
-        for i in 0..n {
-            out.push(dynamic_box(
-                world,
-                DVec2::new(x0 + i as f64 * pitch, y),
-                half,
-                1.0,
-                0.6,
-            )?);
-        }
-    }
-    Ok(out)
+    let mut scene = Scene::default();
+    scene.pyramid(origin, base, half, spacing);
+    Ok(scene.build(world)?.bodies)
 }
 
 /// Solver2D's high mass ratio: two small boxes (half-size 0.5 m) 4 m apart under a 10 x 10 m
 /// box of the same density (400:1). Returns (small boxes, big box).
 pub fn high_mass_ratio(world: &mut World) -> Result<(Vec<BodyId>, BodyId), PhysicsError> {
-    let a = dynamic_box(world, DVec2::new(-2.0, 0.5), 0.5, 1.0, 0.6)?;
-    let b = dynamic_box(world, DVec2::new(2.0, 0.5), 0.5, 1.0, 0.6)?;
-    let big = dynamic_box(world, DVec2::new(0.0, 6.0), 5.0, 1.0, 0.6)?;
-    Ok((vec![a, b], big))
+    let mut scene = Scene::default();
+    scene.dynamic_box(DVec2::new(-2.0, 0.5), 0.5, 1.0, 0.6);
+    scene.dynamic_box(DVec2::new(2.0, 0.5), 0.5, 1.0, 0.6);
+    scene.dynamic_box(DVec2::new(0.0, 6.0), 5.0, 1.0, 0.6);
+    let b = scene.build(world)?.bodies;
+    Ok((vec![b[0], b[1]], b[2]))
 }
 
 /// A chain of `count` capsules (1 m long between cap centres, radius 0.125 m, density 20)
@@ -150,60 +107,14 @@ pub fn ball_and_chain(
     anchor: DVec2,
     count: usize,
 ) -> Result<(Vec<BodyId>, Vec<JointId>, BodyId), PhysicsError> {
-    let pin = world.create_body(&BodyDef {
-        body_type: BodyType::Static,
-        position: anchor,
-        ..BodyDef::default()
-    })?;
-    let def = ShapeDef {
-        density: 20.0,
-        filter: crate::Filter {
-            group: -7,
-            ..crate::Filter::default()
-        },
-        ..ShapeDef::default()
-    };
-    let mut links = Vec::with_capacity(count);
-    let mut joints = Vec::with_capacity(count + 1);
-    let mut prev = pin;
-    for i in 0..count {
-        let b = world.create_body(&BodyDef {
-            position: anchor + DVec2::new(0.5 + i as f64, 0.0),
-            ..BodyDef::default()
-        })?;
-        world.create_shape(
-            b,
-            &def,
-            Shape::Capsule(Capsule {
-                center1: DVec2::new(-0.5, 0.0),
-                center2: DVec2::new(0.5, 0.0),
-                radius: 0.125,
-            }),
-        )?;
-        let jd = world.revolute_def_at(prev, b, anchor + DVec2::new(i as f64, 0.0))?;
-        joints.push(world.create_revolute_joint(&jd)?);
-        links.push(b);
-        prev = b;
-    }
-    let ball_radius = 4.0;
-    let ball = world.create_body(&BodyDef {
-        position: anchor + DVec2::new(count as f64 + ball_radius, 0.0),
-        ..BodyDef::default()
-    })?;
-    world.create_shape(
-        ball,
-        &ShapeDef {
-            density: 80.0,
-            ..def
-        },
-        Shape::Circle(Circle {
-            center: DVec2::ZERO,
-            radius: ball_radius,
-        }),
-    )?;
-    let jd = world.revolute_def_at(prev, ball, anchor + DVec2::new(count as f64, 0.0))?;
-    joints.push(world.create_revolute_joint(&jd)?);
-    Ok((links, joints, ball))
+    let mut scene = Scene::default();
+    let (links, _, ball) = scene.ball_and_chain(anchor, count);
+    let built = scene.build(world)?;
+    Ok((
+        links.iter().map(|&i| built.bodies[i]).collect(),
+        built.joints,
+        built.bodies[ball],
+    ))
 }
 
 /// A chain of `count` capsules (length 1 m, radius 0.1 m) whose joints start `gap` (m) apart,
@@ -261,55 +172,10 @@ pub fn joint_grid(
     origin: DVec2,
     n: usize,
 ) -> Result<(Vec<BodyId>, Vec<JointId>), PhysicsError> {
-    let mut bodies = Vec::with_capacity(n * n);
-    let def = ShapeDef {
-        filter: crate::Filter {
-            category_bits: 2,
-            mask_bits: !2,
-            group: 0,
-        },
-        ..ShapeDef::default()
-    };
-    for row in 0..n {
-        for col in 0..n {
-            let b = world.create_body(&BodyDef {
-                body_type: if row == 0 {
-                    BodyType::Static
-                } else {
-                    BodyType::Dynamic
-                },
-                position: origin + DVec2::new(col as f64, -(row as f64)),
-                ..BodyDef::default()
-            })?;
-            world.create_shape(
-                b,
-                &def,
-                Shape::Circle(Circle {
-                    center: DVec2::ZERO,
-                    radius: 0.4,
-                }),
-            )?;
-            bodies.push(b);
-        }
-    }
-    let mut joints = Vec::with_capacity(2 * n * n);
-    for row in 0..n {
-        for col in 0..n {
-            let here = bodies[row * n + col];
-            let p = origin + DVec2::new(col as f64, -(row as f64));
-            if col + 1 < n && row > 0 {
-                let right = bodies[row * n + col + 1];
-                let jd = world.revolute_def_at(here, right, p + DVec2::new(0.5, 0.0))?;
-                joints.push(world.create_revolute_joint(&jd)?);
-            }
-            if row + 1 < n {
-                let below = bodies[(row + 1) * n + col];
-                let jd = world.revolute_def_at(here, below, p + DVec2::new(0.0, -0.5))?;
-                joints.push(world.create_revolute_joint(&jd)?);
-            }
-        }
-    }
-    Ok((bodies, joints))
+    let mut scene = Scene::default();
+    scene.joint_grid(origin, n);
+    let built = scene.build(world)?;
+    Ok((built.bodies, built.joints))
 }
 
 /// `count` human ragdolls standing side by side `spacing` (m) apart on flat ground, each holding
@@ -319,21 +185,8 @@ pub fn ragdoll_row(
     count: usize,
     spacing: f64,
 ) -> Result<Vec<Ragdoll>, PhysicsError> {
-    let spec = human16();
-    let half = 0.5 * spacing * count as f64 + 5.0;
-    flat_ground(world, half, 0.8)?;
-    (0..count)
-        .map(|i| {
-            let x = (i as f64 - 0.5 * (count as f64 - 1.0)) * spacing;
-            spawn_ragdoll(
-                world,
-                &spec,
-                &RagdollOptions {
-                    position: DVec2::new(x, 0.0),
-                    group: -(i as i32) - 1,
-                    ..RagdollOptions::default()
-                },
-            )
-        })
-        .collect()
+    let mut scene = Scene::default();
+    let parts = scene.ragdoll_row(count, spacing);
+    let built = scene.build(world)?;
+    Ok(parts.iter().map(|p| p.resolve(&built)).collect())
 }

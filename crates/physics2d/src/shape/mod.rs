@@ -140,6 +140,30 @@ pub(crate) enum Core {
     Polygon(Polygon),
 }
 
+impl Core {
+    /// The bounding box of the core placed by `xf`, rounding radius included.
+    #[inline]
+    pub(crate) fn aabb(&self, xf: Transform) -> Aabb {
+        match self {
+            Core::Circle { center, radius } => {
+                let c = xf.apply(*center);
+                Aabb::new(c - DVec2::splat(*radius), c + DVec2::splat(*radius))
+            }
+            Core::Polygon(p) => {
+                let mut lo = xf.apply(p.vertices[0]);
+                let mut hi = lo;
+                for v in &p.vertices[1..p.count] {
+                    let w = xf.apply(*v);
+                    lo = lo.min(w);
+                    hi = hi.max(w);
+                }
+                let r = DVec2::splat(p.radius);
+                Aabb::new(lo - r, hi + r)
+            }
+        }
+    }
+}
+
 impl Shape {
     /// Checks the geometry; returns an error naming what is degenerate.
     pub(crate) fn validate(&self) -> Result<(), PhysicsError> {
@@ -238,23 +262,7 @@ impl Shape {
     /// The bounding box of the shape placed by `xf`.
     #[must_use]
     pub fn aabb(&self, xf: Transform) -> Aabb {
-        match self.core() {
-            Core::Circle { center, radius } => {
-                let c = xf.apply(center);
-                Aabb::new(c - DVec2::splat(radius), c + DVec2::splat(radius))
-            }
-            Core::Polygon(p) => {
-                let mut lo = xf.apply(p.vertices[0]);
-                let mut hi = lo;
-                for v in &p.vertices[1..p.count] {
-                    let w = xf.apply(*v);
-                    lo = lo.min(w);
-                    hi = hi.max(w);
-                }
-                let r = DVec2::splat(p.radius);
-                Aabb::new(lo - r, hi + r)
-            }
-        }
+        self.core().aabb(xf)
     }
 
     /// Whether a point (m, body frame) lies inside or on the shape. Segments contain no point.

@@ -26,6 +26,9 @@ pub(crate) struct ShapeRecord {
     pub user_data: u64,
     /// World bounding box, grown by the speculative distance (m).
     pub aabb: Aabb,
+    /// The broad phase's box (m): `aabb` grown by [`crate::AABB_MARGIN`] when it was last
+    /// refreshed (equal to `aabb` for static shapes); it contains `aabb`.
+    pub fat_aabb: Aabb,
 }
 
 impl World {
@@ -42,9 +45,15 @@ impl World {
         check_non_negative("shape density", def.density)?;
         check_non_negative("shape restitution", def.restitution)?;
         let b = &self.bodies[body_index];
+        let is_static = b.body_type == BodyType::Static;
         let aabb = shape
             .aabb(b.transform())
             .expanded(crate::SPECULATIVE_DISTANCE);
+        let fat_aabb = if is_static {
+            aabb
+        } else {
+            aabb.expanded(crate::AABB_MARGIN)
+        };
         let record = |generation| ShapeRecord {
             generation,
             alive: true,
@@ -57,6 +66,7 @@ impl World {
             filter: def.filter,
             user_data: def.user_data,
             aabb,
+            fat_aabb,
         };
         let index = match self.free_shapes.pop() {
             Some(i) => {
@@ -69,9 +79,8 @@ impl World {
                 (self.shapes.len() - 1) as u32
             }
         };
-        let is_static = b.body_type == BodyType::Static;
         self.bodies[body_index].shapes.push(index);
-        self.broad_phase.insert(index, aabb, is_static);
+        self.broad_phase.insert(index, fat_aabb, is_static);
         self.update_mass(body_index);
         Ok(ShapeId {
             index,
@@ -208,6 +217,7 @@ impl World {
                 .aabb(xf)
                 .expanded(crate::SPECULATIVE_DISTANCE);
             self.shapes[s as usize].aabb = aabb;
+            self.shapes[s as usize].fat_aabb = aabb;
             self.broad_phase.set_aabb(s, aabb);
         }
     }

@@ -1,0 +1,312 @@
+//! The two engines behind one small interface, built from the same `samples::Scene`, with the
+//! settings that make their work equal (see BENCHMARKS.md, "Equal work"), and the quality
+//! figures measured on both.
+
+use glam::DVec2;
+use physics2d::samples::{Scene, SceneShape};
+use physics2d::{BodyType, JointId, World, WorldDef};
+use rapier2d::prelude as r;
+
+/// Step settings shared by both engines.
+#[derive(Clone, Copy, Debug)]
+pub struct Stepping {
+    /// Step (s).
+    pub dt: f64,
+    /// Sub-steps per step (rapier: solver iterations, each one sub-step).
+    pub substeps: u32,
+}
+
+impl Stepping {
+    /// Contact stiffness (Hz) physics2d uses at this sub-step: 60 Hz capped at 1/8 of the
+    /// sub-step rate (static contacts twice as stiff), damping ratio 10.
+    pub fn contact_hertz(self) -> f64 {
+        let inv_h = f64::from(self.substeps) / self.dt;
+        WorldDef::default().contact_hertz.min(0.125 * inv_h)
+    }
+
+    /// Joint stiffness (Hz) physics2d uses at this sub-step: 60 Hz capped at 1/4 of the sub-step
+    /// rate, damping ratio 2.
+    pub fn joint_hertz(self) -> f64 {
+        let inv_h = f64::from(self.substeps) / self.dt;
+        WorldDef::default().joint_hertz.min(0.25 * inv_h)
+    }
+}
+
+/// What a scene's quality figures look at.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Quality {
+    /// Largest distance between a joint's two anchors (m).
+    pub joint_gap: f64,
+    /// Deepest contact penetration (m).
+    pub penetration: f64,
+    /// Mean |angle - target| over servoed joints and steps (rad).
+    pub tracking: f64,
+}
+
+impl Quality {
+    fn merge(&mut self, other: Quality) {
+        self.joint_gap = self.joint_gap.max(other.joint_gap);
+        self.penetration = self.penetration.max(other.penetration);
+    }
+}
+
+/// One engine holding one scene.
+pub trait Engine {
+    /// Advances one step.
+    fn step(&mut self);
+    /// Joint gap (m), penetration (m) and the sum of |servo angle error| (rad) now, with the
+    /// number of servoed joints.
+    fn sample(&self) -> (Quality, f64, usize);
+}
+
+/// Steps `engine` for `steps` and returns the worst gap and penetration and the mean servo
+/// error seen.
+pub fn measure(engine: &mut dyn Engine, steps: usize) -> Quality {
+    let mut q = Quality::default();
+    let mut error_sum = 0.0;
+    let mut samples = 0usize;
+    for _ in 0..steps {
+        engine.step();
+        let (now, error, servos) = engine.sample();
+        q.merge(now);
+        error_sum += error;
+        samples += servos;
+    }
+    q.tracking = if samples > 0 {
+        error_sum / samples as f64
+    } else {
+        0.0
+    };
+    q
+}
+
+/// physics2d with its defaults at `stepping`.
+pub struct Ours {
+    world: World,
+    dt: f64,
+    joints: Vec<JointId>,
+    servos: Vec<JointId>,
+}
+
+impl Ours {
+    /// Builds `scene` in a physics2d world stepping as `stepping` says.
+    pub fn new(scene: &Scene, stepping: Stepping) -> Ours {
+        let mut world = World::new(WorldDef {
+            substeps: stepping.substeps,
+            ..WorldDef::default()
+        })
+        .expect("world");
+        let built = scene.build(&mut world).expect("scene");
+        let servos = scene
+            .joints
+            .iter()
+            .zip(&built.joints)
+            .filter(|(j, _)| j.servo.is_some())
+            .map(|(_, &id)| id)
+            .collect();
+        Ours {
+            world,
+            dt: stepping.dt,
+            joints: built.joints,
+            servos,
+        }
+    }
+}
+
+impl Engine for Ours {
+    fn step(&mut self) {
+        self.world.step(self.dt).expect("step");
+    }
+
+    fn sample(&self) -> (Quality, f64, usize) {
+        let gap = self
+            .joints
+            .iter()
+            .map(|&j| self.world.joint_separation(j).expect("joint"))
+            .fold(0.0, f64::max);
+        let error: f64 = self
+            .servos
+            .iter()
+            .map(|&j| self.world.revolute_angle(j).expect("joint").abs())
+            .sum();
+        let q = Quality {
+            joint_gap: gap,
+            penetration: self.world.max_penetration(),
+            tracking: 0.0,
+        };
+        (q, error, self.servos.len())
+    }
+}
+
+/// rapier2d (f32, one thread, no sleeping) set to do the same work.
+pub struct Rapier {
+    world: r::PhysicsWorld,
+    joints: Vec<r::ImpulseJointHandle>,
+    servos: Vec<r::ImpulseJointHandle>,
+}
+
+fn v(p: DVec2) -> r::Vector {
+    r::Vector::new(p.x as f32, p.y as f32)
+}
+
+/// physics2d's filter as rapier groups: a negative group becomes one membership bit the
+/// members do not collide with; otherwise categories and mask map one to one (low 32 bits).
+fn groups(filter: &physics2d::Filter) -> r::InteractionGroups {
+    let (memberships, mask) = if filter.group < 0 {
+        let bit = 1u32 << (filter.group.unsigned_abs() % 31 + 1);
+        (bit, !bit)
+    } else {
+        (filter.category_bits as u32, filter.mask_bits as u32)
+    };
+    r::InteractionGroups::new(
+        r::Group::from_bits_retain(memberships),
+        r::Group::from_bits_retain(mask),
+        r::InteractionTestMode::And,
+    )
+}
+
+impl Rapier {
+    /// Builds `scene` in a rapier2d world set to do the work physics2d does at `stepping`.
+    pub fn new(scene: &Scene, stepping: Stepping) -> Rapier {
+        let mut world = r::PhysicsWorld::new();
+        world.gravity = v(WorldDef::default().gravity);
+        let p = &mut world.integration_parameters;
+        p.dt = stepping.dt as f32;
+        p.num_solver_iterations = stepping.substeps as usize;
+        p.num_internal_pgs_iterations = 1;
+        p.num_internal_stabilization_iterations = 1;
+        p.warmstart_joints = true;
+        let contact = stepping.contact_hertz() as f32;
+        let zeta = WorldDef::default().contact_damping_ratio as f32;
+        p.contact_softness = r::SpringCoefficients::new(contact, zeta);
+        p.static_contact_softness = r::SpringCoefficients::new(2.0 * contact, zeta);
+        p.normalized_max_corrective_velocity = WorldDef::default().max_contact_push_speed as f32;
+        let joint_softness = r::SpringCoefficients::new(
+            stepping.joint_hertz() as f32,
+            WorldDef::default().joint_damping_ratio as f32,
+        );
+
+        let mut handles = Vec::with_capacity(scene.bodies.len());
+        for b in &scene.bodies {
+            let builder = match b.body_type {
+                BodyType::Static => r::RigidBodyBuilder::fixed(),
+                BodyType::Kinematic => r::RigidBodyBuilder::kinematic_velocity_based(),
+                BodyType::Dynamic => r::RigidBodyBuilder::dynamic(),
+            };
+            let mut builder = builder
+                .translation(v(b.position))
+                .linvel(v(b.velocity))
+                .can_sleep(false);
+            let mut density = b.density as f32;
+            if let Some(m) = b.mass {
+                builder = builder.additional_mass_properties(r::MassProperties::new(
+                    v(m.center),
+                    m.mass as f32,
+                    m.inertia as f32,
+                ));
+                density = 0.0;
+            }
+            let handle = world.bodies.insert(builder);
+            let collider = match b.shape {
+                SceneShape::Circle { center, radius } => {
+                    r::ColliderBuilder::ball(radius as f32).translation(v(center))
+                }
+                SceneShape::Capsule { a, b, radius } => {
+                    r::ColliderBuilder::capsule_from_endpoints(v(a), v(b), radius as f32)
+                }
+                SceneShape::Box { center, half } => {
+                    r::ColliderBuilder::cuboid(half.x as f32, half.y as f32).translation(v(center))
+                }
+                SceneShape::Segment { a, b } => r::ColliderBuilder::segment(v(a), v(b)),
+            }
+            .density(density)
+            .friction(b.friction as f32)
+            .collision_groups(groups(&b.filter));
+            world
+                .colliders
+                .insert_with_parent(collider, handle, &mut world.bodies);
+            handles.push(handle);
+        }
+        let mut joints = Vec::with_capacity(scene.joints.len());
+        let mut servos = Vec::new();
+        for j in &scene.joints {
+            let (a, b) = (&scene.bodies[j.body_a], &scene.bodies[j.body_b]);
+            let mut builder = r::RevoluteJointBuilder::new()
+                .local_anchor1(v(j.anchor - a.position))
+                .local_anchor2(v(j.anchor - b.position))
+                .softness(joint_softness);
+            if let Some((lower, upper)) = j.limits {
+                builder = builder.limits([lower as f32, upper as f32]);
+            }
+            if let Some(s) = j.servo {
+                builder = builder
+                    .motor_model(r::MotorModel::ForceBased)
+                    .motor_position(s.target_angle as f32, s.stiffness as f32, s.damping as f32)
+                    .motor_max_force(s.max_torque as f32);
+            }
+            let handle = world.impulse_joints.insert(
+                handles[j.body_a],
+                handles[j.body_b],
+                builder.build(),
+                true,
+            );
+            if j.servo.is_some() {
+                servos.push(handle);
+            }
+            joints.push(handle);
+        }
+        Rapier {
+            world,
+            joints,
+            servos,
+        }
+    }
+
+    fn anchors(&self, j: r::ImpulseJointHandle) -> (r::Vector, r::Vector, f32) {
+        let joint = self.world.impulse_joints.get(j).expect("joint");
+        let b1 = &self.world.bodies[joint.body1()];
+        let b2 = &self.world.bodies[joint.body2()];
+        let p1 = b1.position().transform_point(joint.data.local_anchor1());
+        let p2 = b2.position().transform_point(joint.data.local_anchor2());
+        let mut angle = b2.rotation().angle() - b1.rotation().angle();
+        angle =
+            (angle + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI;
+        (p1, p2, angle)
+    }
+}
+
+impl Engine for Rapier {
+    fn step(&mut self) {
+        self.world.step();
+    }
+
+    fn sample(&self) -> (Quality, f64, usize) {
+        let gap = self
+            .joints
+            .iter()
+            .map(|&j| {
+                let (p1, p2, _) = self.anchors(j);
+                f64::from((p1 - p2).length())
+            })
+            .fold(0.0, f64::max);
+        let error: f64 = self
+            .servos
+            .iter()
+            .map(|&j| f64::from(self.anchors(j).2.abs()))
+            .sum();
+        let mut penetration = 0.0f64;
+        for pair in self.world.narrow_phase.contact_pairs() {
+            for m in pair.manifolds() {
+                for point in &m.points {
+                    penetration = penetration.max(f64::from(-point.dist));
+                }
+            }
+        }
+        let q = Quality {
+            joint_gap: gap,
+            penetration,
+            tracking: 0.0,
+        };
+        (q, error, self.servos.len())
+    }
+}

@@ -1,0 +1,181 @@
+//! `cargo bench`: the physics step of physics2d beside rapier2d on equal work, and human16
+//! walking (controller and physics together).
+//!
+//! Every scene is one `physics2d::samples::Scene` built in both engines (`engines.rs` holds the
+//! settings that make the work equal; BENCHMARKS.md writes them down). Each engine first runs
+//! the scene for 2 s of simulated time while its quality figures are recorded (peak joint gap,
+//! deepest penetration, mean servo tracking error), which are printed as a table; then
+//! criterion times `step` as the scene goes on. Filter as usual: `cargo bench -- pyramid`.
+
+mod engines;
+
+use std::time::{Duration, Instant};
+
+use criterion::Criterion;
+use engines::{Engine, Ours, Quality, Rapier, Stepping, measure};
+use glam::DVec2;
+use physics2d::samples::Scene;
+use physics2d::{World, WorldDef, samples};
+use simbicon::{Character, ControlMode, Gait, SpawnOptions, Walker};
+use std::hint::black_box;
+
+/// One benchmark scene.
+struct Case {
+    name: String,
+    scene: Scene,
+    stepping: Stepping,
+}
+
+fn case(name: &str, scene: Scene, hz: f64, substeps: u32) -> Case {
+    let stepping = Stepping {
+        dt: 1.0 / hz,
+        substeps,
+    };
+    Case {
+        name: format!("{name}/{hz}hz_x{substeps}"),
+        scene,
+        stepping,
+    }
+}
+
+fn ragdolls(count: usize) -> Scene {
+    let mut s = Scene::default();
+    s.ragdoll_row(count, 1.5);
+    s
+}
+
+fn cases() -> Vec<Case> {
+    let mut pile = Scene::default();
+    pile.ragdoll_pile(20);
+    let mut pyramid = Scene::default();
+    pyramid.box_ground(0.0, 80.0, 0.6);
+    pyramid.pyramid(DVec2::ZERO, 100, 0.5, 0.0);
+    let mut grid = Scene::default();
+    grid.joint_grid(DVec2::ZERO, 100);
+    let mut chain = Scene::default();
+    chain.ball_and_chain(DVec2::new(0.0, 50.0), 40);
+    vec![
+        case("ragdoll_1", ragdolls(1), 2000.0, 1),
+        case("ragdoll_1", ragdolls(1), 480.0, 1),
+        case("ragdoll_1", ragdolls(1), 60.0, 4),
+        case("ragdoll_10", ragdolls(10), 2000.0, 1),
+        case("ragdoll_10", ragdolls(10), 60.0, 4),
+        case("ragdoll_100", ragdolls(100), 2000.0, 1),
+        case("ragdoll_100", ragdolls(100), 60.0, 4),
+        case("ragdoll_pile_20", pile, 60.0, 4),
+        case("pyramid_100", pyramid, 60.0, 4),
+        case("joint_grid_100", grid, 60.0, 4),
+        case("ball_and_chain_40", chain, 60.0, 4),
+    ]
+}
+
+/// Simulated time each engine runs, recording quality, before it is timed (s).
+const QUALITY_TIME: f64 = 2.0;
+
+/// Whether the command line's filter (criterion's positional argument, read here as a plain
+/// substring) selects `name`, so filtered runs skip the other scenes' set-up too.
+fn selected(name: &str) -> bool {
+    let filters: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    filters.is_empty() || filters.iter().any(|f| name.contains(f.as_str()))
+}
+
+fn fmt_quality(q: &Quality) -> String {
+    format!(
+        "gap {:8.5} m  pen {:7.4} m  track {:7.4} rad",
+        q.joint_gap, q.penetration, q.tracking
+    )
+}
+
+fn physics(c: &mut Criterion) {
+    println!("quality over the first {QUALITY_TIME} s of each scene (physics2d | rapier2d):");
+    for case in cases().into_iter().filter(|c| selected(&c.name)) {
+        let steps = (QUALITY_TIME / case.stepping.dt).round() as usize;
+        let mut ours = Ours::new(&case.scene, case.stepping);
+        let mut rapier = Rapier::new(&case.scene, case.stepping);
+        let q_ours = measure(&mut ours, steps);
+        let q_rapier = measure(&mut rapier, steps);
+        println!(
+            "  {:<32} {} | {}",
+            case.name,
+            fmt_quality(&q_ours),
+            fmt_quality(&q_rapier)
+        );
+        let mut group = c.benchmark_group(&case.name);
+        group.bench_function("physics2d", |b| b.iter(|| ours.step()));
+        group.bench_function("rapier2d", |b| b.iter(|| rapier.step()));
+        group.finish();
+    }
+}
+
+/// human16 walking with its default gait in servo mode on flat ground, `substeps` per `dt`.
+fn walker(dt: f64, substeps: u32) -> (World, Walker) {
+    let mut world = World::new(WorldDef {
+        substeps,
+        ..WorldDef::default()
+    })
+    .expect("world");
+    samples::flat_ground(&mut world, 1000.0, 1.0).expect("ground");
+    let human = Character::builtin("human16").expect("character");
+    let walk = Gait::builtin_for("human16", "walk").expect("gait");
+    let mut walker = Walker::spawn(
+        &mut world,
+        &human,
+        walk,
+        ControlMode::Servo,
+        &SpawnOptions::default(),
+    )
+    .expect("spawn");
+    // Settle into the gait before timing.
+    for _ in 0..(2.0 / dt).round() as usize {
+        walker.step(&mut world, dt).expect("step");
+    }
+    (world, walker)
+}
+
+fn walking(c: &mut Criterion) {
+    let settings = [
+        (
+            "default_240hz_x2",
+            scenario::DEFAULT_TIME_STEP,
+            scenario::DEFAULT_SUBSTEPS,
+        ),
+        ("seed_2000hz_x1", 0.0005, 1),
+    ];
+    for (name, dt, substeps) in settings {
+        if !selected(&format!("walk_human16/{name}")) {
+            continue;
+        }
+        // Real-time factor over 20 simulated seconds, timed as a whole (one figure; criterion's
+        // median per step follows).
+        let (mut world, mut w) = walker(dt, substeps);
+        let steps = (20.0 / dt).round() as usize;
+        let start = Instant::now();
+        for _ in 0..steps {
+            w.step(&mut world, dt).expect("step");
+        }
+        let wall = start.elapsed().as_secs_f64();
+        println!(
+            "walking human16 {name}: {:.0}x real time over 20 s (fell: {})",
+            20.0 / wall,
+            w.has_fallen()
+        );
+        let (mut world, mut w) = walker(dt, substeps);
+        c.bench_function(&format!("walk_human16/{name}"), |b| {
+            b.iter(|| black_box(w.step(&mut world, dt).expect("step").len()))
+        });
+    }
+}
+
+fn main() {
+    let mut c = Criterion::default()
+        .sample_size(20)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2))
+        .configure_from_args();
+    physics(&mut c);
+    walking(&mut c);
+    c.final_summary();
+}

@@ -1,0 +1,51 @@
+//! A fixed workload for profilers:
+//! `valgrind --tool=callgrind target/release/examples/profile SCENE [hz] [substeps] [steps]`
+//! with SCENE one of `ragdoll` (1 ragdoll, the default), `ragdolls` (100), `pyramid` (base
+//! 100), `grid` (100 x 100); defaults 2000 Hz x 1 for ragdolls, 60 Hz x 4 otherwise.
+//! Instruction counts are repeatable on a noisy machine, unlike wall time.
+
+use glam::DVec2;
+use physics2d::samples::Scene;
+use physics2d::{World, WorldDef};
+
+fn main() -> Result<(), physics2d::PhysicsError> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let scene_name = args.first().map_or("ragdoll", String::as_str);
+    let mut scene = Scene::default();
+    let (hz, substeps, steps) = match scene_name {
+        "ragdolls" => {
+            scene.ragdoll_row(100, 1.5);
+            (2000.0, 1.0, 200.0)
+        }
+        "pyramid" => {
+            scene.box_ground(0.0, 80.0, 0.6);
+            scene.pyramid(DVec2::ZERO, 100, 0.5, 0.0);
+            (60.0, 4.0, 30.0)
+        }
+        "grid" => {
+            scene.joint_grid(DVec2::ZERO, 100);
+            (60.0, 4.0, 30.0)
+        }
+        _ => {
+            scene.ragdoll_row(1, 1.5);
+            (2000.0, 1.0, 20000.0)
+        }
+    };
+    let number = |i: usize, default: f64| {
+        args.get(i)
+            .and_then(|a| a.parse::<f64>().ok())
+            .unwrap_or(default)
+    };
+    let (hz, substeps, steps) = (number(1, hz), number(2, substeps), number(3, steps));
+    let mut world = World::new(WorldDef {
+        substeps: substeps as u32,
+        ..WorldDef::default()
+    })?;
+    scene.build(&mut world)?;
+    let dt = 1.0 / hz;
+    for _ in 0..steps as usize {
+        world.step(dt)?;
+    }
+    println!("{:016x}", world.state_hash());
+    Ok(())
+}

@@ -1,0 +1,320 @@
+//! The shared scenes as [`Scene`] descriptions; the `World` builders of `samples` build these.
+
+use glam::DVec2;
+
+use super::human::{LinkShape, Ragdoll, RagdollOptions, RagdollSpec, human16};
+use super::scene::{Scene, SceneBody, SceneHandles, SceneJoint, SceneShape};
+use crate::{BodyType, Filter, MassData, Servo};
+
+/// The scene indices of one ragdoll's bodies and joints.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RagdollParts {
+    /// Body indices, in the order of [`RagdollSpec::links`].
+    pub bodies: Vec<usize>,
+    /// Joint indices, in the order of [`RagdollSpec::joints`].
+    pub joints: Vec<usize>,
+}
+
+impl RagdollParts {
+    /// The ids these indices were built as.
+    #[must_use]
+    pub fn resolve(&self, built: &SceneHandles) -> Ragdoll {
+        Ragdoll {
+            bodies: self.bodies.iter().map(|&i| built.bodies[i]).collect(),
+            joints: self.joints.iter().map(|&i| built.joints[i]).collect(),
+        }
+    }
+}
+
+impl Scene {
+    /// A static flat segment from `x = -half_width` to `+half_width` at `y = 0` (m).
+    pub fn flat_ground(&mut self, half_width: f64, friction: f64) -> usize {
+        self.add_body(SceneBody {
+            friction,
+            ..SceneBody::new(
+                BodyType::Static,
+                DVec2::ZERO,
+                SceneShape::Segment {
+                    a: DVec2::new(-half_width, 0.0),
+                    b: DVec2::new(half_width, 0.0),
+                },
+            )
+        })
+    }
+
+    /// A static box 2 m deep whose top face is at `y = 0`, centred on `center_x` (m).
+    pub fn box_ground(&mut self, center_x: f64, half_width: f64, friction: f64) -> usize {
+        self.add_body(SceneBody {
+            friction,
+            ..SceneBody::new(
+                BodyType::Static,
+                DVec2::new(center_x, -1.0),
+                SceneShape::Box {
+                    center: DVec2::ZERO,
+                    half: DVec2::new(half_width, 1.0),
+                },
+            )
+        })
+    }
+
+    /// A dynamic square box of half-size `half` (m) at `position` (m).
+    pub fn dynamic_box(
+        &mut self,
+        position: DVec2,
+        half: f64,
+        density: f64,
+        friction: f64,
+    ) -> usize {
+        self.add_body(SceneBody {
+            friction,
+            density,
+            ..SceneBody::new(
+                BodyType::Dynamic,
+                position,
+                SceneShape::Box {
+                    center: DVec2::ZERO,
+                    half: DVec2::splat(half),
+                },
+            )
+        })
+    }
+
+    /// See [`super::pyramid`]: boxes of density 1, friction 0.6, bottom row first.
+    pub fn pyramid(&mut self, origin: DVec2, base: usize, half: f64, spacing: f64) -> Vec<usize> {
+        let mut out = Vec::with_capacity(base * (base + 1) / 2);
+        let pitch = 2.0 * half + spacing;
+        for row in 0..base {
+            let n = base - row;
+            let x0 = origin.x - 0.5 * (n as f64 - 1.0) * pitch;
+            let y = origin.y + half + row as f64 * pitch;
+            for i in 0..n {
+                out.push(self.dynamic_box(DVec2::new(x0 + i as f64 * pitch, y), half, 1.0, 0.6));
+            }
+        }
+        out
+    }
+
+    /// See [`super::ball_and_chain`]. Returns (link indices, joint indices, ball index).
+    pub fn ball_and_chain(
+        &mut self,
+        anchor: DVec2,
+        count: usize,
+    ) -> (Vec<usize>, Vec<usize>, usize) {
+        let pin = self.add_body(SceneBody::new(
+            BodyType::Static,
+            anchor,
+            SceneShape::Circle {
+                center: DVec2::ZERO,
+                radius: 0.05,
+            },
+        ));
+        // The pin's shape collides with nothing.
+        self.bodies[pin].filter = Filter {
+            category_bits: 0,
+            mask_bits: 0,
+            group: 0,
+        };
+        let filter = Filter {
+            group: -7,
+            ..Filter::default()
+        };
+        let mut links = Vec::with_capacity(count);
+        let mut joints = Vec::with_capacity(count + 1);
+        let mut prev = pin;
+        for i in 0..count {
+            let b = self.add_body(SceneBody {
+                density: 20.0,
+                filter,
+                ..SceneBody::new(
+                    BodyType::Dynamic,
+                    anchor + DVec2::new(0.5 + i as f64, 0.0),
+                    SceneShape::Capsule {
+                        a: DVec2::new(-0.5, 0.0),
+                        b: DVec2::new(0.5, 0.0),
+                        radius: 0.125,
+                    },
+                )
+            });
+            joints.push(self.add_joint(prev, b, anchor + DVec2::new(i as f64, 0.0)));
+            links.push(b);
+            prev = b;
+        }
+        let ball_radius = 4.0;
+        let ball = self.add_body(SceneBody {
+            density: 80.0,
+            filter,
+            ..SceneBody::new(
+                BodyType::Dynamic,
+                anchor + DVec2::new(count as f64 + ball_radius, 0.0),
+                SceneShape::Circle {
+                    center: DVec2::ZERO,
+                    radius: ball_radius,
+                },
+            )
+        });
+        joints.push(self.add_joint(prev, ball, anchor + DVec2::new(count as f64, 0.0)));
+        (links, joints, ball)
+    }
+
+    /// See [`super::joint_grid`]. Returns the body indices, row-major from the top.
+    pub fn joint_grid(&mut self, origin: DVec2, n: usize) -> Vec<usize> {
+        let filter = Filter {
+            category_bits: 2,
+            mask_bits: !2,
+            group: 0,
+        };
+        let mut bodies = Vec::with_capacity(n * n);
+        for row in 0..n {
+            for col in 0..n {
+                let body_type = if row == 0 {
+                    BodyType::Static
+                } else {
+                    BodyType::Dynamic
+                };
+                bodies.push(self.add_body(SceneBody {
+                    filter,
+                    ..SceneBody::new(
+                        body_type,
+                        origin + DVec2::new(col as f64, -(row as f64)),
+                        SceneShape::Circle {
+                            center: DVec2::ZERO,
+                            radius: 0.4,
+                        },
+                    )
+                }));
+            }
+        }
+        for row in 0..n {
+            for col in 0..n {
+                let here = bodies[row * n + col];
+                let p = origin + DVec2::new(col as f64, -(row as f64));
+                if col + 1 < n && row > 0 {
+                    self.add_joint(here, bodies[row * n + col + 1], p + DVec2::new(0.5, 0.0));
+                }
+                if row + 1 < n {
+                    self.add_joint(here, bodies[(row + 1) * n + col], p + DVec2::new(0.0, -0.5));
+                }
+            }
+        }
+        bodies
+    }
+
+    /// One ragdoll of `spec`, placed as `options` say; its links get density-free explicit mass
+    /// data from the spec.
+    pub fn ragdoll(&mut self, spec: &RagdollSpec, options: &RagdollOptions) -> RagdollParts {
+        let filter = Filter {
+            group: options.group,
+            ..Filter::default()
+        };
+        let bodies: Vec<usize> = spec
+            .links
+            .iter()
+            .map(|link| {
+                let c = link.center;
+                let shape = match link.shape {
+                    LinkShape::Capsule { a, b, radius } => SceneShape::Capsule {
+                        a: a - c,
+                        b: b - c,
+                        radius,
+                    },
+                    LinkShape::Box { center, half } => SceneShape::Box {
+                        center: center - c,
+                        half,
+                    },
+                    LinkShape::Circle { center, radius } => SceneShape::Circle {
+                        center: center - c,
+                        radius,
+                    },
+                };
+                self.add_body(SceneBody {
+                    velocity: options.velocity,
+                    friction: options.friction,
+                    mass: Some(MassData {
+                        mass: link.mass,
+                        center: DVec2::ZERO,
+                        inertia: link.inertia,
+                    }),
+                    filter,
+                    ..SceneBody::new(BodyType::Dynamic, options.position + c, shape)
+                })
+            })
+            .collect();
+        let joints = spec
+            .joints
+            .iter()
+            .map(|j| {
+                self.joints.push(SceneJoint {
+                    body_a: bodies[j.parent],
+                    body_b: bodies[j.child],
+                    anchor: options.position + j.anchor,
+                    limits: options.limits.then_some(j.limits),
+                    servo: options.servos.then_some(Servo {
+                        target_angle: 0.0,
+                        target_rate: 0.0,
+                        stiffness: j.stiffness,
+                        damping: j.damping,
+                        max_torque: j.max_torque,
+                    }),
+                });
+                self.joints.len() - 1
+            })
+            .collect();
+        RagdollParts { bodies, joints }
+    }
+
+    /// See [`super::ragdoll_row`]: flat ground and `count` servo-held human ragdolls standing
+    /// `spacing` (m) apart, each in its own filter group.
+    pub fn ragdoll_row(&mut self, count: usize, spacing: f64) -> Vec<RagdollParts> {
+        let spec = human16();
+        let half = 0.5 * spacing * count as f64 + 5.0;
+        self.flat_ground(half, 0.8);
+        (0..count)
+            .map(|i| {
+                let x = (i as f64 - 0.5 * (count as f64 - 1.0)) * spacing;
+                self.ragdoll(
+                    &spec,
+                    &RagdollOptions {
+                        position: DVec2::new(x, 0.0),
+                        group: -(i as i32) - 1,
+                        ..RagdollOptions::default()
+                    },
+                )
+            })
+            .collect()
+    }
+
+    /// A ragdoll pile: a static box 6 m wide with 8 m walls, and `count` limp human ragdolls
+    /// (joint limits on, no servos) in columns 1.2 m apart, rows 2 m apart, dropped from rest.
+    pub fn ragdoll_pile(&mut self, count: usize) -> Vec<RagdollParts> {
+        let spec = human16();
+        self.box_ground(0.0, 3.5, 0.6);
+        for x in [-3.25, 3.25] {
+            self.add_body(SceneBody::new(
+                BodyType::Static,
+                DVec2::new(x, 4.0),
+                SceneShape::Box {
+                    center: DVec2::ZERO,
+                    half: DVec2::new(0.25, 4.0),
+                },
+            ));
+        }
+        (0..count)
+            .map(|i| {
+                let column = i % 4;
+                let row = i / 4;
+                // Alternate rows lean a little so the pile does not stack into columns.
+                let x = -1.8 + 1.2 * column as f64 + if row % 2 == 0 { 0.0 } else { 0.3 };
+                self.ragdoll(
+                    &spec,
+                    &RagdollOptions {
+                        position: DVec2::new(x, 0.2 + 2.0 * row as f64),
+                        group: -(i as i32) - 1,
+                        servos: false,
+                        friction: 0.6,
+                        ..RagdollOptions::default()
+                    },
+                )
+            })
+            .collect()
+    }
+}
