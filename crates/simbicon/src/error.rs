@@ -33,29 +33,49 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Res
         .map_err(|e| LoadError::new(file, "(file)", e.message().to_string()))?;
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
-        let key = if path.is_empty() || path == "." {
-            "(file)".to_string()
-        } else {
-            path
+        let message = e.inner().message().to_string();
+        let at_root = path.is_empty() || path == ".";
+        // serde reports a missing field at the table that misses it: name the field itself.
+        let missing = message
+            .strip_prefix("missing field `")
+            .and_then(|rest| rest.split('`').next());
+        let key = match (missing, at_root) {
+            (Some(field), true) => field.to_string(),
+            (Some(field), false) => format!("{path}.{field}"),
+            (None, true) => "(file)".to_string(),
+            (None, false) => path,
         };
-        LoadError::new(file, key, e.inner().message().to_string())
+        LoadError::new(file, key, message)
     })
 }
 
 /// Reads a file as UTF-8 text, refusing files over `limit` bytes.
 pub fn read_text(path: &std::path::Path, limit: u64) -> Result<String, LoadError> {
+    use std::io::Read;
     let file = path.display().to_string();
-    let meta = std::fs::metadata(path)
-        .map_err(|e| LoadError::new(&file, "(file)", format!("cannot read: {e}")))?;
-    if meta.len() > limit {
-        return Err(LoadError::new(
+    let cannot = |e: std::io::Error| LoadError::new(&file, "(file)", format!("cannot read: {e}"));
+    let meta = std::fs::metadata(path).map_err(cannot)?;
+    let too_big = |size: String| {
+        LoadError::new(
             &file,
             "(file)",
-            format!("is {} bytes; the limit is {limit}", meta.len()),
-        ));
+            format!("is {size} bytes; the limit is {limit}"),
+        )
+    };
+    if meta.len() > limit {
+        return Err(too_big(meta.len().to_string()));
     }
-    let bytes = std::fs::read(path)
-        .map_err(|e| LoadError::new(&file, "(file)", format!("cannot read: {e}")))?;
+    // Read at most one byte past the limit: a device or pipe reports no length and may never
+    // end.
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(cannot)?
+        .take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(cannot)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_big(format!("more than {limit}")));
+    }
     String::from_utf8(bytes).map_err(|e| {
         LoadError::new(
             &file,
@@ -64,6 +84,9 @@ pub fn read_text(path: &std::path::Path, limit: u64) -> Result<String, LoadError
         )
     })
 }
+
+/// Largest magnitude of any number in a character, gait or scenario file (in its unit).
+pub const MAX_MAGNITUDE: f64 = 1e6;
 
 /// Largest character, gait or scenario file accepted (bytes).
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
@@ -75,16 +98,24 @@ pub struct Checker<'a> {
 }
 
 impl Checker<'_> {
-    /// `v` if finite.
+    /// `v` if finite and of magnitude at most [`MAX_MAGNITUDE`]: no number in a character,
+    /// gait or scenario file means anything beyond that, and huge values would only reach
+    /// the physics as overflow.
     pub fn finite(&self, key: &str, v: f64) -> Result<f64, LoadError> {
-        if v.is_finite() {
-            Ok(v)
-        } else {
+        if !v.is_finite() {
             Err(LoadError::new(
                 self.file,
                 key,
                 format!("must be a finite number, got {v}"),
             ))
+        } else if v.abs() > MAX_MAGNITUDE {
+            Err(LoadError::new(
+                self.file,
+                key,
+                format!("{v} is too large (numbers in these files stay within +-{MAX_MAGNITUDE:e})"),
+            ))
+        } else {
+            Ok(v)
         }
     }
     /// `v` if finite and > 0 (`unit` names its unit in the message).
