@@ -383,7 +383,12 @@ fn zero_and_negative_sizes_masses_and_durations_are_rejected_by_key() {
 fn a_parent_that_does_not_exist_a_cycle_and_no_feet_are_rejected() {
     let table = base(Kind::Character);
     let text = with(&table, "links[1].parent", Value::String("nobody".into()));
-    expect_error(Kind::Character, &text, "links[1].parent", "an unknown parent");
+    expect_error(
+        Kind::Character,
+        &text,
+        "links[1].parent",
+        "an unknown parent",
+    );
     // Make the root's first child the parent of the root's parent chain: pelvis -> thigh ->
     // pelvis.
     let mut root = Value::Table(table.clone());

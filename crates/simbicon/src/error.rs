@@ -112,7 +112,9 @@ impl Checker<'_> {
             Err(LoadError::new(
                 self.file,
                 key,
-                format!("{v} is too large (numbers in these files stay within +-{MAX_MAGNITUDE:e})"),
+                format!(
+                    "{v} is too large (numbers in these files stay within +-{MAX_MAGNITUDE:e})"
+                ),
             ))
         } else {
             Ok(v)

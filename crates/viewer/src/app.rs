@@ -849,22 +849,9 @@ impl ViewerApp {
         let path = std::path::PathBuf::from(self.file_path.trim());
         ui.horizontal_wrapped(|ui| {
             if ui.button("Open scenario").clicked() {
-                let r = scenario::Scenario::from_file(&path)
+                let r = Settings::from_scenario_file(&path)
                     .map_err(simbicon::Error::from)
-                    .and_then(|s| {
-                        let settings = Settings::from_scenario(&s, &s.character.name, &s.gait.name);
-                        let settings = Settings {
-                            character: if s.character.name == "biped7"
-                                || s.character.name == "human16"
-                            {
-                                settings.character.clone()
-                            } else {
-                                path.display().to_string()
-                            },
-                            ..settings
-                        };
-                        self.sim.apply_settings(settings)
-                    });
+                    .and_then(|settings| self.sim.apply_settings(settings));
                 self.try_do(r);
             }
             if ui.button("Load character").clicked() {

@@ -26,27 +26,7 @@ pub use view::{View, slingshot_velocity};
 pub fn run(scenario: Option<&Path>) -> Result<(), String> {
     let settings = match scenario {
         None => Settings::default(),
-        Some(path) => {
-            let s = scenario::Scenario::from_file(path).map_err(|e| e.to_string())?;
-            let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
-            let table: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
-            let name = |k: &str| {
-                table
-                    .get(k)
-                    .and_then(|v| v.as_str())
-                    .unwrap_or_default()
-                    .to_string()
-            };
-            let base = path.parent().unwrap_or(Path::new("."));
-            let resolve = |n: String| {
-                if n.ends_with(".toml") {
-                    base.join(n).display().to_string()
-                } else {
-                    n
-                }
-            };
-            Settings::from_scenario(&s, &resolve(name("character")), &resolve(name("gait")))
-        }
+        Some(path) => Settings::from_scenario_file(path).map_err(|e| e.to_string())?,
     };
     let sim = Sim::new(settings, 0.0).map_err(|e| e.to_string())?;
     let app = ViewerApp::new(sim);

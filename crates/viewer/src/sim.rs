@@ -100,7 +100,35 @@ impl Settings {
         s
     }
 
-    /// The settings a scenario file describes (its schedule of pushes and balls is not replayed).
+    /// The settings of a scenario file: its character and gait (built-in names, or files
+    /// resolved against the scenario's folder), terrain and stepping (its schedule of pushes
+    /// and balls is not replayed).
+    pub fn from_scenario_file(path: &std::path::Path) -> Result<Settings, simbicon::LoadError> {
+        let s = Scenario::from_file(path)?;
+        // The scenario parsed, so the file reads; its `character` and `gait` keys say how the
+        // user named them.
+        let file = path.display().to_string();
+        let text = simbicon::read_text(path, simbicon::MAX_FILE_BYTES)?;
+        let table: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| simbicon::LoadError::new(&file, "(file)", e.message()))?;
+        let base = path.parent().unwrap_or(std::path::Path::new("."));
+        let named = |k: &str| {
+            let n = table.get(k).and_then(|v| v.as_str()).unwrap_or_default();
+            if n.ends_with(".toml") {
+                base.join(n).display().to_string()
+            } else {
+                n.to_string()
+            }
+        };
+        Ok(Settings::from_scenario(
+            &s,
+            &named("character"),
+            &named("gait"),
+        ))
+    }
+
+    /// The settings of a loaded scenario, with the character and gait named as given.
     #[must_use]
     pub fn from_scenario(s: &Scenario, character: &str, gait: &str) -> Settings {
         Settings {

@@ -180,3 +180,88 @@ fn editing_the_gait_table_changes_the_walker() {
         0.77
     );
 }
+
+/// Opening bad files from the panel: each shows an error naming the file and the key, and the
+/// running scene (character, gait, terrain) stays and keeps stepping.
+#[test]
+fn bad_files_show_an_error_and_keep_the_scene() {
+    let mut h = harness();
+    h.run_steps(10);
+    let dir = std::env::temp_dir().join(format!("viewer-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let biped = include_str!("../../simbicon/data/characters/biped7.toml");
+    std::fs::write(
+        dir.join("bad_character.toml"),
+        biped.replacen("mass = ", "mass = nan #", 1),
+    )
+    .expect("write");
+    std::fs::write(
+        dir.join("bad_scenario.toml"),
+        "duration = 5.0\ncharacter = \"biped7\"\ngait = \"walk\"\ntime_step = -1.0\n",
+    )
+    .expect("write");
+    std::fs::write(
+        dir.join("scenario_bad_character.toml"),
+        "duration = 5.0\ncharacter = \"bad_character.toml\"\ngait = \"walk\"\n",
+    )
+    .expect("write");
+    let before = h.state().sim.settings.clone();
+    for (file, button, key) in [
+        ("bad_scenario.toml", "Open scenario", "time_step"),
+        (
+            "scenario_bad_character.toml",
+            "Open scenario",
+            "links[0].mass",
+        ),
+        ("bad_character.toml", "Load character", "links[0].mass"),
+        ("nothing_here.toml", "Load character", "cannot read"),
+    ] {
+        h.state_mut().error = None;
+        h.state_mut().file_path = dir.join(file).display().to_string();
+        h.run_steps(1);
+        h.get_by_label(button).click();
+        h.run_steps(2);
+        let error = h.state().error.clone().unwrap_or_default();
+        assert!(
+            error.contains(file) && error.contains(key),
+            "{file}: the error names the file and {key}: {error:?}"
+        );
+        assert_eq!(h.state().sim.settings, before, "{file}: the scene stays");
+        let t = h.state().sim.world.time();
+        h.run_steps(5);
+        assert!(
+            h.state().sim.world.time() > t,
+            "{file}: the scene still steps"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Regression: "Open scenario" used to load the scenario file itself as the character when the
+/// scenario named a character file, instead of that file (resolved beside the scenario).
+#[test]
+fn opening_a_scenario_with_its_own_character_file_uses_that_file() {
+    let mut h = harness();
+    h.run_steps(2);
+    let dir = std::env::temp_dir().join(format!("viewer-custom-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let biped = include_str!("../../simbicon/data/characters/biped7.toml");
+    std::fs::write(
+        dir.join("my_biped.toml"),
+        biped.replacen("\"biped7\"", "\"mine\"", 1),
+    )
+    .expect("write");
+    std::fs::write(
+        dir.join("custom.toml"),
+        "duration = 5.0\ncharacter = \"my_biped.toml\"\ngait = \"walk\"\n",
+    )
+    .expect("write");
+    h.state_mut().error = None;
+    h.state_mut().file_path = dir.join("custom.toml").display().to_string();
+    h.run_steps(1);
+    h.get_by_label("Open scenario").click();
+    h.run_steps(2);
+    assert_eq!(h.state().error, None);
+    assert_eq!(h.state().sim.walker.biped().character().name, "mine");
+    let _ = std::fs::remove_dir_all(&dir);
+}
