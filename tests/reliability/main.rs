@@ -2,3 +2,4 @@
 //! and a short soak (the long soak is a documented command: see `soak.rs`).
 
 mod files;
+mod abuse;
