@@ -47,7 +47,10 @@ fn run(world: &mut World, walker: &mut Walker, seconds: f64) {
 fn recovers(world: &mut World, walker: &mut Walker, what: &str) -> f64 {
     run(world, walker, 1.0);
     let gap = walker.max_joint_separation(world).expect("gap");
-    assert!(gap <= GAP_AFTER, "{what}: joint gap {gap} m one second later");
+    assert!(
+        gap <= GAP_AFTER,
+        "{what}: joint gap {gap} m one second later"
+    );
     let cap = world.def().max_linear_speed;
     for b in world.body_ids().collect::<Vec<_>>() {
         let v = world.linear_velocity(b).expect("body").length();
@@ -191,7 +194,11 @@ fn a_box_spawned_through_the_character_stays_wedged_within_bounds() {
     let (mut world, mut walker, _) = spawn_overlapping_a_crate(0.1, 3.0);
     let gap = walker.max_joint_separation(&world).expect("gap");
     assert!(gap < 0.12, "joint gap {gap} m");
-    assert!(world.max_penetration() < 0.08, "{}", world.max_penetration());
+    assert!(
+        world.max_penetration() < 0.08,
+        "{}",
+        world.max_penetration()
+    );
     run(&mut world, &mut walker, 2.0);
 }
 
@@ -232,7 +239,10 @@ fn a_200_m_per_s_bullet_hits_the_character_and_cannot_go_through_the_ground() {
     );
     run(&mut world, &mut walker, 0.5);
     let y = world.body_position(at_ground).expect("bullet").y;
-    assert!(y > -0.01, "the downward bullet went through the ground: y = {y} m");
+    assert!(
+        y > -0.01,
+        "the downward bullet went through the ground: y = {y} m"
+    );
     assert!(world.body_position(at_torso).expect("bullet").is_finite());
     recovers(&mut world, &mut walker, "200 m/s bullet");
 }
@@ -247,7 +257,13 @@ fn three_hundred_bodies_thrown_at_once() {
         let at = com + DVec2::new(rng.range(-3.0, 3.0), rng.range(0.5, 6.0));
         let v = DVec2::new(rng.range(-20.0, 20.0), rng.range(-20.0, 20.0));
         if i % 2 == 0 {
-            ball(&mut world, at, v, rng.range(0.03, 0.15), rng.range(0.1, 5.0));
+            ball(
+                &mut world,
+                at,
+                v,
+                rng.range(0.03, 0.15),
+                rng.range(0.1, 5.0),
+            );
         } else {
             let b = world
                 .create_body(&BodyDef {

@@ -63,6 +63,38 @@ impl Softness {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn springs_scale_mass_and_impulse_into_0_1(
+            hertz in 0.01..1000.0f64, zeta in 0.0..100.0f64, h in 1e-5..0.1f64,
+        ) {
+            let s = Softness::new(hertz, zeta, h);
+            prop_assert!(s.mass_scale > 0.0 && s.mass_scale < 1.0);
+            prop_assert!((s.mass_scale + s.impulse_scale - 1.0).abs() < 1e-12);
+            prop_assert!(s.bias_rate > 0.0 && s.bias_rate.is_finite());
+            // Stiffer springs push harder.
+            prop_assert!(Softness::new(2.0 * hertz, zeta, h).mass_scale > s.mass_scale);
+        }
+
+        #[test]
+        fn servo_rows_are_implicit_euler_pd(
+            kp in 0.0..1e5f64, kd in 0.0..1e3f64, h in 1e-5..0.05f64, inertia in 1e-3..100.0f64,
+            theta in -3.0..3.0f64, target in -3.0..3.0f64, w in -20.0..20.0f64,
+        ) {
+            let w_new = (inertia * w - h * kp * (theta - target)) / (inertia + h * kd + h * h * kp);
+            let expected = inertia * (w_new - w);
+            let s = Softness::servo(kp, kd, h, inertia);
+            let c = theta - target;
+            let impulse = -s.mass_scale * inertia * (w + s.bias_rate * c);
+            let scale = 1.0 + expected.abs();
+            prop_assert!((impulse - expected).abs() < 1e-9 * scale, "{} vs {}", impulse, expected);
+            let w_after = w + impulse / inertia;
+            let again = -s.mass_scale * inertia * (w_after + s.bias_rate * c) - s.impulse_scale * impulse;
+            prop_assert!(again.abs() < 1e-9 * scale, "{}", again);
+        }
+    }
 
     #[test]
     fn servo_row_matches_implicit_euler() {

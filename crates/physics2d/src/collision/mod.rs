@@ -7,6 +7,9 @@ pub(crate) mod manifold;
 pub(crate) mod ray;
 pub(crate) mod toi;
 
+#[cfg(test)]
+mod properties;
+
 use glam::DVec2;
 
 /// An axis-aligned bounding box (m).
