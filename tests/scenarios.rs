@@ -62,7 +62,7 @@ fn check(file: &str) {
             let (a, b) = (late[0], late[late.len() - 1]);
             let speed = (b.com[0] - a.com[0]) / (b.t - a.t);
             assert!(
-                (speed - 0.5).abs() < 0.15,
+                (speed - 0.5).abs() <= 0.1,
                 "mean speed {speed} m/s over the last 5 s"
             );
         }

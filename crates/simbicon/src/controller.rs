@@ -152,7 +152,15 @@ pub struct Controller {
     mode: ControlMode,
     commands: Vec<JointCommand>,
     feedback: Feedback,
+    /// The speed asked for (m/s).
+    speed_command: f64,
+    /// The desired speed the feedback uses, moving towards the command (m/s).
     desired_speed: f64,
+    /// Integral speed correction of the swing hip (rad).
+    speed_offset: f64,
+    /// Whether speed tracking has started since the gait was set (it starts from the speed it
+    /// finds, then ramps to the command).
+    speed_started: bool,
 }
 
 /// Key under which a gait names a joint's target: `swing_hip`, `stance_knee`, `lumbar`, ...
@@ -183,7 +191,10 @@ impl Controller {
             mode,
             commands: vec![JointCommand::Torque(0.0); character.joints.len()],
             feedback: Feedback::default(),
+            speed_command: 0.0,
             desired_speed: 0.0,
+            speed_offset: 0.0,
+            speed_started: false,
         })
     }
 
@@ -200,6 +211,9 @@ impl Controller {
         self.bound = bound;
         self.gait = gait;
         self.time_in_state = 0.0;
+        // A new gait starts its speed tracking afresh, from the speed it finds.
+        self.speed_offset = 0.0;
+        self.speed_started = false;
         Ok(())
     }
 
@@ -241,13 +255,22 @@ impl Controller {
     /// Sets the desired forward speed (m/s) for gaits that take one; returns whether the current
     /// gait does.
     pub fn set_desired_speed(&mut self, speed: f64) -> bool {
-        self.desired_speed = speed;
+        self.speed_command = speed;
+        if self.gait.speed.ramp == 0.0 {
+            self.desired_speed = speed;
+        }
         self.gait.takes_speed
     }
 
-    /// The desired forward speed (m/s); used only by gaits that take one.
+    /// The commanded forward speed (m/s); used only by gaits that take one.
     #[must_use]
     pub fn desired_speed(&self) -> f64 {
+        self.speed_command
+    }
+
+    /// The desired speed the feedback uses now (m/s): the command, reached at the gait's ramp.
+    #[must_use]
+    pub fn tracked_speed(&self) -> f64 {
         self.desired_speed
     }
 
@@ -261,11 +284,32 @@ impl Controller {
     /// `Some((from, to))` when the state changed.
     pub fn update(&mut self, obs: &Observation, dt: f64) -> Option<(usize, usize)> {
         self.time_in_state += dt;
+        if self.gait.takes_speed {
+            let sp = self.gait.speed;
+            if !self.speed_started && sp.ramp > 0.0 {
+                self.desired_speed = obs.com_velocity.x;
+            }
+            self.speed_started = true;
+            let step = if sp.ramp > 0.0 {
+                sp.ramp * dt
+            } else {
+                f64::INFINITY
+            };
+            self.desired_speed += (self.speed_command - self.desired_speed).clamp(-step, step);
+            let error = obs.com_velocity.x - self.desired_speed;
+            self.speed_offset = (self.speed_offset + sp.integral_gain * error * dt)
+                .clamp(-sp.integral_limit, sp.integral_limit);
+        }
         let st = &self.gait.states[self.state];
         let swing = st.stance.other();
         let contact = obs.foot_contact[swing.index()];
+        let quicken = if self.gait.takes_speed {
+            1.0 + self.gait.speed.cadence * self.desired_speed.max(0.0)
+        } else {
+            1.0
+        };
         let done = match st.end {
-            EndCondition::Time(d) => self.time_in_state >= d,
+            EndCondition::Time(d) => self.time_in_state >= d / quicken,
             EndCondition::Contact => contact,
             EndCondition::TimeOrContact(d) => contact || self.time_in_state >= d,
             EndCondition::Never => false,
@@ -299,11 +343,21 @@ impl Controller {
         } else {
             0.0
         };
-        let correction = st.com_distance_gain * d + st.com_velocity_gain * v_error;
+        let speed_offset = if self.gait.takes_speed {
+            self.speed_offset
+        } else {
+            0.0
+        };
+        let correction = st.com_distance_gain * d + st.com_velocity_gain * v_error + speed_offset;
         let ankle_correction = st.ankle_com_distance_gain * d + st.ankle_com_velocity_gain * v;
         let (lo, hi) = self.gait.swing_hip_limits;
         let root = self.root;
-        let torso_error = bound.torso_target - obs.link_angles[root];
+        let torso_target = if self.gait.takes_speed {
+            bound.torso_target - self.gait.speed.lean * self.desired_speed
+        } else {
+            bound.torso_target
+        };
+        let torso_error = torso_target - obs.link_angles[root];
         let tau_torso = bound.torso_gains.stiffness * torso_error
             - bound.torso_gains.damping * obs.link_rates[root];
         let mut swing_target = 0.0;
@@ -370,7 +424,7 @@ impl Controller {
                     JointCommand::Torque(t.clamp(-gains.max_torque, gains.max_torque))
                 }
                 ControlMode::Servo => JointCommand::Servo(ServoCommand {
-                    target: obs.link_angles[thigh] - bound.torso_target,
+                    target: obs.link_angles[thigh] - torso_target,
                     rate: obs.link_rates[thigh],
                     stiffness: bound.torso_gains.stiffness,
                     damping: bound.torso_gains.damping,

@@ -78,6 +78,29 @@ pub struct Gait {
     /// Whether the gait takes a desired speed: its velocity feedback then acts on
     /// `v - v_desired` instead of `v` (SIMBICON's speed control).
     pub takes_speed: bool,
+    /// How a speed-taking gait tracks its command (ignored by other gaits).
+    pub speed: SpeedTracking,
+}
+
+/// Speed tracking for gaits that take a desired speed, beyond SIMBICON's proportional
+/// `c_v (v - v_desired)`: the command is approached at a limited rate, an integral of the speed
+/// error shifts the swing hip (removing the proportional term's steady offset), and the torso
+/// leans with the desired speed.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SpeedTracking {
+    /// Largest rate of change of the desired speed (m/s^2); 0 takes commands at once.
+    pub ramp: f64,
+    /// Swing hip shift per metre of accumulated speed error, `integral (v - v_desired) dt`
+    /// (rad/m).
+    pub integral_gain: f64,
+    /// Largest magnitude of that shift (rad).
+    pub integral_limit: f64,
+    /// Torso lean per m/s of desired speed (rad s/m); positive leans forward (clockwise for a
+    /// character facing +x).
+    pub lean: f64,
+    /// Quicker steps with speed: timed states last `duration / (1 + cadence * v)` for a desired
+    /// forward speed v (s/m; 0 keeps the durations).
+    pub cadence: f64,
 }
 
 #[derive(Deserialize)]
@@ -92,6 +115,16 @@ struct RawGait {
     swing_hip_limits: Option<[f64; 2]>,
     #[serde(default)]
     takes_speed: bool,
+    #[serde(default)]
+    speed_ramp: Option<f64>,
+    #[serde(default)]
+    speed_integral_gain: Option<f64>,
+    #[serde(default)]
+    speed_integral_limit: Option<f64>,
+    #[serde(default)]
+    speed_lean: Option<f64>,
+    #[serde(default)]
+    speed_cadence: Option<f64>,
     states: Vec<RawState>,
 }
 
@@ -209,12 +242,18 @@ impl Gait {
     #[must_use]
     pub fn to_toml(&self) -> String {
         let mut s = format!(
-            "name = {:?}\ninitial_speed = {}\nswing_hip_limits = [{}, {}]\ntakes_speed = {}\n",
+            "name = {:?}\ninitial_speed = {}\nswing_hip_limits = [{}, {}]\ntakes_speed = {}\n\
+             speed_ramp = {}\nspeed_integral_gain = {}\nspeed_integral_limit = {}\nspeed_lean = {}\nspeed_cadence = {}\n",
             self.name,
             self.initial_speed,
             self.swing_hip_limits.0,
             self.swing_hip_limits.1,
-            self.takes_speed
+            self.takes_speed,
+            self.speed.ramp,
+            self.speed.integral_gain,
+            self.speed.integral_limit,
+            self.speed.lean,
+            self.speed.cadence,
         );
         for st in &self.states {
             s.push_str("\n[[states]]\n");
@@ -374,5 +413,20 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
         initial_speed,
         swing_hip_limits: (limits[0], limits[1]),
         takes_speed: raw.takes_speed,
+        speed: SpeedTracking {
+            ramp: c.non_negative("speed_ramp", raw.speed_ramp.unwrap_or(0.0), "m/s^2")?,
+            integral_gain: c.non_negative(
+                "speed_integral_gain",
+                raw.speed_integral_gain.unwrap_or(0.0),
+                "rad/m",
+            )?,
+            integral_limit: c.non_negative(
+                "speed_integral_limit",
+                raw.speed_integral_limit.unwrap_or(0.0),
+                "rad",
+            )?,
+            lean: c.finite("speed_lean", raw.speed_lean.unwrap_or(0.0))?,
+            cadence: c.non_negative("speed_cadence", raw.speed_cadence.unwrap_or(0.0), "s/m")?,
+        },
     })
 }
