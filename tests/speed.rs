@@ -65,9 +65,16 @@ fn a_command_at_any_moment_of_the_step_is_followed() {
         for k in 0..10 {
             let t = 5.0 + 0.1 * f64::from(k);
             let r = report(character, &[(0.0, 0.0), (t, 0.5)], 20.0);
-            assert!(!r.fell, "{character}: 0.5 m/s asked at {t} s: fell at {:?}", r.fall_time);
+            assert!(
+                !r.fell,
+                "{character}: 0.5 m/s asked at {t} s: fell at {:?}",
+                r.fall_time
+            );
             let mean = mean_speed(&r, 15.0, 20.0);
-            assert!((mean - 0.5).abs() <= 0.1, "{character} at {t} s: {mean} m/s");
+            assert!(
+                (mean - 0.5).abs() <= 0.1,
+                "{character} at {t} s: {mean} m/s"
+            );
         }
     }
 }

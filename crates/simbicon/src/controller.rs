@@ -161,6 +161,8 @@ pub struct Controller {
     /// Whether speed tracking has started since the gait was set (it starts from the speed it
     /// finds, then ramps to the command).
     speed_started: bool,
+    /// A gait waiting for the next foot strike, bound.
+    pending: Option<(Gait, Vec<BoundState>)>,
 }
 
 /// Key under which a gait names a joint's target: `swing_hip`, `stance_knee`, `lumbar`, ...
@@ -195,26 +197,76 @@ impl Controller {
             desired_speed: 0.0,
             speed_offset: 0.0,
             speed_started: false,
+            pending: None,
         })
     }
 
     /// Switches to another gait (bound to the same character), starting at its state whose
-    /// stance leg is the current one, so the legs keep their roles.
+    /// stance leg is the current one, so the legs keep their roles. A gait that starts on a
+    /// strike (`Gait::start_on_strike`, e.g. standing) waits for the next foot strike, when
+    /// both feet are down; [`Controller::pending_gait`] tells it is waiting.
+    ///
+    /// A speed-taking gait takes over bumplessly: its desired speed starts at the speed it
+    /// finds and its integral term at the value that keeps the swing hip's world target where
+    /// the previous gait had it; both then move towards the command.
     pub fn set_gait(&mut self, character: &Character, gait: Gait) -> Result<(), LoadError> {
         let bound = bind(character, &gait)?;
+        if gait.start_on_strike {
+            self.pending = Some((gait, bound));
+            return Ok(());
+        }
+        self.pending = None;
+        self.switch(gait, bound);
+        Ok(())
+    }
+
+    /// The gait waiting for the next foot strike, if any.
+    #[must_use]
+    pub fn pending_gait(&self) -> Option<&Gait> {
+        self.pending.as_ref().map(|(g, _)| g)
+    }
+
+    fn switch(&mut self, gait: Gait, bound: Vec<BoundState>) {
         let stance = self.stance();
-        self.state = gait
-            .states
-            .iter()
-            .position(|s| s.stance == stance)
-            .unwrap_or(0);
+        // Gaits of the same shape (walk, in place, run: two states per stance) carry the phase
+        // over: the same state, the time spent in it kept. Others start at the first state of
+        // the current stance.
+        let same_shape = gait.states.len() == self.gait.states.len()
+            && gait
+                .states
+                .get(self.state)
+                .is_some_and(|s| s.stance == stance);
+        if same_shape {
+            // Keep `state` and `time_in_state`.
+        } else {
+            self.state = gait
+                .states
+                .iter()
+                .position(|s| s.stance == stance)
+                .unwrap_or(0);
+            self.time_in_state = 0.0;
+        }
         self.bound = bound;
         self.gait = gait;
-        self.time_in_state = 0.0;
-        // A new gait starts its speed tracking afresh, from the speed it finds.
         self.speed_offset = 0.0;
         self.speed_started = false;
-        Ok(())
+        if self.gait.takes_speed && self.gait.speed.ramp > 0.0 {
+            // Bumpless transfer: keep the swing hip's world target where it was.
+            let fb = self.feedback;
+            let st = &self.gait.states[self.state];
+            let base = self.bound[self.state].rules.iter().find_map(|r| match r {
+                Rule::SwingHip { base, .. } => Some(*base),
+                _ => None,
+            });
+            if let Some(base) = base {
+                let limit = self.gait.speed.integral_limit;
+                self.speed_offset =
+                    (fb.swing_hip_target - base - st.com_distance_gain * fb.distance)
+                        .clamp(-limit, limit);
+                self.desired_speed = fb.velocity;
+                self.speed_started = true;
+            }
+        }
     }
 
     /// The gait being run.
@@ -296,9 +348,13 @@ impl Controller {
                 f64::INFINITY
             };
             self.desired_speed += (self.speed_command - self.desired_speed).clamp(-step, step);
-            let error = obs.com_velocity.x - self.desired_speed;
-            self.speed_offset = (self.speed_offset + sp.integral_gain * error * dt)
-                .clamp(-sp.integral_limit, sp.integral_limit);
+            // Integrate only once the ramp has arrived (conditional integration: no wind-up
+            // while the speed lags a moving target).
+            if self.desired_speed == self.speed_command {
+                let error = obs.com_velocity.x - self.desired_speed;
+                self.speed_offset = (self.speed_offset + sp.integral_gain * error * dt)
+                    .clamp(-sp.integral_limit, sp.integral_limit);
+            }
         }
         let st = &self.gait.states[self.state];
         let swing = st.stance.other();
@@ -315,6 +371,24 @@ impl Controller {
             EndCondition::Never => false,
         };
         let mut change = None;
+        // A waiting gait takes over when the swing foot strikes.
+        let slow_enough = self
+            .pending
+            .as_ref()
+            .is_some_and(|(g, _)| obs.com_velocity.x.abs() < g.start_below_speed);
+        if contact && slow_enough {
+            if let Some((gait, bound)) = self.pending.take() {
+                let from = self.state;
+                // The striking foot becomes the stance foot of the new gait.
+                let new_stance = swing;
+                self.switch(gait, bound);
+                if let Some(i) = self.gait.states.iter().position(|s| s.stance == new_stance) {
+                    self.state = i;
+                }
+                self.compute(obs);
+                return Some((from, self.state));
+            }
+        }
         if done {
             let from = self.state;
             self.state = st.next;

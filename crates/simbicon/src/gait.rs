@@ -80,6 +80,12 @@ pub struct Gait {
     pub takes_speed: bool,
     /// How a speed-taking gait tracks its command (ignored by other gaits).
     pub speed: SpeedTracking,
+    /// Whether a switch to this gait waits for the next foot strike, when both feet are down
+    /// (standing does).
+    pub start_on_strike: bool,
+    /// With `start_on_strike`: the strike must also find the centre of mass slower than this
+    /// (m/s), so a stand is entered from stepping in place, not from a walk.
+    pub start_below_speed: f64,
 }
 
 /// Speed tracking for gaits that take a desired speed, beyond SIMBICON's proportional
@@ -125,6 +131,10 @@ struct RawGait {
     speed_lean: Option<f64>,
     #[serde(default)]
     speed_cadence: Option<f64>,
+    #[serde(default)]
+    start_on_strike: bool,
+    #[serde(default)]
+    start_below_speed: Option<f64>,
     states: Vec<RawState>,
 }
 
@@ -243,7 +253,7 @@ impl Gait {
     pub fn to_toml(&self) -> String {
         let mut s = format!(
             "name = {:?}\ninitial_speed = {}\nswing_hip_limits = [{}, {}]\ntakes_speed = {}\n\
-             speed_ramp = {}\nspeed_integral_gain = {}\nspeed_integral_limit = {}\nspeed_lean = {}\nspeed_cadence = {}\n",
+             speed_ramp = {}\nspeed_integral_gain = {}\nspeed_integral_limit = {}\nspeed_lean = {}\nspeed_cadence = {}\nstart_on_strike = {}\n{}",
             self.name,
             self.initial_speed,
             self.swing_hip_limits.0,
@@ -254,6 +264,12 @@ impl Gait {
             self.speed.integral_limit,
             self.speed.lean,
             self.speed.cadence,
+            self.start_on_strike,
+            if self.start_below_speed.is_finite() {
+                format!("start_below_speed = {}\n", self.start_below_speed)
+            } else {
+                String::new()
+            },
         );
         for st in &self.states {
             s.push_str("\n[[states]]\n");
@@ -427,6 +443,11 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
             )?,
             lean: c.finite("speed_lean", raw.speed_lean.unwrap_or(0.0))?,
             cadence: c.non_negative("speed_cadence", raw.speed_cadence.unwrap_or(0.0), "s/m")?,
+        },
+        start_on_strike: raw.start_on_strike,
+        start_below_speed: match raw.start_below_speed {
+            Some(v) => c.positive("start_below_speed", v, "m/s")?,
+            None => f64::INFINITY,
         },
     })
 }
