@@ -153,9 +153,9 @@ pub struct Controller {
     commands: Vec<JointCommand>,
     feedback: Feedback,
     /// The speed asked for (m/s).
-    speed_command: f64,
-    /// The desired speed the feedback uses, moving towards the command (m/s).
     desired_speed: f64,
+    /// The desired speed the feedback uses, moving towards the command (m/s).
+    tracked_speed: f64,
     /// Integral speed correction of the swing hip (rad).
     speed_offset: f64,
     /// Whether speed tracking has started since the gait was set (it starts from the speed it
@@ -193,8 +193,8 @@ impl Controller {
             mode,
             commands: vec![JointCommand::Torque(0.0); character.joints.len()],
             feedback: Feedback::default(),
-            speed_command: 0.0,
             desired_speed: 0.0,
+            tracked_speed: 0.0,
             speed_offset: 0.0,
             speed_started: false,
             pending: None,
@@ -263,7 +263,7 @@ impl Controller {
                 self.speed_offset =
                     (fb.swing_hip_target - base - st.com_distance_gain * fb.distance)
                         .clamp(-limit, limit);
-                self.desired_speed = fb.velocity;
+                self.tracked_speed = fb.velocity;
                 self.speed_started = true;
             }
         }
@@ -307,9 +307,9 @@ impl Controller {
     /// Sets the desired forward speed (m/s) for gaits that take one; returns whether the current
     /// gait does.
     pub fn set_desired_speed(&mut self, speed: f64) -> bool {
-        self.speed_command = speed;
+        self.desired_speed = speed;
         if self.gait.speed.ramp == 0.0 {
-            self.desired_speed = speed;
+            self.tracked_speed = speed;
         }
         self.gait.takes_speed
     }
@@ -317,13 +317,13 @@ impl Controller {
     /// The commanded forward speed (m/s); used only by gaits that take one.
     #[must_use]
     pub fn desired_speed(&self) -> f64 {
-        self.speed_command
+        self.desired_speed
     }
 
     /// The desired speed the feedback uses now (m/s): the command, reached at the gait's ramp.
     #[must_use]
     pub fn tracked_speed(&self) -> f64 {
-        self.desired_speed
+        self.tracked_speed
     }
 
     /// The last step's balance feedback.
@@ -339,7 +339,7 @@ impl Controller {
         if self.gait.takes_speed {
             let sp = self.gait.speed;
             if !self.speed_started && sp.ramp > 0.0 {
-                self.desired_speed = obs.com_velocity.x;
+                self.tracked_speed = obs.com_velocity.x;
             }
             self.speed_started = true;
             let step = if sp.ramp > 0.0 {
@@ -347,11 +347,11 @@ impl Controller {
             } else {
                 f64::INFINITY
             };
-            self.desired_speed += (self.speed_command - self.desired_speed).clamp(-step, step);
+            self.tracked_speed += (self.desired_speed - self.tracked_speed).clamp(-step, step);
             // Integrate only once the ramp has arrived (conditional integration: no wind-up
             // while the speed lags a moving target).
-            if self.desired_speed == self.speed_command {
-                let error = obs.com_velocity.x - self.desired_speed;
+            if self.tracked_speed == self.desired_speed {
+                let error = obs.com_velocity.x - self.tracked_speed;
                 self.speed_offset = (self.speed_offset + sp.integral_gain * error * dt)
                     .clamp(-sp.integral_limit, sp.integral_limit);
             }
@@ -360,7 +360,7 @@ impl Controller {
         let swing = st.stance.other();
         let contact = obs.foot_contact[swing.index()];
         let quicken = if self.gait.takes_speed {
-            1.0 + self.gait.speed.cadence * self.desired_speed.max(0.0)
+            1.0 + self.gait.speed.cadence * self.tracked_speed.max(0.0)
         } else {
             1.0
         };
@@ -376,18 +376,19 @@ impl Controller {
             .pending
             .as_ref()
             .is_some_and(|(g, _)| obs.com_velocity.x.abs() < g.start_below_speed);
-        if contact && slow_enough {
-            if let Some((gait, bound)) = self.pending.take() {
-                let from = self.state;
-                // The striking foot becomes the stance foot of the new gait.
-                let new_stance = swing;
-                self.switch(gait, bound);
-                if let Some(i) = self.gait.states.iter().position(|s| s.stance == new_stance) {
-                    self.state = i;
-                }
-                self.compute(obs);
-                return Some((from, self.state));
+        if contact
+            && slow_enough
+            && let Some((gait, bound)) = self.pending.take()
+        {
+            let from = self.state;
+            // The striking foot becomes the stance foot of the new gait.
+            let new_stance = swing;
+            self.switch(gait, bound);
+            if let Some(i) = self.gait.states.iter().position(|s| s.stance == new_stance) {
+                self.state = i;
             }
+            self.compute(obs);
+            return Some((from, self.state));
         }
         if done {
             let from = self.state;
@@ -413,7 +414,7 @@ impl Controller {
         let v = obs.com_velocity.x;
         // Gaits that take a speed feed back the speed error instead of the speed.
         let v_error = v - if self.gait.takes_speed {
-            self.desired_speed
+            self.tracked_speed
         } else {
             0.0
         };
@@ -427,7 +428,7 @@ impl Controller {
         let (lo, hi) = self.gait.swing_hip_limits;
         let root = self.root;
         let torso_target = if self.gait.takes_speed {
-            bound.torso_target - self.gait.speed.lean * self.desired_speed
+            bound.torso_target - self.gait.speed.lean * self.tracked_speed
         } else {
             bound.torso_target
         };

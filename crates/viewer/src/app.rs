@@ -558,6 +558,12 @@ impl ViewerApp {
             c.time_in_state(),
             c.stance()
         ));
+        if let Some(g) = c.pending_gait() {
+            ui.label(format!(
+                "{} waits for a foot strike below {:.2} m/s (slow down first, e.g. in_place at 0)",
+                g.name, g.start_below_speed
+            ));
+        }
         ui.label(format!(
             "speed {:.2} m/s, distance {:.2} m, {} steps",
             v.x,
