@@ -510,3 +510,13 @@ fn a_scenario_naming_a_malformed_character_or_gait_names_both_files() {
         assert!(err.contains(name) && err.contains(inner), "{err}");
     }
 }
+
+/// Regression: a TOML syntax error (here a duplicate key) said only "duplicate key", with no
+/// key and no place; it now gives the line and column.
+#[test]
+fn a_syntax_error_says_where_it_is() {
+    let text = "duration = 1.0\ncharacter = \"biped7\"\ngait = \"walk\"\nduration = 2.0\n";
+    let e = Scenario::from_toml(FILE, text, Path::new(".")).expect_err("duplicate key");
+    assert!(e.to_string().contains(FILE), "{e}");
+    assert!(e.message.contains("line 4"), "{e}");
+}

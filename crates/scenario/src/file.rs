@@ -196,9 +196,7 @@ impl Scenario {
 
     /// Parses and checks scenario text; `file` names it in errors, `base` resolves paths.
     pub fn from_toml(file: &str, text: &str, base: &Path) -> Result<Scenario, LoadError> {
-        let value: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-            LoadError::new(file, "(file)", e.message().to_string())
-        })?;
+        let value: toml::Table = simbicon::parse_toml(file, text)?;
         Scenario::from_table(file, value, base)
     }
 

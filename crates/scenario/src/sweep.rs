@@ -90,9 +90,7 @@ pub fn sweep(file: &Path, param: &str, from: f64, to: f64, step: f64) -> Result<
         .into());
     }
     let text = simbicon::read_text(file, simbicon::MAX_FILE_BYTES)?;
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| LoadError::new(&name, "(file)", e.message().to_string()))?;
+    let table: toml::Table = simbicon::parse_toml(&name, &text)?;
     let base = file.parent().map(Path::to_path_buf).unwrap_or_default();
     let count = ((to - from) / step + 1e-9).floor() as usize + 1;
     let values: Vec<f64> = (0..count).map(|i| from + i as f64 * step).collect();

@@ -29,8 +29,13 @@ impl LoadError {
 /// Parses TOML into `T`, reporting the key path of the first problem (unknown keys are errors
 /// where `T` denies them).
 pub fn parse_toml<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T, LoadError> {
-    let de = toml::Deserializer::parse(text)
-        .map_err(|e| LoadError::new(file, "(file)", e.message().to_string()))?;
+    let de = toml::Deserializer::parse(text).map_err(|e| {
+        LoadError::new(
+            file,
+            "(file)",
+            format!("{}{}", e.message(), place(text, &e)),
+        )
+    })?;
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
         let message = e.inner().message().to_string();
@@ -45,7 +50,23 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Res
             (None, true) => "(file)".to_string(),
             (None, false) => path,
         };
+        // Errors with no key (a duplicate key, say) tell where they are instead.
+        let message = if key == "(file)" {
+            format!("{message}{}", place(text, e.inner()))
+        } else {
+            message
+        };
         LoadError::new(file, key, message)
+    })
+}
+
+/// " (line L, column C)" of a TOML error, or nothing if it has no place.
+fn place(text: &str, e: &toml::de::Error) -> String {
+    e.span().map_or(String::new(), |span| {
+        let before = text.get(..span.start).unwrap_or(text);
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        format!(" (line {line}, column {column})")
     })
 }
 
