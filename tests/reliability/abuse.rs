@@ -15,23 +15,33 @@ const DT: f64 = scenario::DEFAULT_TIME_STEP;
 /// walking stays below 0.005 m.
 const GAP_AFTER: f64 = 0.02;
 
-fn walking_human() -> (World, Walker) {
+/// A world with flat ground, at the default sub-steps.
+fn flat_world() -> World {
     let mut world = World::new(WorldDef {
         substeps: scenario::DEFAULT_SUBSTEPS,
         ..WorldDef::default()
     })
     .expect("world");
     samples::flat_ground(&mut world, 200.0, 1.0).expect("ground");
+    world
+}
+
+fn spawn_human(world: &mut World) -> Walker {
     let human = Character::builtin("human16").expect("human16");
     let walk = Gait::builtin_for("human16", "walk").expect("walk");
-    let walker = Walker::spawn(
-        &mut world,
+    Walker::spawn(
+        world,
         &human,
         walk,
         ControlMode::Servo,
         &SpawnOptions::default(),
     )
-    .expect("spawn");
+    .expect("spawn")
+}
+
+fn walking_human() -> (World, Walker) {
+    let mut world = flat_world();
+    let walker = spawn_human(&mut world);
     (world, walker)
 }
 
@@ -135,12 +145,7 @@ fn a_ball_of_1000_times_a_hand_lands_on_the_character() {
 /// A walking human16 spawned with a 40 kg crate (0.4 m square) centred at `(x, 0.95)` m, its
 /// pelvis height; returns the crate after `seconds`.
 fn spawn_overlapping_a_crate(x: f64, seconds: f64) -> (World, Walker, BodyId) {
-    let mut world = World::new(WorldDef {
-        substeps: scenario::DEFAULT_SUBSTEPS,
-        ..WorldDef::default()
-    })
-    .expect("world");
-    samples::flat_ground(&mut world, 200.0, 1.0).expect("ground");
+    let mut world = flat_world();
     let crate_body = world
         .create_body(&BodyDef {
             position: DVec2::new(x, 0.95),
@@ -157,16 +162,7 @@ fn spawn_overlapping_a_crate(x: f64, seconds: f64) -> (World, Walker, BodyId) {
             Shape::Polygon(Polygon::make_box(0.2, 0.2).expect("box")),
         )
         .expect("shape");
-    let human = Character::builtin("human16").expect("human16");
-    let walk = Gait::builtin_for("human16", "walk").expect("walk");
-    let mut walker = Walker::spawn(
-        &mut world,
-        &human,
-        walk,
-        ControlMode::Servo,
-        &SpawnOptions::default(),
-    )
-    .expect("spawn");
+    let mut walker = spawn_human(&mut world);
     run(&mut world, &mut walker, seconds);
     (world, walker, crate_body)
 }

@@ -7,7 +7,7 @@
 
 use glam::DVec2;
 
-use super::scene::Scene;
+use super::scene::{Scene, SceneShape};
 use crate::{BodyId, JointId, PhysicsError, World};
 
 /// Total mass of the human (kg).
@@ -15,33 +15,9 @@ pub const HUMAN_MASS: f64 = 70.0;
 /// Standing height of the human (m).
 pub const HUMAN_HEIGHT: f64 = 1.75;
 
-/// The shape of one link, in model coordinates.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum LinkShape {
-    /// A capsule between two points (m) with a radius (m).
-    Capsule {
-        /// First cap centre (m).
-        a: DVec2,
-        /// Second cap centre (m).
-        b: DVec2,
-        /// Radius (m).
-        radius: f64,
-    },
-    /// An axis-aligned box: centre (m) and half-widths (m).
-    Box {
-        /// Centre (m).
-        center: DVec2,
-        /// Half-widths (m).
-        half: DVec2,
-    },
-    /// A circle: centre (m) and radius (m).
-    Circle {
-        /// Centre (m).
-        center: DVec2,
-        /// Radius (m).
-        radius: f64,
-    },
-}
+/// The shape of one link, in model coordinates: a scene shape (the human uses capsules, boxes
+/// and a circle).
+pub type LinkShape = SceneShape;
 
 /// One rigid link.
 #[derive(Clone, Debug, PartialEq)]

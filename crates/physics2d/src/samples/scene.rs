@@ -48,6 +48,30 @@ pub enum SceneShape {
 }
 
 impl SceneShape {
+    /// The same shape moved by `offset` (m).
+    #[must_use]
+    pub fn moved(self, offset: DVec2) -> SceneShape {
+        match self {
+            SceneShape::Circle { center, radius } => SceneShape::Circle {
+                center: center + offset,
+                radius,
+            },
+            SceneShape::Capsule { a, b, radius } => SceneShape::Capsule {
+                a: a + offset,
+                b: b + offset,
+                radius,
+            },
+            SceneShape::Box { center, half } => SceneShape::Box {
+                center: center + offset,
+                half,
+            },
+            SceneShape::Segment { a, b } => SceneShape::Segment {
+                a: a + offset,
+                b: b + offset,
+            },
+        }
+    }
+
     fn to_shape(self) -> Result<Shape, PhysicsError> {
         Ok(match self {
             SceneShape::Circle { center, radius } => Shape::Circle(Circle { center, radius }),

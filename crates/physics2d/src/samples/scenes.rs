@@ -2,7 +2,7 @@
 
 use glam::DVec2;
 
-use super::human::{LinkShape, Ragdoll, RagdollOptions, RagdollSpec, human16};
+use super::human::{Ragdoll, RagdollOptions, RagdollSpec, human16};
 use super::scene::{Scene, SceneBody, SceneHandles, SceneJoint, SceneShape};
 use crate::{BodyType, Filter, MassData, Servo};
 
@@ -211,21 +211,7 @@ impl Scene {
             .iter()
             .map(|link| {
                 let c = link.center;
-                let shape = match link.shape {
-                    LinkShape::Capsule { a, b, radius } => SceneShape::Capsule {
-                        a: a - c,
-                        b: b - c,
-                        radius,
-                    },
-                    LinkShape::Box { center, half } => SceneShape::Box {
-                        center: center - c,
-                        half,
-                    },
-                    LinkShape::Circle { center, radius } => SceneShape::Circle {
-                        center: center - c,
-                        radius,
-                    },
-                };
+                let shape = link.shape.moved(-c);
                 self.add_body(SceneBody {
                     velocity: options.velocity,
                     friction: options.friction,
