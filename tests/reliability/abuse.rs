@@ -70,28 +70,20 @@ fn recovers(world: &mut World, walker: &mut Walker, what: &str) -> f64 {
 }
 
 fn ball(world: &mut World, at: DVec2, velocity: DVec2, radius: f64, mass: f64) -> BodyId {
-    let b = world
-        .create_body(&BodyDef {
+    samples::body_with_mass(
+        world,
+        &BodyDef {
             position: at,
             linear_velocity: velocity,
             ..BodyDef::default()
-        })
-        .expect("ball");
-    let density = mass / (std::f64::consts::PI * radius * radius);
-    world
-        .create_shape(
-            b,
-            &ShapeDef {
-                density,
-                ..ShapeDef::default()
-            },
-            Shape::Circle(Circle {
-                center: DVec2::ZERO,
-                radius,
-            }),
-        )
-        .expect("shape");
-    b
+        },
+        Shape::Circle(Circle {
+            center: DVec2::ZERO,
+            radius,
+        }),
+        mass,
+    )
+    .expect("ball")
 }
 
 #[test]
@@ -146,22 +138,16 @@ fn a_ball_of_1000_times_a_hand_lands_on_the_character() {
 /// pelvis height; returns the crate after `seconds`.
 fn spawn_overlapping_a_crate(x: f64, seconds: f64) -> (World, Walker, BodyId) {
     let mut world = flat_world();
-    let crate_body = world
-        .create_body(&BodyDef {
+    let crate_body = samples::body_with_mass(
+        &mut world,
+        &BodyDef {
             position: DVec2::new(x, 0.95),
             ..BodyDef::default()
-        })
-        .expect("crate");
-    world
-        .create_shape(
-            crate_body,
-            &ShapeDef {
-                density: 40.0 / 0.16,
-                ..ShapeDef::default()
-            },
-            Shape::Polygon(Polygon::make_box(0.2, 0.2).expect("box")),
-        )
-        .expect("shape");
+        },
+        Shape::Polygon(Polygon::make_box(0.2, 0.2).expect("box")),
+        40.0,
+    )
+    .expect("crate");
     let mut walker = spawn_human(&mut world);
     run(&mut world, &mut walker, seconds);
     (world, walker, crate_body)

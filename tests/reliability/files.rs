@@ -91,8 +91,10 @@ fn base(kind: Kind) -> Table {
     table
 }
 
-/// Every leaf of a TOML tree with its key path in the errors' notation (`links[0].mass`).
-fn leaves(prefix: &str, value: &Value, out: &mut Vec<(String, Value)>) {
+/// Every node of a TOML tree (tables, lists, values) with its key path in the errors' notation
+/// (`links[0].mass`; the root's path is empty).
+fn nodes(prefix: &str, value: &Value, out: &mut Vec<(String, Value)>) {
+    out.push((prefix.to_string(), value.clone()));
     match value {
         Value::Table(t) => {
             for (k, v) in t {
@@ -101,39 +103,34 @@ fn leaves(prefix: &str, value: &Value, out: &mut Vec<(String, Value)>) {
                 } else {
                     format!("{prefix}.{k}")
                 };
-                leaves(&path, v, out);
+                nodes(&path, v, out);
             }
         }
         Value::Array(a) => {
             for (i, v) in a.iter().enumerate() {
-                leaves(&format!("{prefix}[{i}]"), v, out);
-            }
-        }
-        leaf => out.push((prefix.to_string(), leaf.clone())),
-    }
-}
-
-/// Every table of a TOML tree with its path (empty for the root).
-fn tables(prefix: &str, value: &Value, out: &mut Vec<String>) {
-    match value {
-        Value::Table(t) => {
-            out.push(prefix.to_string());
-            for (k, v) in t {
-                let path = if prefix.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{prefix}.{k}")
-                };
-                tables(&path, v, out);
-            }
-        }
-        Value::Array(a) => {
-            for (i, v) in a.iter().enumerate() {
-                tables(&format!("{prefix}[{i}]"), v, out);
+                nodes(&format!("{prefix}[{i}]"), v, out);
             }
         }
         _ => {}
     }
+}
+
+/// Every leaf (a value that is neither table nor list) with its path.
+fn leaves(table: &Table) -> Vec<(String, Value)> {
+    let mut all = Vec::new();
+    nodes("", &Value::Table(table.clone()), &mut all);
+    all.retain(|(_, v)| !matches!(v, Value::Table(_) | Value::Array(_)));
+    all
+}
+
+/// The path of every table, the root's (empty) first.
+fn tables(table: &Table) -> Vec<String> {
+    let mut all = Vec::new();
+    nodes("", &Value::Table(table.clone()), &mut all);
+    all.into_iter()
+        .filter(|(_, v)| matches!(v, Value::Table(_)))
+        .map(|(p, _)| p)
+        .collect()
 }
 
 /// Splits `links[0].shape.half_extents[1]` into steps.
@@ -221,8 +218,7 @@ const KINDS: [Kind; 3] = [Kind::Character, Kind::Gait, Kind::Scenario];
 fn every_number_nan_infinite_or_huge_is_rejected_by_key() {
     for kind in KINDS {
         let table = base(kind);
-        let mut all = Vec::new();
-        leaves("", &Value::Table(table.clone()), &mut all);
+        let all = leaves(&table);
         let numbers: Vec<_> = all
             .iter()
             .filter(|(_, v)| matches!(v, Value::Float(_)))
@@ -241,9 +237,7 @@ fn every_number_nan_infinite_or_huge_is_rejected_by_key() {
 fn every_value_of_the_wrong_type_is_rejected_by_key() {
     for kind in KINDS {
         let table = base(kind);
-        let mut all = Vec::new();
-        leaves("", &Value::Table(table.clone()), &mut all);
-        for (path, v) in &all {
+        for (path, v) in &leaves(&table) {
             let wrong = match v {
                 Value::String(_) => Value::Float(1.5),
                 _ => Value::String("x".into()),
@@ -252,9 +246,7 @@ fn every_value_of_the_wrong_type_is_rejected_by_key() {
             expect_error(kind, &text, path, "a value of the wrong type");
         }
         // A number where a table or list belongs.
-        let mut holders = Vec::new();
-        tables("", &Value::Table(table.clone()), &mut holders);
-        for path in holders.iter().filter(|p| !p.is_empty()) {
+        for path in tables(&table).iter().filter(|p| !p.is_empty()) {
             let text = with(&table, path, Value::Integer(7));
             expect_error(kind, &text, path, "a number instead of a table");
         }
@@ -265,9 +257,7 @@ fn every_value_of_the_wrong_type_is_rejected_by_key() {
 fn an_unknown_key_in_any_table_is_rejected_by_key() {
     for kind in KINDS {
         let table = base(kind);
-        let mut holders = Vec::new();
-        tables("", &Value::Table(table.clone()), &mut holders);
-        for path in holders {
+        for path in tables(&table) {
             let mut root = Value::Table(table.clone());
             let holder = if path.is_empty() {
                 &mut root
@@ -305,10 +295,8 @@ fn removing_any_key_gives_a_result_or_an_error_about_it() {
     ];
     for kind in KINDS {
         let table = base(kind);
-        let mut all = Vec::new();
-        leaves("", &Value::Table(table.clone()), &mut all);
-        let mut paths: Vec<String> = all.into_iter().map(|(p, _)| p).collect();
-        tables("", &Value::Table(table.clone()), &mut paths);
+        let mut paths: Vec<String> = leaves(&table).into_iter().map(|(p, _)| p).collect();
+        paths.extend(tables(&table));
         for path in paths.iter().filter(|p| !p.is_empty()) {
             let Some(text) = without(&table, path) else {
                 continue;

@@ -142,27 +142,20 @@ pub(crate) fn simulate(run: &Run) -> Outcome {
         {
             ball_thrown = true;
             let target = world.body_center(push_body).expect("torso");
-            let ball = world
-                .create_body(&BodyDef {
+            samples::body_with_mass(
+                &mut world,
+                &BodyDef {
                     position: target + DVec2::new(1.5, 0.15),
                     linear_velocity: DVec2::new(-speed, 0.0),
                     ..BodyDef::default()
-                })
-                .expect("ball");
-            let density = 2.0 / (std::f64::consts::PI * 0.01);
-            world
-                .create_shape(
-                    ball,
-                    &ShapeDef {
-                        density,
-                        ..ShapeDef::default()
-                    },
-                    Shape::Circle(Circle {
-                        center: DVec2::ZERO,
-                        radius: 0.1,
-                    }),
-                )
-                .expect("shape");
+                },
+                Shape::Circle(Circle {
+                    center: DVec2::ZERO,
+                    radius: 0.1,
+                }),
+                2.0,
+            )
+            .expect("ball");
         }
         let events = walker.step(&mut world, run.dt).expect("step");
         for e in events {

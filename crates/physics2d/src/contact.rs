@@ -140,7 +140,6 @@ impl World {
 
         for c in contacts.iter_mut() {
             let (sa, sb) = (&shapes[c.shape_a as usize], &shapes[c.shape_b as usize]);
-            c.friction = (sa.friction * sb.friction).sqrt();
             if !sa.aabb.overlaps(&sb.aabb) {
                 // Farther apart than twice the speculative distance: no manifold points.
                 c.manifold = Manifold::default();

@@ -29,7 +29,7 @@ pub struct RayHit {
 impl World {
     fn exact_aabb(&self, shape: u32) -> Aabb {
         let s = &self.shapes[shape as usize];
-        s.geometry.aabb(self.bodies[s.body as usize].transform())
+        s.core.aabb(self.bodies[s.body as usize].transform())
     }
 
     fn candidates(&self, aabb: &Aabb) -> Vec<u32> {

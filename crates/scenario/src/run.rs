@@ -1,7 +1,7 @@
 //! Runs a scenario headless and reports what happened.
 
 use glam::DVec2;
-use physics2d::{BodyDef, Circle, Shape, ShapeDef, World, WorldDef};
+use physics2d::{BodyDef, Circle, Shape, World, WorldDef, samples};
 use serde::Serialize;
 use simbicon::{Error, Event, SpawnOptions, Walker};
 
@@ -184,22 +184,18 @@ pub fn run_observed(
             if !*done && t + 1e-9 >= b.time {
                 *done = true;
                 let (com, _) = walker.biped().center_of_mass(&world)?;
-                let ball = world.create_body(&BodyDef {
-                    position: com + b.offset,
-                    linear_velocity: b.velocity,
-                    ..BodyDef::default()
-                })?;
-                let density = b.mass / (std::f64::consts::PI * b.radius * b.radius);
-                world.create_shape(
-                    ball,
-                    &ShapeDef {
-                        density,
-                        ..ShapeDef::default()
+                samples::body_with_mass(
+                    &mut world,
+                    &BodyDef {
+                        position: com + b.offset,
+                        linear_velocity: b.velocity,
+                        ..BodyDef::default()
                     },
                     Shape::Circle(Circle {
                         center: DVec2::ZERO,
                         radius: b.radius,
                     }),
+                    b.mass,
                 )?;
             }
         }

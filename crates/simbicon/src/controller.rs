@@ -236,9 +236,7 @@ impl Controller {
                 .states
                 .get(self.state)
                 .is_some_and(|s| s.stance == stance);
-        if same_shape {
-            // Keep `state` and `time_in_state`.
-        } else {
+        if !same_shape {
             self.state = gait
                 .states
                 .iter()
@@ -387,10 +385,8 @@ impl Controller {
             if let Some(i) = self.gait.states.iter().position(|s| s.stance == new_stance) {
                 self.state = i;
             }
-            self.compute(obs);
-            return Some((from, self.state));
-        }
-        if done {
+            change = Some((from, self.state));
+        } else if done {
             let from = self.state;
             self.state = st.next;
             self.time_in_state = 0.0;

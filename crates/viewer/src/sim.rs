@@ -5,7 +5,7 @@ use std::collections::VecDeque;
 
 use glam::DVec2;
 use physics2d::{
-    BodyDef, BodyId, Circle, DragJointDef, JointId, Polygon, Shape, ShapeDef, World, WorldDef,
+    BodyDef, BodyId, Circle, DragJointDef, JointId, Polygon, Shape, World, WorldDef, samples,
 };
 use scenario::{Scenario, Terrain, height_at, terrain_reach};
 use simbicon::{Character, ControlMode, Event, Gait, SpawnOptions, Walker};
@@ -104,15 +104,12 @@ impl Settings {
     /// resolved against the scenario's folder), terrain and stepping (its schedule of pushes
     /// and balls is not replayed).
     pub fn from_scenario_file(path: &std::path::Path) -> Result<Settings, simbicon::LoadError> {
-        let s = Scenario::from_file(path)?;
-        // The scenario parsed, so the file reads; its `character` and `gait` keys say how the
-        // user named them.
+        // Read once; the `character` and `gait` keys say how the user named them.
         let file = path.display().to_string();
         let text = simbicon::read_text(path, simbicon::MAX_FILE_BYTES)?;
-        let table: toml::Table = text
-            .parse()
-            .map_err(|e: toml::de::Error| simbicon::LoadError::new(&file, "(file)", e.message()))?;
         let base = path.parent().unwrap_or(std::path::Path::new("."));
+        let s = Scenario::from_toml(&file, &text, base)?;
+        let table: toml::Table = simbicon::parse_toml(&file, &text)?;
         let named = |k: &str| {
             let n = table.get(k).and_then(|v| v.as_str()).unwrap_or_default();
             if n.ends_with(".toml") {
@@ -382,20 +379,15 @@ impl Sim {
         shape: Shape,
         mass: f64,
     ) -> Result<(), simbicon::Error> {
-        let body = self.world.create_body(&BodyDef {
-            position,
-            linear_velocity: velocity,
-            ..BodyDef::default()
-        })?;
-        let unit = shape.mass_data(1.0).mass;
-        let density = if unit > 0.0 { mass / unit } else { 1.0 };
-        self.world.create_shape(
-            body,
-            &ShapeDef {
-                density,
-                ..ShapeDef::default()
+        let body = samples::body_with_mass(
+            &mut self.world,
+            &BodyDef {
+                position,
+                linear_velocity: velocity,
+                ..BodyDef::default()
             },
             shape,
+            mass,
         )?;
         self.projectiles.push(body);
         // Keep the world small: the oldest projectiles go first.

@@ -57,6 +57,31 @@ fn first_body(handles: SceneHandles) -> Result<BodyId, PhysicsError> {
         })
 }
 
+/// A dynamic body placed and moving as `def` says, with one `shape` of total `mass` (kg):
+/// thrown balls and boxes. A shape without area (a segment) gets density 1.
+pub fn body_with_mass(
+    world: &mut World,
+    def: &BodyDef,
+    shape: Shape,
+    mass: f64,
+) -> Result<BodyId, PhysicsError> {
+    let unit = shape.mass_data(1.0).mass;
+    let density = if unit > 0.0 { mass / unit } else { 1.0 };
+    let body = world.create_body(&BodyDef {
+        body_type: BodyType::Dynamic,
+        ..*def
+    })?;
+    world.create_shape(
+        body,
+        &ShapeDef {
+            density,
+            ..ShapeDef::default()
+        },
+        shape,
+    )?;
+    Ok(body)
+}
+
 /// Solver2D's vertical stack: `count` boxes of half-size 0.5 m, friction 0.3, alternating
 /// 0.01 m sideways offsets, bottom box resting on `y = 0` at `x` (m). Bottom first.
 pub fn vertical_stack(

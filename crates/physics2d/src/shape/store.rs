@@ -200,20 +200,29 @@ impl World {
         check_non_negative("friction", friction)?;
         let i = self.shape_index(id)?;
         self.shapes[i].friction = friction;
+        let shapes = &self.shapes;
+        for c in self
+            .contacts
+            .iter_mut()
+            .filter(|c| c.shape_a as usize == i || c.shape_b as usize == i)
+        {
+            c.friction =
+                (shapes[c.shape_a as usize].friction * shapes[c.shape_b as usize].friction).sqrt();
+        }
         Ok(())
     }
 
     /// The shape's bounding box as of the last step (m).
     pub fn shape_aabb(&self, id: ShapeId) -> Result<Aabb, PhysicsError> {
         let s = &self.shapes[self.shape_index(id)?];
-        Ok(s.geometry.aabb(self.bodies[s.body as usize].transform()))
+        Ok(s.core.aabb(self.bodies[s.body as usize].transform()))
     }
 
     pub(crate) fn refresh_static_aabbs(&mut self, body: usize) {
         let xf = self.bodies[body].transform();
         for &s in &self.bodies[body].shapes {
             let aabb = self.shapes[s as usize]
-                .geometry
+                .core
                 .aabb(xf)
                 .expanded(crate::SPECULATIVE_DISTANCE);
             self.shapes[s as usize].aabb = aabb;
