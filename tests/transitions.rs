@@ -57,24 +57,79 @@ fn walk_to_stepping_in_place_at_any_moment() {
     assert!(f.is_empty(), "biped7 walk -> in place fell at {f:?} s");
 }
 
+/// Walk -> stand -> walk: the stand is asked for at `6.0 + 0.04 k` s (k = 0..20), walking again at
+/// 16 s. Every trial must stop (reach the standing gait), stand still (the centre of mass moves
+/// less than 2 cm from 1 s after the stand began until 16 s), walk off again (faster than
+/// 0.8 m/s from 20 s on) and never fall. Returns the failures and the longest time from the
+/// command to the stand.
+fn walk_stand_walk(character: &str) -> (Vec<String>, f64) {
+    let mut failures = Vec::new();
+    let mut slowest: f64 = 0.0;
+    for k in 0..20 {
+        let t = 6.0 + 0.04 * f64::from(k);
+        let text = format!(
+            "duration = 24.0\ncharacter = \"{character}\"\ngait = \"walk\"\nsample_interval = 0.05\n\
+             [[command]]\ntime = {t}\ngait = \"stand\"\n[[command]]\ntime = 16.0\ngait = \"walk\"\n"
+        );
+        let s = Scenario::from_toml("wsw.toml", &text, Path::new(".")).expect("scenario");
+        let r = run(&s, RunOptions::default()).expect("runs");
+        let Some(stood) = r.samples.iter().find(|q| q.gait == "stand").map(|q| q.t) else {
+            failures.push(format!("{t:.2}: never stood"));
+            continue;
+        };
+        slowest = slowest.max(stood - t);
+        let x = |a: f64| {
+            r.samples
+                .iter()
+                .find(|q| q.t >= a)
+                .map_or(f64::NAN, |q| q.com[0])
+        };
+        let still = (x(16.0) - x(stood + 1.0)).abs();
+        let last = r.samples.last().expect("samples");
+        let walking = (last.com[0] - x(20.0)) / (last.t - 20.0);
+        if r.fell {
+            failures.push(format!("{t:.2}: fell at {:?} s", r.fall_time));
+        } else if still.is_nan() || still >= 0.02 {
+            failures.push(format!("{t:.2}: moved {still:.3} m while standing"));
+        } else if walking.is_nan() || walking <= 0.8 {
+            failures.push(format!("{t:.2}: walked off at only {walking:.2} m/s"));
+        }
+    }
+    (failures, slowest)
+}
+
+#[test]
+fn walk_stand_walk_at_any_moment_biped7() {
+    let (f, slowest) = walk_stand_walk("biped7");
+    assert!(f.is_empty(), "biped7 walk -> stand -> walk: {f:?}");
+    assert!(slowest < 3.5, "biped7 took {slowest:.2} s to stop");
+}
+
+#[test]
+fn walk_stand_walk_at_any_moment_human16() {
+    let (f, slowest) = walk_stand_walk("human16");
+    assert!(f.is_empty(), "human16 walk -> stand -> walk: {f:?}");
+    assert!(slowest < 4.0, "human16 took {slowest:.2} s to stop");
+}
+
 mod standing {
     use physics2d::{World, WorldDef, samples};
     use simbicon::{Character, ControlMode, Gait, SpawnOptions, Walker};
 
     const DT: f64 = scenario::DEFAULT_TIME_STEP;
 
-    fn walker(gait: &str) -> (World, Walker) {
+    fn walker(character: &str, gait: &str) -> (World, Walker) {
         let mut world = World::new(WorldDef {
             substeps: scenario::DEFAULT_SUBSTEPS,
             ..WorldDef::default()
         })
         .expect("world");
         samples::flat_ground(&mut world, 200.0, 1.0).expect("ground");
-        let biped = Character::builtin("biped7").expect("biped7");
-        let g = Gait::builtin_for("biped7", gait).expect("gait");
+        let c = Character::builtin(character).expect("character");
+        let g = Gait::builtin_for(character, gait).expect("gait");
         let w = Walker::spawn(
             &mut world,
-            &biped,
+            &c,
             g,
             ControlMode::Servo,
             &SpawnOptions::default(),
@@ -89,39 +144,61 @@ mod standing {
         }
     }
 
-    #[test]
-    fn a_stand_waits_for_a_slow_foot_strike_then_holds() {
-        let (mut world, mut w) = walker("in_place");
-        run(&mut world, &mut w, 6.0);
-        w.set_gait(Gait::builtin_for("biped7", "stand").expect("stand"))
-            .expect("binds");
-        assert_eq!(
-            w.controller().pending_gait().map(|g| g.name.as_str()),
-            Some("stand")
-        );
-        run(&mut world, &mut w, 1.0);
-        assert!(w.controller().pending_gait().is_none(), "stood within 1 s");
-        assert_eq!(w.controller().gait().name, "stand");
-        let x0 = w.biped().center_of_mass(&world).expect("com").0.x;
-        run(&mut world, &mut w, 5.0);
-        let x1 = w.biped().center_of_mass(&world).expect("com").0.x;
-        assert!(!w.has_fallen());
-        assert!(
-            (x1 - x0).abs() < 0.05,
-            "drifted {} m while standing",
-            x1 - x0
-        );
+    fn stand(character: &str) -> Gait {
+        Gait::builtin_for(character, "stand").expect("stand")
     }
 
     #[test]
-    fn a_stand_asked_for_at_walking_speed_keeps_walking_until_slow() {
-        let (mut world, mut w) = walker("walk");
+    fn a_stand_from_stepping_in_place_settles_over_the_middle_of_the_feet() {
+        for character in ["biped7", "human16"] {
+            let (mut world, mut w) = walker(character, "in_place");
+            run(&mut world, &mut w, 6.0);
+            w.set_gait(stand(character)).expect("binds");
+            assert_eq!(
+                w.controller().pending_gait().map(|g| g.name.as_str()),
+                Some("stand")
+            );
+            run(&mut world, &mut w, 1.5);
+            assert!(
+                w.controller().pending_gait().is_none(),
+                "{character} stood within 1.5 s"
+            );
+            assert_eq!(w.controller().gait().name, "stand");
+            run(&mut world, &mut w, 1.0);
+            let (c0, _) = w.biped().center_of_mass(&world).expect("com");
+            run(&mut world, &mut w, 4.0);
+            let (c1, v1) = w.biped().center_of_mass(&world).expect("com");
+            assert!(!w.has_fallen());
+            assert!(
+                (c1.x - c0.x).abs() < 0.01 && v1.x.abs() < 0.01,
+                "{character} moved {} m while standing, now at {} m/s",
+                c1.x - c0.x,
+                v1.x
+            );
+            let offset = w.controller().feedback().distance;
+            assert!(
+                offset.abs() < 0.01,
+                "{character}'s centre of mass is {offset} m from the middle of its feet"
+            );
+        }
+    }
+
+    #[test]
+    fn a_stand_asked_for_while_walking_steps_to_a_stop_first() {
+        let (mut world, mut w) = walker("biped7", "walk");
         run(&mut world, &mut w, 4.0);
-        w.set_gait(Gait::builtin_for("biped7", "stand").expect("stand"))
-            .expect("binds");
-        run(&mut world, &mut w, 3.0);
-        assert_eq!(w.controller().gait().name, "walk");
+        w.set_gait(stand("biped7")).expect("binds");
+        // Stepping in place at a desired speed of 0, the stand waiting.
+        assert_eq!(w.controller().gait().name, "in_place");
         assert!(w.controller().pending_gait().is_some());
+        let mut t = 0.0;
+        while w.controller().gait().name != "stand" && t < 6.0 {
+            run(&mut world, &mut w, 0.05);
+            t += 0.05;
+        }
+        assert_eq!(w.controller().gait().name, "stand", "stopped within 6 s");
         assert!(!w.has_fallen());
+        let (_, v) = w.biped().center_of_mass(&world).expect("com");
+        assert!(v.x.abs() < 0.15, "stood at {} m/s", v.x);
     }
 }

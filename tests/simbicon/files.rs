@@ -195,3 +195,87 @@ fn scaled_characters_keep_their_joints_together() {
     }
     assert!(!walker.has_fallen(), "the long-legged human fell");
 }
+
+/// The built-in stand with `from` replaced by `to`.
+fn stand_with(from: &str, to: &str) -> String {
+    let text = include_str!("../../crates/simbicon/data/gaits/stand.toml");
+    assert!(text.contains(from), "{from}");
+    text.replacen(from, to, 1)
+}
+
+#[test]
+fn bad_standing_settings_are_rejected_by_key() {
+    for (from, to, key) in [
+        (
+            "leg_extension = 0.99",
+            "leg_extension = 1.2",
+            "states[0].double_support.leg_extension",
+        ),
+        (
+            "leg_extension = 0.99",
+            "leg_extension = 0.0",
+            "states[0].double_support.leg_extension",
+        ),
+        (
+            "com_stiffness = 20.0",
+            "com_stiffness = -1.0",
+            "states[0].double_support.com_stiffness",
+        ),
+        (
+            "com_damping = 8.0",
+            "com_damping = nan",
+            "states[0].double_support.com_damping",
+        ),
+        (
+            "step_margin = 0.05",
+            "step_margin = -0.05",
+            "states[0].double_support.step_margin",
+        ),
+    ] {
+        let e = Gait::from_toml("stand.toml", &stand_with(from, to)).expect_err(to);
+        assert_eq!(e.file, "stand.toml");
+        assert_eq!(e.key, key, "{e}");
+    }
+    // The approach must exist, bind to the character and take a speed.
+    let biped = Character::builtin("biped7").expect("biped7");
+    for (approach, says) in [
+        ("walk", "takes no speed"),
+        ("no_such_gait.toml", "cannot read"),
+    ] {
+        let g = Gait::from_toml(
+            "stand.toml",
+            &stand_with(
+                "approach = \"in_place\"",
+                &format!("approach = \"{approach}\""),
+            ),
+        )
+        .expect("parses");
+        let e = Controller::new(&biped, g, ControlMode::Servo).expect_err(approach);
+        assert!(e.message.contains(says), "{e}");
+    }
+    // A character without knees cannot stand on hip-knee-ankle legs.
+    let mut text = String::from(
+        "name = \"stilts\"\nroot = \"body\"\npush_link = \"body\"\nfeet = [\"left_foot\", \"right_foot\"]\n\
+         [[links]]\nname = \"body\"\nmass = 10.0\ncenter = [0.0, 1.0]\n\
+         shape = { type = \"box\", center = [0.0, 1.0], half_extents = [0.1, 0.2] }\n",
+    );
+    for side in ["left", "right"] {
+        text.push_str(&format!(
+            "[[links]]\nname = \"{side}_leg\"\nparent = \"body\"\nmass = 2.0\ncenter = [0.0, 0.45]\n\
+             shape = {{ type = \"capsule\", point1 = [0.0, 0.75], point2 = [0.0, 0.15], radius = 0.04 }}\n\
+             joint = {{ anchor = [0.0, 0.8], role = \"hip\", side = \"{side}\", kp = 100.0, kd = 10.0, max_torque = 100.0 }}\n\
+             [[links]]\nname = \"{side}_foot\"\nparent = \"{side}_leg\"\nmass = 1.0\ncenter = [0.04, 0.02]\n\
+             shape = {{ type = \"box\", center = [0.04, 0.02], half_extents = [0.08, 0.02] }}\n\
+             joint = {{ anchor = [0.0, 0.04], role = \"ankle\", side = \"{side}\", kp = 100.0, kd = 10.0, max_torque = 100.0 }}\n"
+        ));
+    }
+    let stilts = Character::from_toml("stilts.toml", &text).expect("stilts");
+    let e = Controller::new(
+        &stilts,
+        Gait::builtin_for("stilts", "stand").expect("stand"),
+        ControlMode::Servo,
+    )
+    .expect_err("no knees");
+    assert_eq!(e.key, "states[0].double_support", "{e}");
+    assert!(e.message.contains("hip-knee-ankle"), "{e}");
+}

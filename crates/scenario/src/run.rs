@@ -146,7 +146,7 @@ pub fn run_observed(
                 t,
                 com: [com.x, com.y],
                 com_velocity: [vel.x, vel.y],
-                gait: gait_name.clone(),
+                gait: walker.controller().gait().name.clone(),
                 state: walker.controller().state(),
                 fallen: fall_time.is_some(),
             });
@@ -265,7 +265,7 @@ pub fn run_observed(
         } else {
             f64::INFINITY
         },
-        final_gait: gait_name,
+        final_gait: walker.controller().gait().name.clone(),
         warnings,
         samples,
     })

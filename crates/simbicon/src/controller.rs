@@ -20,9 +20,12 @@
 
 use glam::DVec2;
 
+use std::path::Path;
+
 use crate::character::{Character, Gains, Side};
 use crate::error::LoadError;
-use crate::gait::{EndCondition, Gait};
+use crate::gait::{DoubleSupport, EndCondition, Gait};
+use crate::stand::Legs;
 
 /// How commands are carried out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -113,6 +116,10 @@ pub struct Feedback {
     pub swing_hip_target: f64,
 }
 
+/// How far inside the feet (m) the centre of mass and the capture point must be for a stand
+/// to start at a foot strike.
+const STAND_INSET: f64 = 0.02;
+
 /// How a joint is driven in a given state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Rule {
@@ -136,6 +143,7 @@ struct BoundState {
     torso_target: f64,
     torso_gains: Gains,
     stance: Side,
+    double_support: Option<DoubleSupport>,
 }
 
 /// The controller: a gait bound to a character, and the state machine's position.
@@ -163,6 +171,11 @@ pub struct Controller {
     speed_started: bool,
     /// A gait waiting for the next foot strike, bound.
     pending: Option<(Gait, Vec<BoundState>)>,
+    /// The `approach` gait of the pending or running standing gait, bound: it steps to a stop,
+    /// and steps when a push is too strong to stand through.
+    approach: Option<(Gait, Vec<BoundState>)>,
+    /// The character's legs as hip-knee-ankle chains, for double-support states.
+    legs: Option<Legs>,
 }
 
 /// Key under which a gait names a joint's target: `swing_hip`, `stance_knee`, `lumbar`, ...
@@ -182,6 +195,7 @@ impl Controller {
         mode: ControlMode,
     ) -> Result<Controller, LoadError> {
         let bound = bind(character, &gait)?;
+        let approach = load_approach(character, &gait)?;
         Ok(Controller {
             bound,
             gait,
@@ -198,6 +212,8 @@ impl Controller {
             speed_offset: 0.0,
             speed_started: false,
             pending: None,
+            approach,
+            legs: Legs::of(character),
         })
     }
 
@@ -209,13 +225,24 @@ impl Controller {
     /// A speed-taking gait takes over bumplessly: its desired speed starts at the speed it
     /// finds and its integral term at the value that keeps the swing hip's world target where
     /// the previous gait had it; both then move towards the command.
+    ///
+    /// A gait with an `approach` (standing) switches to that gait at once, with a desired speed
+    /// of 0, and waits for a slow strike.
     pub fn set_gait(&mut self, character: &Character, gait: Gait) -> Result<(), LoadError> {
         let bound = bind(character, &gait)?;
+        let approach = load_approach(character, &gait)?;
         if gait.start_on_strike {
             self.pending = Some((gait, bound));
+            self.approach = approach;
+            if let Some((g, b)) = self.approach.clone()
+                && self.gait.name != g.name
+            {
+                self.switch(g, b);
+            }
             return Ok(());
         }
         self.pending = None;
+        self.approach = approach;
         self.switch(gait, bound);
         Ok(())
     }
@@ -228,6 +255,7 @@ impl Controller {
 
     fn switch(&mut self, gait: Gait, bound: Vec<BoundState>) {
         let stance = self.stance();
+        let was_standing = self.bound[self.state].double_support.is_some();
         // Gaits of the same shape (walk, in place, run: two states per stance) carry the phase
         // over: the same state, the time spent in it kept. Others start at the first state of
         // the current stance.
@@ -248,7 +276,11 @@ impl Controller {
         self.gait = gait;
         self.speed_offset = 0.0;
         self.speed_started = false;
-        if self.gait.takes_speed && self.gait.speed.ramp > 0.0 {
+        if was_standing {
+            // From standing (a step to catch a push, or walking off): no swing hip to carry
+            // over; the feedback starts from rest.
+            self.speed_started = false;
+        } else if self.gait.takes_speed && self.gait.speed.ramp > 0.0 {
             // Bumpless transfer: keep the swing hip's world target where it was.
             let fb = self.feedback;
             let st = &self.gait.states[self.state];
@@ -334,8 +366,14 @@ impl Controller {
     /// `Some((from, to))` when the state changed.
     pub fn update(&mut self, obs: &Observation, dt: f64) -> Option<(usize, usize)> {
         self.time_in_state += dt;
+        // Stepping to a stop before a stand: the approach gait runs at speed 0.
+        let stopping = self.pending.is_some() && self.approach.is_some();
+        let desired_speed = if stopping { 0.0 } else { self.desired_speed };
         if self.gait.takes_speed {
-            let sp = self.gait.speed;
+            let mut sp = self.gait.speed;
+            if stopping {
+                sp.ramp = sp.stop_ramp;
+            }
             if !self.speed_started && sp.ramp > 0.0 {
                 self.tracked_speed = obs.com_velocity.x;
             }
@@ -345,10 +383,10 @@ impl Controller {
             } else {
                 f64::INFINITY
             };
-            self.tracked_speed += (self.desired_speed - self.tracked_speed).clamp(-step, step);
+            self.tracked_speed += (desired_speed - self.tracked_speed).clamp(-step, step);
             // Integrate only once the ramp has arrived (conditional integration: no wind-up
             // while the speed lags a moving target).
-            if self.tracked_speed == self.desired_speed {
+            if self.tracked_speed == desired_speed {
                 let error = obs.com_velocity.x - self.tracked_speed;
                 self.speed_offset = (self.speed_offset + sp.integral_gain * error * dt)
                     .clamp(-sp.integral_limit, sp.integral_limit);
@@ -368,12 +406,46 @@ impl Controller {
             EndCondition::TimeOrContact(d) => contact || self.time_in_state >= d,
             EndCondition::Never => false,
         };
+        let next = st.next;
         let mut change = None;
+        if let Some(law) = self.bound[self.state].double_support
+            && let Some(legs) = &self.legs
+        {
+            let from = self.state;
+            let pose = legs.stand(obs, self.root, self.bound[self.state].torso_target, &law);
+            // The front foot is the stance foot, so that walking off swings the rear one.
+            let front = if obs.ankles[0].x >= obs.ankles[1].x {
+                Side::Left
+            } else {
+                Side::Right
+            };
+            if pose.must_step
+                && let Some((gait, bound)) = self.approach.clone()
+            {
+                // Too strong a push to stand through: step, and stand again once slow. A push
+                // forwards swings the rear foot, a push backwards the front one.
+                let keep = front.other();
+
+                self.set_double_support_stance(keep);
+                self.pending = Some((self.gait.clone(), self.bound.clone()));
+                self.switch(gait, bound);
+                self.compute(obs);
+                return Some((from, self.state));
+            }
+            self.set_double_support_stance(front);
+            if self.state != from {
+                change = Some((from, self.state));
+            }
+        }
         // A waiting gait takes over when the swing foot strikes.
-        let slow_enough = self
-            .pending
-            .as_ref()
-            .is_some_and(|(g, _)| obs.com_velocity.x.abs() < g.start_below_speed);
+        let slow_enough = self.pending.as_ref().is_some_and(|(g, _)| {
+            obs.com_velocity.x.abs() < g.start_below_speed
+                && (!g.states.iter().any(|s| s.double_support.is_some())
+                    || self
+                        .legs
+                        .as_ref()
+                        .is_some_and(|l| l.can_stand(obs, STAND_INSET)))
+        });
         if contact
             && slow_enough
             && let Some((gait, bound)) = self.pending.take()
@@ -388,12 +460,27 @@ impl Controller {
             change = Some((from, self.state));
         } else if done {
             let from = self.state;
-            self.state = st.next;
+            self.state = next;
             self.time_in_state = 0.0;
             change = Some((from, self.state));
         }
         self.compute(obs);
         change
+    }
+
+    /// In a double-support state: moves to its twin with `stance` standing, if there is one.
+    fn set_double_support_stance(&mut self, stance: Side) {
+        if self.gait.states[self.state].stance == stance {
+            return;
+        }
+        if let Some(i) = self
+            .gait
+            .states
+            .iter()
+            .position(|s| s.stance == stance && s.double_support.is_some())
+        {
+            self.state = i;
+        }
     }
 
     /// The commands of the last [`Controller::update`], one per joint.
@@ -431,6 +518,10 @@ impl Controller {
         let torso_error = torso_target - obs.link_angles[root];
         let tau_torso = bound.torso_gains.stiffness * torso_error
             - bound.torso_gains.damping * obs.link_rates[root];
+        let stand = match (bound.double_support, &self.legs) {
+            (Some(law), Some(legs)) => Some((legs, legs.stand(obs, root, torso_target, &law))),
+            _ => None,
+        };
         let mut swing_target = 0.0;
         let mut stance_hip = None;
         let mut root_torque_sum = 0.0;
@@ -438,6 +529,43 @@ impl Controller {
         for (j, rule) in bound.rules.iter().enumerate() {
             let child = self.joint_child[j];
             let parent = self.joint_parent[j];
+            if let Some((legs, pose)) = &stand
+                && let Some((target, feedforward)) = legs.target(pose, j)
+            {
+                let gains = rule.gains();
+                let feedforward = feedforward.clamp(-gains.max_torque, gains.max_torque);
+                if parent == root {
+                    // Both hips hold the torso at its world angle, sharing the torso's gains, as
+                    // the stance hip does when walking.
+                    let torso = Gains {
+                        stiffness: 0.5 * bound.torso_gains.stiffness,
+                        damping: 0.5 * bound.torso_gains.damping,
+                        max_torque: gains.max_torque,
+                    };
+                    self.commands[j] = match self.mode {
+                        ControlMode::Torque => {
+                            JointCommand::Torque(-pd(torso, torso_error, obs.link_rates[root]))
+                        }
+                        ControlMode::Servo => JointCommand::Servo(ServoCommand {
+                            target: obs.link_angles[child] - torso_target,
+                            rate: obs.link_rates[child],
+                            ..servo(torso, 0.0, 0.0)
+                        }),
+                    };
+                    continue;
+                }
+                self.commands[j] = match self.mode {
+                    ControlMode::Torque => JointCommand::Torque(
+                        (pd(gains, target - obs.joint_angles[j], obs.joint_rates[j]) + feedforward)
+                            .clamp(-gains.max_torque, gains.max_torque),
+                    ),
+                    ControlMode::Servo => JointCommand::Servo(ServoCommand {
+                        feedforward,
+                        ..servo(gains, target, 0.0)
+                    }),
+                };
+                continue;
+            }
             let cmd = match *rule {
                 Rule::Relative {
                     target,
@@ -504,6 +632,7 @@ impl Controller {
                 }),
             };
         }
+        let d = stand.map_or(d, |(_, pose)| pose.offset);
         self.feedback = Feedback {
             distance: d,
             velocity: v,
@@ -511,6 +640,41 @@ impl Controller {
             swing_hip_target: swing_target,
         };
     }
+}
+
+impl Rule {
+    fn gains(&self) -> Gains {
+        match *self {
+            Rule::Relative { gains, .. }
+            | Rule::SwingHip { gains, .. }
+            | Rule::StanceHip { gains } => gains,
+        }
+    }
+}
+
+/// The bound `approach` gait of a gait that names one; it must take a speed.
+fn load_approach(
+    character: &Character,
+    gait: &Gait,
+) -> Result<Option<(Gait, Vec<BoundState>)>, LoadError> {
+    let Some(name) = &gait.approach else {
+        return Ok(None);
+    };
+    let base = if gait.source.starts_with("builtin:") {
+        Path::new(".")
+    } else {
+        Path::new(&gait.source).parent().unwrap_or(Path::new("."))
+    };
+    let approach = Gait::load(name, &character.name, base)?;
+    if !approach.takes_speed {
+        return Err(LoadError::new(
+            &gait.source,
+            "approach",
+            format!("gait {name:?} takes no speed, so it cannot step to a stop"),
+        ));
+    }
+    let bound = bind(character, &approach)?;
+    Ok(Some((approach, bound)))
 }
 
 fn pd(g: Gains, error: f64, rate: f64) -> f64 {
@@ -578,11 +742,22 @@ fn bind(character: &Character, gait: &Gait) -> Result<Vec<BoundState>, LoadError
             torso_gains.stiffness = o.kp;
             torso_gains.damping = o.kd;
         }
+        if st.double_support.is_some() && Legs::of(character).is_none() {
+            return Err(LoadError::new(
+                &gait.source,
+                format!("states[{i}].double_support"),
+                format!(
+                    "character {:?} has no hip-knee-ankle legs to stand on",
+                    character.name
+                ),
+            ));
+        }
         out.push(BoundState {
             rules,
             torso_target: st.targets.get("torso").copied().unwrap_or(0.0),
             torso_gains,
             stance: st.stance,
+            double_support: st.double_support,
         });
     }
     Ok(out)

@@ -60,6 +60,26 @@ pub struct GaitState {
     pub targets: BTreeMap<String, f64>,
     /// Gain overrides by the same keys.
     pub gains: BTreeMap<String, GainOverride>,
+    /// Standing on both feet: the legs follow the double-support balance law instead of their
+    /// targets (torso, spine and arm targets still apply).
+    pub double_support: Option<DoubleSupport>,
+}
+
+/// The balance law of a double-support state (see the `stand` gait): the legs push the centre
+/// of mass towards the middle of the feet like a spring and damper, and their pose puts it
+/// there, both legs reaching the pelvis by inverse kinematics.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DoubleSupport {
+    /// Horizontal force per kilogram per metre of the centre of mass away from the middle of the
+    /// feet (N/(kg m) = 1/s^2).
+    pub com_stiffness: f64,
+    /// Horizontal force per kilogram per m/s of the centre of mass's velocity (N s/(kg m) = 1/s).
+    pub com_damping: f64,
+    /// Hip height as a fraction of the more stretched leg's full length (1 = knee straight).
+    pub leg_extension: f64,
+    /// How far the capture point may leave the feet before the character steps (m).
+    pub step_margin: f64,
 }
 
 /// A checked gait.
@@ -86,6 +106,10 @@ pub struct Gait {
     /// With `start_on_strike`: the strike must also find the centre of mass slower than this
     /// (m/s), so a stand is entered from stepping in place, not from a walk.
     pub start_below_speed: f64,
+    /// The speed-taking gait (a built-in name or a path relative to this gait's file) that
+    /// brings the character to rest before a `start_on_strike` gait starts, at speed 0, and
+    /// that steps when a push is too strong to stand through.
+    pub approach: Option<String>,
 }
 
 /// Speed tracking for gaits that take a desired speed, beyond SIMBICON's proportional
@@ -96,6 +120,9 @@ pub struct Gait {
 pub struct SpeedTracking {
     /// Largest rate of change of the desired speed (m/s^2); 0 takes commands at once.
     pub ramp: f64,
+    /// The rate (m/s^2) at which the desired speed falls to 0 when this gait steps to a stop
+    /// before a stand (as some standing gait's `approach`).
+    pub stop_ramp: f64,
     /// Swing hip shift per metre of accumulated speed error, `integral (v - v_desired) dt`
     /// (rad/m).
     pub integral_gain: f64,
@@ -124,6 +151,8 @@ struct RawGait {
     #[serde(default)]
     speed_ramp: Option<f64>,
     #[serde(default)]
+    speed_stop_ramp: Option<f64>,
+    #[serde(default)]
     speed_integral_gain: Option<f64>,
     #[serde(default)]
     speed_integral_limit: Option<f64>,
@@ -135,6 +164,8 @@ struct RawGait {
     start_on_strike: bool,
     #[serde(default)]
     start_below_speed: Option<f64>,
+    #[serde(default)]
+    approach: Option<String>,
     states: Vec<RawState>,
 }
 
@@ -160,6 +191,8 @@ struct RawState {
     targets: BTreeMap<String, f64>,
     #[serde(default)]
     gains: BTreeMap<String, GainOverride>,
+    #[serde(default)]
+    double_support: Option<DoubleSupport>,
 }
 
 #[derive(Deserialize, Clone, Copy)]
@@ -253,13 +286,14 @@ impl Gait {
     pub fn to_toml(&self) -> String {
         let mut s = format!(
             "name = {:?}\ninitial_speed = {}\nswing_hip_limits = [{}, {}]\ntakes_speed = {}\n\
-             speed_ramp = {}\nspeed_integral_gain = {}\nspeed_integral_limit = {}\nspeed_lean = {}\nspeed_cadence = {}\nstart_on_strike = {}\n{}",
+             speed_ramp = {}\nspeed_stop_ramp = {}\nspeed_integral_gain = {}\nspeed_integral_limit = {}\nspeed_lean = {}\nspeed_cadence = {}\nstart_on_strike = {}\n{}",
             self.name,
             self.initial_speed,
             self.swing_hip_limits.0,
             self.swing_hip_limits.1,
             self.takes_speed,
             self.speed.ramp,
+            self.speed.stop_ramp,
             self.speed.integral_gain,
             self.speed.integral_limit,
             self.speed.lean,
@@ -271,6 +305,10 @@ impl Gait {
                 String::new()
             },
         );
+        if let Some(a) = &self.approach {
+            s.push_str(&format!("approach = {a:?}\n"));
+        }
+
         for st in &self.states {
             s.push_str("\n[[states]]\n");
             match st.end {
@@ -290,6 +328,12 @@ impl Gait {
                 "stance = \"{side}\"\nnext = {}\ncom_distance_gain = {}\ncom_velocity_gain = {}\nankle_com_distance_gain = {}\nankle_com_velocity_gain = {}\n",
                 st.next, st.com_distance_gain, st.com_velocity_gain, st.ankle_com_distance_gain, st.ankle_com_velocity_gain
             ));
+            if let Some(ds) = &st.double_support {
+                s.push_str(&format!(
+                    "double_support = {{ com_stiffness = {}, com_damping = {}, leg_extension = {}, step_margin = {} }}\n",
+                    ds.com_stiffness, ds.com_damping, ds.leg_extension, ds.step_margin
+                ));
+            }
             s.push_str("[states.targets]\n");
             for (k, v) in &st.targets {
                 s.push_str(&format!("{k} = {v}\n"));
@@ -388,6 +432,19 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
             c.non_negative(&format!("states[{i}].gains.{k}.kp"), g.kp, "N m/rad")?;
             c.non_negative(&format!("states[{i}].gains.{k}.kd"), g.kd, "N m s/rad")?;
         }
+        if let Some(ds) = &s.double_support {
+            let k = |f: &str| format!("states[{i}].double_support.{f}");
+            c.non_negative(&k("com_stiffness"), ds.com_stiffness, "1/s^2")?;
+            c.non_negative(&k("com_damping"), ds.com_damping, "1/s")?;
+            c.positive(&k("leg_extension"), ds.leg_extension, "(fraction)")?;
+            if ds.leg_extension > 1.0 {
+                return Err(c.error(
+                    k("leg_extension"),
+                    "a leg cannot stretch past its length (at most 1)",
+                ));
+            }
+            c.non_negative(&k("step_margin"), ds.step_margin, "m")?;
+        }
         states.push(GaitState {
             stance,
             end,
@@ -398,6 +455,7 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
             ankle_com_velocity_gain: s.ankle_com_velocity_gain,
             targets: s.targets.clone(),
             gains: s.gains.clone(),
+            double_support: s.double_support,
         });
     }
     if raw.symmetric {
@@ -431,6 +489,11 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
         takes_speed: raw.takes_speed,
         speed: SpeedTracking {
             ramp: c.non_negative("speed_ramp", raw.speed_ramp.unwrap_or(0.0), "m/s^2")?,
+            stop_ramp: c.non_negative(
+                "speed_stop_ramp",
+                raw.speed_stop_ramp.or(raw.speed_ramp).unwrap_or(0.0),
+                "m/s^2",
+            )?,
             integral_gain: c.non_negative(
                 "speed_integral_gain",
                 raw.speed_integral_gain.unwrap_or(0.0),
@@ -449,5 +512,6 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
             Some(v) => c.positive("start_below_speed", v, "m/s")?,
             None => f64::INFINITY,
         },
+        approach: raw.approach,
     })
 }

@@ -560,7 +560,7 @@ impl ViewerApp {
         ));
         if let Some(g) = c.pending_gait() {
             ui.label(format!(
-                "{} waits for a foot strike below {:.2} m/s (slow down first, e.g. in_place at 0)",
+                "{}: stepping to a stop; starts at a foot strike below {:.2} m/s",
                 g.name, g.start_below_speed
             ));
         }
