@@ -15,6 +15,16 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// `println!` to standard output that returns from the enclosing function instead of panicking
+/// when the output cannot be written; a reader that stops early (`biped2d ... | head`) ends the
+/// command quietly.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        crate::output(writeln!(std::io::stdout().lock(), $($arg)*))?
+    }};
+}
+
 mod render_cmd;
 use physics2d::{World, WorldDef, samples};
 use simbicon::{Character, ControlMode, Event, Gait, SpawnOptions, Walker};
@@ -143,7 +153,7 @@ fn main() -> ExitCode {
         }) => sweep(&scenario, &param, from, to, step, out.as_deref()),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) | Err(Failure::Closed) => ExitCode::SUCCESS,
         Err(Failure::Invalid(message)) => {
             eprintln!("biped2d: {message}");
             ExitCode::from(2)
@@ -159,6 +169,28 @@ fn main() -> ExitCode {
 pub(crate) enum Failure {
     Invalid(String),
     Other(String),
+    /// Standard output was closed by its reader.
+    Closed,
+}
+
+impl Failure {
+    /// A failure while drawing a frame, as the error the run reports.
+    pub(crate) fn into_frame_error(self) -> simbicon::Error {
+        let message = match self {
+            Failure::Invalid(m) | Failure::Other(m) => m,
+            Failure::Closed => "standard output closed".to_string(),
+        };
+        simbicon::Error::Load(simbicon::LoadError::new("render", "(frame)", message))
+    }
+}
+
+/// The result of a write to standard output, as a command's failure.
+pub(crate) fn output(written: std::io::Result<()>) -> Result<(), Failure> {
+    match written {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(Failure::Closed),
+        Err(e) => Err(Failure::Other(format!("cannot write the output: {e}"))),
+    }
 }
 
 impl From<simbicon::Error> for Failure {
@@ -178,7 +210,7 @@ fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), Failure>
     let text = serde_json::to_string_pretty(value).map_err(|e| Failure::Other(e.to_string()))?;
     std::fs::write(path, text + "\n")
         .map_err(|e| Failure::Other(format!("cannot write {}: {e}", path.display())))?;
-    println!("wrote {}", path.display());
+    say!("wrote {}", path.display());
     Ok(())
 }
 
@@ -195,7 +227,7 @@ fn write_outputs(
             pixmap
                 .save_png(out)
                 .map_err(|e| Failure::Other(format!("cannot write {}: {e}", out.display())))?;
-            println!("wrote {}", out.display());
+            say!("wrote {}", out.display());
             write_json(&out.with_extension("json"), value)
         }
         _ => Err(Failure::Invalid(format!(
@@ -210,7 +242,7 @@ fn simulate(path: &Path, json: bool) -> Result<(), Failure> {
     let report = scenario::run(&s, scenario::RunOptions::default())?;
     if json {
         let text = serde_json::to_string(&report).map_err(|e| Failure::Other(e.to_string()))?;
-        println!("{text}");
+        say!("{text}");
         return Ok(());
     }
     let outcome = match report.fall_time {
@@ -218,34 +250,37 @@ fn simulate(path: &Path, json: bool) -> Result<(), Failure> {
         None => "did not fall".to_string(),
     };
     let opt = |v: Option<f64>, unit: &str| v.map_or("-".to_string(), |x| format!("{x:.3}{unit}"));
-    println!(
+    say!(
         "{}: {} with {}, {:.1} s simulated",
         path.display(),
         s.character.name,
         s.gait.name,
         report.sim_time
     );
-    println!(
+    say!(
         "  {outcome}; travelled {:.2} m at {:.3} m/s",
-        report.distance, report.mean_speed
+        report.distance,
+        report.mean_speed
     );
-    println!(
+    say!(
         "  {} steps, {} long, {} each; cost of transport {}",
         report.steps,
         opt(report.mean_step_length, " m"),
         opt(report.mean_step_time, " s"),
         opt(report.cost_of_transport, "")
     );
-    println!(
+    say!(
         "  largest joint error {:.4} m; final gait {}",
-        report.max_joint_error, report.final_gait
+        report.max_joint_error,
+        report.final_gait
     );
-    println!(
+    say!(
         "  {:.2} s wall time, {:.0}x real time",
-        report.wall_time, report.realtime_factor
+        report.wall_time,
+        report.realtime_factor
     );
     for w in &report.warnings {
-        println!("  warning: {w}");
+        say!("  warning: {w}");
     }
     Ok(())
 }
@@ -281,7 +316,7 @@ fn pushmap(
     }
     let s = load(path)?;
     let map = scenario::push_map(&s, &options)?;
-    print!("{}", map.table());
+    say!("{}", map.table().trim_end());
     if let Some(out) = out {
         write_outputs(out, &map, || pushmap_chart(&map))?;
     }
@@ -297,7 +332,7 @@ fn sweep(
     out: Option<&Path>,
 ) -> Result<(), Failure> {
     let result = scenario::sweep(path, param, from, to, step)?;
-    print!("{}", result.table());
+    say!("{}", result.table().trim_end());
     if let Some(out) = out {
         let points: Vec<(f64, f64, bool)> = result
             .points
@@ -372,7 +407,7 @@ fn view(scenario: Option<&Path>) -> Result<(), Failure> {
 
 fn demo_all() -> Result<(), Failure> {
     for name in ["biped7", "human16"] {
-        println!("{}", demo(name)?);
+        say!("{}", demo(name)?);
     }
     Ok(())
 }

@@ -90,11 +90,7 @@ fn filmstrip(s: &Scenario, out: &Path, every: f64, width: u32) -> Result<(), Fai
             if world.time() + 1e-9 >= next {
                 next += every;
                 let fade = 0.45 + 0.55 * (world.time() / s.duration) as f32;
-                let it = items(world, walker, fade.min(1.0)).map_err(|f| match f {
-                    Failure::Invalid(m) | Failure::Other(m) => {
-                        simbicon::Error::Load(simbicon::LoadError::new("render", "(frame)", m))
-                    }
-                })?;
+                let it = items(world, walker, fade.min(1.0)).map_err(Failure::into_frame_error)?;
                 for i in &it {
                     let aabb = i.shape.aabb(i.transform);
                     lo = lo.min(aabb.min);
@@ -121,7 +117,7 @@ fn filmstrip(s: &Scenario, out: &Path, every: f64, width: u32) -> Result<(), Fai
     pixmap
         .save_png(out)
         .map_err(|e| Failure::Other(format!("cannot write {}: {e}", out.display())))?;
-    println!(
+    say!(
         "wrote {}: {} poses, one every {every} s; {}",
         out.display(),
         frames.len(),
@@ -170,9 +166,7 @@ fn animation(s: &Scenario, out: &Path, width: u32) -> Result<(), Failure> {
                 height,
             };
             draw_ground(&mut pixmap, &ground, &camera, &palette)?;
-            let it = items(world, walker, 1.0).map_err(|f| match f {
-                Failure::Invalid(m) | Failure::Other(m) => to_err(m),
-            })?;
+            let it = items(world, walker, 1.0).map_err(Failure::into_frame_error)?;
             draw_items(&mut pixmap, &it, &camera, &palette);
             let mut rgba = pixmap.data().to_vec();
             let mut frame = gif::Frame::from_rgba_speed(width as u16, height as u16, &mut rgba, 20);
@@ -184,7 +178,7 @@ fn animation(s: &Scenario, out: &Path, width: u32) -> Result<(), Failure> {
             Ok(())
         },
     )?;
-    println!(
+    say!(
         "wrote {}: {count} frames at {fps} frames per second",
         out.display()
     );

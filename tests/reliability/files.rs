@@ -508,3 +508,21 @@ fn a_syntax_error_says_where_it_is() {
     assert!(e.to_string().contains(FILE), "{e}");
     assert!(e.message.contains("line 4"), "{e}");
 }
+
+#[test]
+fn a_reader_that_closes_the_output_early_ends_the_command_quietly() {
+    // `biped2d simulate --json ... | head -c 100`: the pipe is closed before the report is
+    // written; the command must end quietly, not panic.
+    let scenario = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/walk_biped7.toml");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_biped2d"))
+        .args(["simulate", "--json", scenario])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("runs biped2d");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("ends");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+}
