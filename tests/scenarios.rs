@@ -69,7 +69,24 @@ fn check(file: &str) {
         "stand.toml" => {
             let r = report(file);
             assert!(!r.fell, "fell at {:?}", r.fall_time);
-            assert!(r.distance.abs() < 0.2, "moved {} m", r.distance);
+            assert!(r.samples.iter().all(|s| s.gait == "stand"), "stepped");
+            // From just before the nudge to the end (it first settles from its spawn pose).
+            let before = r.samples.iter().find(|s| s.t >= 4.9).expect("sample");
+            let end = r.samples.last().expect("samples");
+            let moved = end.com[0] - before.com[0];
+            assert!(moved.abs() < 0.02, "moved {moved} m");
+        }
+        "stop_and_go.toml" => {
+            let r = report(file);
+            assert!(!r.fell, "fell at {:?}", r.fall_time);
+            let at = |t: f64| r.samples.iter().find(|s| s.t >= t - 1e-9).expect("sample");
+            assert_eq!(at(10.0).gait, "stand", "standing by 10 s");
+            let still = at(14.0).com[0] - at(10.0).com[0];
+            assert!(still.abs() < 0.02, "moved {still} m while standing");
+            assert_eq!(r.final_gait, "walk");
+            let end = r.samples.last().expect("samples");
+            let speed = (end.com[0] - at(18.0).com[0]) / (end.t - 18.0);
+            assert!(speed > 0.8, "walked off at {speed} m/s");
         }
         "gait_changes.toml" => {
             let r = report(file);

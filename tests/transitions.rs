@@ -201,4 +201,60 @@ mod standing {
         let (_, v) = w.biped().center_of_mass(&world).expect("com");
         assert!(v.x.abs() < 0.15, "stood at {} m/s", v.x);
     }
+
+    /// Stands `character` from rest for 3 s, pushes its torso with `force` (N) for 0.2 s, runs
+    /// 8 s more; returns the gaits seen after the push, the centre of mass's x before the push
+    /// and at the end (m), and whether it fell.
+    fn pushed_while_standing(character: &str, force: f64) -> (Vec<String>, f64, f64, bool) {
+        let (mut world, mut w) = walker(character, "stand");
+        run(&mut world, &mut w, 3.0);
+        let before = w.biped().center_of_mass(&world).expect("com").0.x;
+        let body = w.biped().push_body();
+        let mut gaits: Vec<String> = Vec::new();
+        for k in 0..(8.2 / DT).round() as usize {
+            if (k as f64) * DT < 0.2 {
+                world
+                    .apply_force_to_center(body, glam::DVec2::new(force, 0.0))
+                    .expect("push");
+            }
+            w.step(&mut world, DT).expect("step");
+            let g = &w.controller().gait().name;
+            if gaits.last() != Some(g) {
+                gaits.push(g.clone());
+            }
+        }
+        let after = w.biped().center_of_mass(&world).expect("com").0.x;
+        (gaits, before, after, w.has_fallen())
+    }
+
+    #[test]
+    fn a_small_push_is_stood_through_without_a_step() {
+        for character in ["biped7", "human16"] {
+            for force in [100.0, -100.0] {
+                let (gaits, before, after, fell) = pushed_while_standing(character, force);
+                assert!(!fell, "{character} fell from {force} N");
+                assert_eq!(gaits, ["stand"], "{character} stepped at {force} N");
+                assert!(
+                    (after - before).abs() < 0.01,
+                    "{character} ended {} m from where it stood",
+                    after - before
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_push_too_strong_to_stand_through_makes_a_step_then_a_stand() {
+        // Cases the stepping catches (the note on issue 7 has the whole table: forward pushes
+        // of biped7 are not caught yet).
+        for (character, force) in [("biped7", -200.0), ("human16", 300.0)] {
+            let (gaits, before, after, fell) = pushed_while_standing(character, force);
+            assert!(!fell, "{character} fell from {force} N");
+            assert_eq!(gaits, ["stand", "in_place", "stand"], "{character}");
+            assert!(
+                (after - before) * force > 0.0,
+                "{character} stepped the wrong way"
+            );
+        }
+    }
 }

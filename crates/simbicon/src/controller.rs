@@ -277,8 +277,8 @@ impl Controller {
         self.speed_offset = 0.0;
         self.speed_started = false;
         if was_standing {
-            // From standing (a step to catch a push, or walking off): no swing hip to carry
-            // over; the feedback starts from rest.
+            // From standing (a step to catch a push, or walking off): no swing hip target to
+            // carry over; speed tracking starts from the speed it finds.
             self.speed_started = false;
         } else if self.gait.takes_speed && self.gait.speed.ramp > 0.0 {
             // Bumpless transfer: keep the swing hip's world target where it was.
@@ -422,11 +422,9 @@ impl Controller {
             if pose.must_step
                 && let Some((gait, bound)) = self.approach.clone()
             {
-                // Too strong a push to stand through: step, and stand again once slow. A push
-                // forwards swings the rear foot, a push backwards the front one.
-                let keep = front.other();
-
-                self.set_double_support_stance(keep);
+                // Too strong a push to stand through: step with the front foot (forwards or
+                // back behind the other), and stand again once slow.
+                self.set_double_support_stance(front.other());
                 self.pending = Some((self.gait.clone(), self.bound.clone()));
                 self.switch(gait, bound);
                 self.compute(obs);
