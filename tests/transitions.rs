@@ -58,17 +58,17 @@ fn walk_to_stepping_in_place_at_any_moment() {
 }
 
 /// Walk -> stand -> walk: the stand is asked for at `6.0 + 0.04 k` s (k = 0..20), walking again at
-/// 16 s. Every trial must stop (reach the standing gait), stand still (the centre of mass moves
-/// less than 2 cm from 1 s after the stand began until 16 s), walk off again (faster than
+/// 16 s. Every trial must stop (reach the standing gait), stand still (no step, and the centre of
+/// mass moves less than 2 cm from 2 s after the stand began until 16 s), walk off again (faster than
 /// 0.8 m/s from 20 s on) and never fall. Returns the failures and the longest time from the
-/// command to the stand.
+/// command to the stand (the issue's target: within 3 s).
 fn walk_stand_walk(character: &str) -> (Vec<String>, f64) {
     let mut failures = Vec::new();
     let mut slowest: f64 = 0.0;
     for k in 0..20 {
         let t = 6.0 + 0.04 * f64::from(k);
         let text = format!(
-            "duration = 24.0\ncharacter = \"{character}\"\ngait = \"walk\"\nsample_interval = 0.05\n\
+            "duration = 24.0\ncharacter = \"{character}\"\ngait = \"walk\"\nsample_interval = 0.01\n\
              [[command]]\ntime = {t}\ngait = \"stand\"\n[[command]]\ntime = 16.0\ngait = \"walk\"\n"
         );
         let s = Scenario::from_toml("wsw.toml", &text, Path::new(".")).expect("scenario");
@@ -84,11 +84,18 @@ fn walk_stand_walk(character: &str) -> (Vec<String>, f64) {
                 .find(|q| q.t >= a)
                 .map_or(f64::NAN, |q| q.com[0])
         };
-        let still = (x(16.0) - x(stood + 1.0)).abs();
+        // Settled over the middle of the feet 2 s after the stand began, and no step since.
+        let still = (x(16.0) - x(stood + 2.0)).abs();
+        let stepped = r
+            .samples
+            .iter()
+            .any(|q| q.t > stood && q.t < 16.0 && q.gait != "stand");
         let last = r.samples.last().expect("samples");
         let walking = (last.com[0] - x(20.0)) / (last.t - 20.0);
         if r.fell {
             failures.push(format!("{t:.2}: fell at {:?} s", r.fall_time));
+        } else if stepped {
+            failures.push(format!("{t:.2}: stepped while standing"));
         } else if still.is_nan() || still >= 0.02 {
             failures.push(format!("{t:.2}: moved {still:.3} m while standing"));
         } else if walking.is_nan() || walking <= 0.8 {
@@ -102,14 +109,14 @@ fn walk_stand_walk(character: &str) -> (Vec<String>, f64) {
 fn walk_stand_walk_at_any_moment_biped7() {
     let (f, slowest) = walk_stand_walk("biped7");
     assert!(f.is_empty(), "biped7 walk -> stand -> walk: {f:?}");
-    assert!(slowest < 3.5, "biped7 took {slowest:.2} s to stop");
+    assert!(slowest < 3.0, "biped7 took {slowest:.2} s to stop");
 }
 
 #[test]
 fn walk_stand_walk_at_any_moment_human16() {
     let (f, slowest) = walk_stand_walk("human16");
     assert!(f.is_empty(), "human16 walk -> stand -> walk: {f:?}");
-    assert!(slowest < 4.0, "human16 took {slowest:.2} s to stop");
+    assert!(slowest < 3.0, "human16 took {slowest:.2} s to stop");
 }
 
 mod standing {

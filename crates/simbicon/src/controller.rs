@@ -118,7 +118,7 @@ pub struct Feedback {
 
 /// How far inside the feet (m) the centre of mass and the capture point must be for a stand
 /// to start at a foot strike.
-const STAND_INSET: f64 = 0.02;
+const STAND_INSET: f64 = 0.025;
 
 /// How a joint is driven in a given state.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -508,7 +508,8 @@ impl Controller {
         let ankle_correction = st.ankle_com_distance_gain * d + st.ankle_com_velocity_gain * v;
         let (lo, hi) = self.gait.swing_hip_limits;
         let root = self.root;
-        let torso_target = if self.gait.takes_speed {
+        let stopping = self.pending.is_some() && self.approach.is_some();
+        let torso_target = if self.gait.takes_speed && !stopping {
             bound.torso_target - self.gait.speed.lean * self.tracked_speed
         } else {
             bound.torso_target

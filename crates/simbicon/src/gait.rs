@@ -121,7 +121,7 @@ pub struct SpeedTracking {
     /// Largest rate of change of the desired speed (m/s^2); 0 takes commands at once.
     pub ramp: f64,
     /// The rate (m/s^2) at which the desired speed falls to 0 when this gait steps to a stop
-    /// before a stand (as some standing gait's `approach`).
+    /// before a stand (as some standing gait's `approach`); the torso does not lean then.
     pub stop_ramp: f64,
     /// Swing hip shift per metre of accumulated speed error, `integral (v - v_desired) dt`
     /// (rad/m).
