@@ -12,6 +12,7 @@ use toml::{Table, Value};
 
 const CHARACTER: &str = include_str!("../../crates/simbicon/data/characters/biped7.toml");
 const GAIT: &str = include_str!("../../crates/simbicon/data/gaits/walk.toml");
+const STAND: &str = include_str!("../../crates/simbicon/data/gaits/stand.toml");
 
 /// A scenario touching every section: pushes, balls, commands, terrain, step settings.
 const SCENARIO: &str = r#"
@@ -61,6 +62,8 @@ gait = "walk"
 enum Kind {
     Character,
     Gait,
+    /// The standing gait: double support, an approach gait.
+    Stand,
     Scenario,
 }
 
@@ -71,7 +74,7 @@ fn load(kind: Kind, text: &str) -> Result<(), LoadError> {
         Kind::Character => Character::from_toml(FILE, text).map(drop),
         // A gait names the joints it drives by role; they are checked against the character
         // it is bound to, as every use of a gait does.
-        Kind::Gait => {
+        Kind::Gait | Kind::Stand => {
             let gait = Gait::from_toml(FILE, text)?;
             let biped = Character::builtin("biped7").expect("biped7");
             Controller::new(&biped, gait, ControlMode::Servo).map(drop)
@@ -84,6 +87,7 @@ fn base(kind: Kind) -> Table {
     let text = match kind {
         Kind::Character => CHARACTER,
         Kind::Gait => GAIT,
+        Kind::Stand => STAND,
         Kind::Scenario => SCENARIO,
     };
     let table: Table = text.parse().expect("base file is TOML");
@@ -212,7 +216,7 @@ fn expect_error(kind: Kind, text: &str, path: &str, what: &str) {
     }
 }
 
-const KINDS: [Kind; 3] = [Kind::Character, Kind::Gait, Kind::Scenario];
+const KINDS: [Kind; 4] = [Kind::Character, Kind::Gait, Kind::Stand, Kind::Scenario];
 
 #[test]
 fn every_number_nan_infinite_or_huge_is_rejected_by_key() {
@@ -223,7 +227,7 @@ fn every_number_nan_infinite_or_huge_is_rejected_by_key() {
             .iter()
             .filter(|(_, v)| matches!(v, Value::Float(_)))
             .collect();
-        assert!(numbers.len() > 10, "{kind:?} has numbers to mutate");
+        assert!(numbers.len() >= 8, "{kind:?} has numbers to mutate");
         for (path, _) in numbers {
             for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e12, -1e12] {
                 let text = with(&table, path, Value::Float(bad));

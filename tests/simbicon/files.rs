@@ -160,7 +160,12 @@ fn a_saved_gait_reads_back_the_same() {
         assert_eq!(again.states, g.states, "{name}");
         assert_eq!(again.initial_speed, g.initial_speed);
         assert_eq!(again.swing_hip_limits, g.swing_hip_limits);
+        assert_eq!(again.approach, g.approach);
+        assert_eq!(again.speed, g.speed);
     }
+    let in_place = Gait::builtin_for("human16", "in_place").expect("builtin");
+    let again = Gait::from_toml("saved.toml", &in_place.to_toml()).expect("parses");
+    assert_eq!(again.speed, in_place.speed);
 }
 
 #[test]

@@ -18,9 +18,9 @@
 //! any other joint on the root) applied in the last step are fed forward to the stance hip as
 //! an explicit torque, the `- tau_swing_hip` term of the law.
 
-use glam::DVec2;
-
 use std::path::Path;
+
+use glam::DVec2;
 
 use crate::character::{Character, Gains, Side};
 use crate::error::LoadError;
@@ -276,11 +276,9 @@ impl Controller {
         self.gait = gait;
         self.speed_offset = 0.0;
         self.speed_started = false;
-        if was_standing {
-            // From standing (a step to catch a push, or walking off): no swing hip target to
-            // carry over; speed tracking starts from the speed it finds.
-            self.speed_started = false;
-        } else if self.gait.takes_speed && self.gait.speed.ramp > 0.0 {
+        // From standing (a step to catch a push, or walking off) there is no swing hip target to
+        // carry over: speed tracking starts from the speed it finds.
+        if !was_standing && self.gait.takes_speed && self.gait.speed.ramp > 0.0 {
             // Bumpless transfer: keep the swing hip's world target where it was.
             let fb = self.feedback;
             let st = &self.gait.states[self.state];

@@ -308,7 +308,6 @@ impl Gait {
         if let Some(a) = &self.approach {
             s.push_str(&format!("approach = {a:?}\n"));
         }
-
         for st in &self.states {
             s.push_str("\n[[states]]\n");
             match st.end {
