@@ -99,6 +99,31 @@ fn switching_gait_from_the_menu() {
 }
 
 #[test]
+fn standing_from_a_walk_steps_to_a_stop_then_stands() {
+    let mut h = harness();
+    h.run_steps(2);
+    for _ in 0..(4.0 / h.state().sim.settings.time_step) as usize {
+        h.state_mut().sim.step().expect("step");
+    }
+    h.get_by_label("Gait").click();
+    h.run_steps(2);
+    h.get_by_label("stand").click();
+    h.run_steps(2);
+    assert_eq!(h.state().sim.walker.controller().gait().name, "in_place");
+    assert!(
+        h.query_by_label_contains("stepping to a stop").is_some(),
+        "the status says the stand waits"
+    );
+    for _ in 0..(4.0 / h.state().sim.settings.time_step) as usize {
+        h.state_mut().sim.step().expect("step");
+    }
+    h.run_steps(2);
+    assert_eq!(h.state().sim.walker.controller().gait().name, "stand");
+    assert!(h.query_by_label_contains("stepping to a stop").is_none());
+    assert!(!h.state().sim.walker.has_fallen());
+}
+
+#[test]
 fn dragging_the_head_on_the_canvas_moves_it() {
     let mut h = harness();
     h.run_steps(30);
