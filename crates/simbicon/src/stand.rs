@@ -5,15 +5,17 @@
 //! each other through the closed chain foot - leg - pelvis - leg - foot. Here the legs follow
 //! one consistent pose instead, solved each control step:
 //!
-//! 1. the pelvis (both hips) is given a target position: horizontally, it moves by the
-//!    centre of mass's distance from the middle of the feet's support and against its
-//!    velocity, `dx = k_d (x_support - x_com) - k_v v`; vertically, as high as the more
-//!    stretched leg allows at the state's `leg_extension` of its full length;
+//! 1. the pelvis (both hips) is given a target position: horizontally, where the centre of
+//!    mass comes over the middle of the feet (rear heel to front toe); vertically, as high as
+//!    the more stretched leg allows at the state's `leg_extension` of its full length;
 //! 2. each leg reaches the target by two-link inverse kinematics (knee bending backwards),
-//!    which gives the thigh's and the shin's world angles;
-//! 3. hips, knees and ankles servo to the joint angles of that pose: the hips relative to the
-//!    torso's world target (so the torso is held upright by both hips), the ankles relative to
-//!    the feet as they lie.
+//!    which gives the thigh's and the shin's world angles; knees and ankles servo to that pose
+//!    (the ankles relative to the feet as they lie), and both hips hold the torso's world angle
+//!    (in [`crate::Controller`]);
+//! 3. the weight and a spring-damper push of the centre of mass towards the middle of the feet
+//!    (`com_stiffness`, `com_damping`) are fed forward as knee and ankle torques by virtual
+//!    work, each leg pushing along the line from a point of its sole to its hip so that the
+//!    centre of pressure stays on the sole.
 //!
 //! The capture point `x_com + v / omega` (`omega = sqrt(g / h)`) tells when standing cannot hold
 //! a push: outside the feet by more than the state's `step_margin`, the controller steps (see
@@ -25,15 +27,15 @@ use crate::character::{Character, LinkShape, Side};
 use crate::controller::Observation;
 use crate::gait::DoubleSupport;
 
-/// Gravity the capture point assumes (m/s^2).
+/// Gravity the law assumes, for the weight and the capture point (m/s^2).
 const GRAVITY: f64 = 9.81;
 
 /// One leg's chain hip - knee - ankle, in model-pose terms.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Leg {
-    pub(crate) hip: usize,
-    pub(crate) knee: usize,
-    pub(crate) ankle: usize,
+    hip: usize,
+    knee: usize,
+    ankle: usize,
     thigh: usize,
     shin: usize,
     foot: usize,
@@ -50,7 +52,7 @@ pub(crate) struct Leg {
 /// Both legs.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Legs {
-    pub(crate) legs: [Leg; 2],
+    legs: [Leg; 2],
     /// Mass the legs carry: everything but the feet (kg).
     carried_mass: f64,
     /// The whole character's mass (kg).
@@ -282,7 +284,6 @@ impl Legs {
 }
 
 impl Legs {
-    /// The pose's target for joint `j`, if it is a leg joint.
     /// The pose's target (rad) and feedforward torque (N m) for joint `j`, if it is a leg
     /// joint.
     pub(crate) fn target(&self, pose: &StandPose, j: usize) -> Option<(f64, f64)> {
