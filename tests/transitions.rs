@@ -53,8 +53,10 @@ fn walk_to_crouch_walk_at_any_moment() {
 
 #[test]
 fn walk_to_stepping_in_place_at_any_moment() {
-    let f = falls("biped7", "walk", "in_place");
-    assert!(f.is_empty(), "biped7 walk -> in place fell at {f:?} s");
+    for character in ["biped7", "human16"] {
+        let f = falls(character, "walk", "in_place");
+        assert!(f.is_empty(), "{character} walk -> in place fell at {f:?} s");
+    }
 }
 
 /// Walk -> stand -> walk: the stand is asked for at `6.0 + 0.04 k` s (k = 0..20), walking again at

@@ -506,9 +506,13 @@ impl Controller {
         let ankle_correction = st.ankle_com_distance_gain * d + st.ankle_com_velocity_gain * v;
         let (lo, hi) = self.gait.swing_hip_limits;
         let root = self.root;
+        // The torso leans with the desired speed as it ramps up, but not while slowing down
+        // (a speed above a lower command, or stepping to a stop): a lean forwards there would
+        // push the wrong way, and a gait switch from a walk would pitch the torso at once.
         let stopping = self.pending.is_some() && self.approach.is_some();
+        let lean_speed = self.tracked_speed.min(self.desired_speed.max(0.0));
         let torso_target = if self.gait.takes_speed && !stopping {
-            bound.torso_target - self.gait.speed.lean * self.tracked_speed
+            bound.torso_target - self.gait.speed.lean * lean_speed
         } else {
             bound.torso_target
         };

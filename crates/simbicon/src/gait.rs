@@ -129,7 +129,8 @@ pub struct SpeedTracking {
     /// Largest magnitude of that shift (rad).
     pub integral_limit: f64,
     /// Torso lean per m/s of desired speed (rad s/m); positive leans forward (clockwise for a
-    /// character facing +x).
+    /// character facing +x). Only while speeding up: slowing down, the lean follows the lower
+    /// command.
     pub lean: f64,
     /// Quicker steps with speed: timed states last `duration / (1 + cadence * v)` for a desired
     /// forward speed v (s/m; 0 keeps the durations).
