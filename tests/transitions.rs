@@ -193,6 +193,18 @@ mod standing {
     }
 
     #[test]
+    fn asking_for_the_stand_while_standing_keeps_standing() {
+        let (mut world, mut w) = walker("biped7", "stand");
+        run(&mut world, &mut w, 2.0);
+        w.set_gait(stand("biped7")).expect("binds");
+        assert_eq!(w.controller().gait().name, "stand");
+        assert!(w.controller().pending_gait().is_none());
+        run(&mut world, &mut w, 2.0);
+        assert_eq!(w.controller().gait().name, "stand");
+        assert!(!w.has_fallen());
+    }
+
+    #[test]
     fn a_stand_asked_for_while_walking_steps_to_a_stop_first() {
         let (mut world, mut w) = walker("biped7", "walk");
         run(&mut world, &mut w, 4.0);

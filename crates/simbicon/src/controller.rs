@@ -25,7 +25,7 @@ use glam::DVec2;
 use crate::character::{Character, Gains, Side};
 use crate::error::LoadError;
 use crate::gait::{DoubleSupport, EndCondition, Gait};
-use crate::stand::Legs;
+use crate::stand::{Legs, StandPose};
 
 /// How commands are carried out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -227,11 +227,14 @@ impl Controller {
     /// the previous gait had it; both then move towards the command.
     ///
     /// A gait with an `approach` (standing) switches to that gait at once, with a desired speed
-    /// of 0, and waits for a slow strike.
+    /// of 0, and waits for a slow strike; asked for while already standing in it, it is only
+    /// replaced (edited settings take effect at once).
     pub fn set_gait(&mut self, character: &Character, gait: Gait) -> Result<(), LoadError> {
         let bound = bind(character, &gait)?;
         let approach = load_approach(character, &gait)?;
-        if gait.start_on_strike {
+        let standing_in_it =
+            self.gait.name == gait.name && self.bound[self.state].double_support.is_some();
+        if gait.start_on_strike && !standing_in_it {
             self.pending = Some((gait, bound));
             self.approach = approach;
             if let Some((g, b)) = self.approach.clone()
@@ -406,6 +409,8 @@ impl Controller {
         };
         let next = st.next;
         let mut change = None;
+        // Standing: this step's pose, computed once for the stepping test and the commands.
+        let mut stand_pose = None;
         if let Some(law) = self.bound[self.state].double_support
             && let Some(legs) = &self.legs
         {
@@ -425,13 +430,14 @@ impl Controller {
                 self.set_double_support_stance(front.other());
                 self.pending = Some((self.gait.clone(), self.bound.clone()));
                 self.switch(gait, bound);
-                self.compute(obs);
+                self.compute(obs, None);
                 return Some((from, self.state));
             }
             self.set_double_support_stance(front);
             if self.state != from {
                 change = Some((from, self.state));
             }
+            stand_pose = Some(pose);
         }
         // A waiting gait takes over when the swing foot strikes.
         let slow_enough = self.pending.as_ref().is_some_and(|(g, _)| {
@@ -449,6 +455,7 @@ impl Controller {
             let from = self.state;
             // The striking foot becomes the stance foot of the new gait.
             let new_stance = swing;
+            stand_pose = None;
             self.switch(gait, bound);
             if let Some(i) = self.gait.states.iter().position(|s| s.stance == new_stance) {
                 self.state = i;
@@ -460,7 +467,7 @@ impl Controller {
             self.time_in_state = 0.0;
             change = Some((from, self.state));
         }
-        self.compute(obs);
+        self.compute(obs, stand_pose);
         change
     }
 
@@ -485,7 +492,9 @@ impl Controller {
         &self.commands
     }
 
-    fn compute(&mut self, obs: &Observation) {
+    /// This step's commands; `stand_pose` is the standing pose if [`Controller::update`] has
+    /// already computed it for the current state.
+    fn compute(&mut self, obs: &Observation, stand_pose: Option<StandPose>) {
         let st = &self.gait.states[self.state];
         let bound = &self.bound[self.state];
         let stance = bound.stance.index();
@@ -520,7 +529,10 @@ impl Controller {
         let tau_torso = bound.torso_gains.stiffness * torso_error
             - bound.torso_gains.damping * obs.link_rates[root];
         let stand = match (bound.double_support, &self.legs) {
-            (Some(law), Some(legs)) => Some((legs, legs.stand(obs, root, torso_target, &law))),
+            (Some(law), Some(legs)) => Some((
+                legs,
+                stand_pose.unwrap_or_else(|| legs.stand(obs, root, torso_target, &law)),
+            )),
             _ => None,
         };
         let mut swing_target = 0.0;
