@@ -24,39 +24,31 @@ fn falls(character: &str, from: &str, to: &str) -> Vec<f64> {
         .collect()
 }
 
-#[test]
-fn walk_to_run_and_back_at_any_moment() {
-    for character in ["biped7", "human16"] {
-        let f = falls(character, "walk", "run");
+/// Asserts that no switch `from` -> `to` of [`falls`] fell, for each character.
+fn never_falls(characters: &[&str], from: &str, to: &str) {
+    for character in characters {
+        let f = falls(character, from, to);
         assert!(
             f.is_empty(),
-            "{character} walk -> run fell when switched at {f:?} s"
+            "{character} {from} -> {to} fell when switched at {f:?} s"
         );
     }
-    let f = falls("biped7", "run", "walk");
-    assert!(
-        f.is_empty(),
-        "biped7 run -> walk fell when switched at {f:?} s"
-    );
+}
+
+#[test]
+fn walk_to_run_and_back_at_any_moment() {
+    never_falls(&["biped7", "human16"], "walk", "run");
+    never_falls(&["biped7"], "run", "walk");
 }
 
 #[test]
 fn walk_to_crouch_walk_at_any_moment() {
-    for character in ["biped7", "human16"] {
-        let f = falls(character, "walk", "crouch_walk");
-        assert!(
-            f.is_empty(),
-            "{character} walk -> crouch walk fell at {f:?} s"
-        );
-    }
+    never_falls(&["biped7", "human16"], "walk", "crouch_walk");
 }
 
 #[test]
 fn walk_to_stepping_in_place_at_any_moment() {
-    for character in ["biped7", "human16"] {
-        let f = falls(character, "walk", "in_place");
-        assert!(f.is_empty(), "{character} walk -> in place fell at {f:?} s");
-    }
+    never_falls(&["biped7", "human16"], "walk", "in_place");
 }
 
 /// Walk -> stand -> walk: the stand is asked for at `6.0 + 0.04 k` s (k = 0..20), walking again at

@@ -368,7 +368,7 @@ impl Controller {
     pub fn update(&mut self, obs: &Observation, dt: f64) -> Option<(usize, usize)> {
         self.time_in_state += dt;
         // Stepping to a stop before a stand: the approach gait runs at speed 0.
-        let stopping = self.pending.is_some() && self.approach.is_some();
+        let stopping = self.stopping();
         let desired_speed = if stopping { 0.0 } else { self.desired_speed };
         if self.gait.takes_speed {
             let mut sp = self.gait.speed;
@@ -471,6 +471,11 @@ impl Controller {
         change
     }
 
+    /// Whether the approach gait is stepping to a stop for a pending stand.
+    fn stopping(&self) -> bool {
+        self.pending.is_some() && self.approach.is_some()
+    }
+
     /// In a double-support state: moves to its twin with `stance` standing, if there is one.
     fn set_double_support_stance(&mut self, stance: Side) {
         if self.gait.states[self.state].stance == stance {
@@ -518,7 +523,7 @@ impl Controller {
         // The torso leans with the desired speed as it ramps up, but not while slowing down
         // (a speed above a lower command, or stepping to a stop): a lean forwards there would
         // push the wrong way, and a gait switch from a walk would pitch the torso at once.
-        let stopping = self.pending.is_some() && self.approach.is_some();
+        let stopping = self.stopping();
         let lean_speed = self.tracked_speed.min(self.desired_speed.max(0.0));
         let torso_target = if self.gait.takes_speed && !stopping {
             bound.torso_target - self.gait.speed.lean * lean_speed
