@@ -49,10 +49,18 @@ fn check(file: &str) {
         "rough_ground.toml" => walks(file, 25.0),
         "push.toml" => walks(file, 12.0),
         "ball.toml" => walks(file, 10.0),
-        "stairs_up.toml" => {
+        // Past the 10 stairs (2 m + 3 m) and 3 m beyond, at the top or the bottom.
+        "stairs_up.toml" | "stairs_down.toml" => {
+            walks(file, 8.0);
             let r = report(file);
-            let t = r.fall_time.expect("the plain walk trips on stairs");
-            assert!(t < 10.0, "fell at {t}");
+            let end = r.samples.last().expect("samples");
+            let drop = if file == "stairs_up.toml" { 1.5 } else { -1.5 };
+            let start = r.samples[0].com[1];
+            assert!(
+                (end.com[1] - start - drop).abs() < 0.1,
+                "{file}: the centre of mass moved {} m up",
+                end.com[1] - start
+            );
         }
         "speed_command.toml" => {
             let r = report(file);

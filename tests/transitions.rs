@@ -46,6 +46,14 @@ fn walk_to_crouch_walk_at_any_moment() {
     never_falls(&["biped7", "human16"], "walk", "crouch_walk");
 }
 
+/// Onto rough ground and off it again. (human16's rough -> walk is not safe at any moment yet:
+/// it falls when switched at 6.16, 6.60, 7.01 and 7.45 s of 40 moments from 6.00 to 7.77 s.)
+#[test]
+fn walk_to_rough_and_back_at_any_moment() {
+    never_falls(&["biped7", "human16"], "walk", "rough");
+    never_falls(&["biped7"], "rough", "walk");
+}
+
 #[test]
 fn walk_to_stepping_in_place_at_any_moment() {
     never_falls(&["biped7", "human16"], "walk", "in_place");

@@ -47,6 +47,7 @@ fn builtins_load() {
             "in_place",
             "backwards",
             "stand",
+            "rough",
         ] {
             let g = Gait::builtin_for(name, gait).expect("builtin gait");
             Controller::new(&c, g, ControlMode::Servo).expect("binds");

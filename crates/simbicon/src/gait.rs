@@ -215,6 +215,7 @@ const BUILTIN: &[(&str, &str)] = &[
     ("in_place", include_str!("../data/gaits/in_place.toml")),
     ("backwards", include_str!("../data/gaits/backwards.toml")),
     ("stand", include_str!("../data/gaits/stand.toml")),
+    ("rough", include_str!("../data/gaits/rough.toml")),
     (
         "human16_walk",
         include_str!("../data/gaits/human16_walk.toml"),
@@ -226,6 +227,10 @@ const BUILTIN: &[(&str, &str)] = &[
     (
         "human16_backwards",
         include_str!("../data/gaits/human16_backwards.toml"),
+    ),
+    (
+        "human16_rough",
+        include_str!("../data/gaits/human16_rough.toml"),
     ),
 ];
 

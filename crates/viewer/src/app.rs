@@ -121,7 +121,7 @@ const GAITS: [&str; 7] = [
     "in_place",
     "backwards",
     "stand",
-    "walk",
+    "rough",
 ];
 
 /// The viewer.
@@ -352,7 +352,7 @@ impl ViewerApp {
         egui::ComboBox::from_label("Gait")
             .selected_text(gait.as_str())
             .show_ui(ui, |ui| {
-                for g in &GAITS[..6] {
+                for g in &GAITS {
                     ui.selectable_value(&mut gait, (*g).to_string(), *g);
                 }
             });
