@@ -42,6 +42,7 @@ fn builtins_load() {
         let c = Character::builtin(name).expect("builtin character");
         for gait in [
             "walk",
+            "paper_walk",
             "run",
             "crouch_walk",
             "in_place",

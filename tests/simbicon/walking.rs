@@ -11,10 +11,10 @@ fn biped7_paper_walk_with_explicit_pd_at_half_a_millisecond() {
         dt: 0.0005,
         substeps: 1,
         seconds: 60.0,
-        ..Run::new("biped7", "walk")
+        ..Run::new("biped7", "paper_walk")
     };
     let o = simulate(&run);
-    eprintln!("biped7 walk, explicit PD, dt 0.5 ms: {o:?}");
+    eprintln!("biped7 paper_walk, explicit PD, dt 0.5 ms: {o:?}");
     assert_eq!(o.fell_at, None);
     assert!(
         (0.8..=1.2).contains(&o.mean_speed),
@@ -25,6 +25,26 @@ fn biped7_paper_walk_with_explicit_pd_at_half_a_millisecond() {
         (0.30..=0.42).contains(&o.mean_step_length),
         "mean step length {} m",
         o.mean_step_length
+    );
+}
+
+/// The tuned walk keeps working in the paper's setting too.
+#[test]
+fn biped7_tuned_walk_with_explicit_pd_at_half_a_millisecond() {
+    let run = Run {
+        mode: ControlMode::Torque,
+        dt: 0.0005,
+        substeps: 1,
+        seconds: 60.0,
+        ..Run::new("biped7", "walk")
+    };
+    let o = simulate(&run);
+    eprintln!("biped7 walk, explicit PD, dt 0.5 ms: {o:?}");
+    assert_eq!(o.fell_at, None);
+    assert!(
+        (0.8..=1.3).contains(&o.mean_speed),
+        "mean speed {} m/s",
+        o.mean_speed
     );
 }
 

@@ -207,6 +207,7 @@ enum RawEnd {
 
 const BUILTIN: &[(&str, &str)] = &[
     ("walk", include_str!("../data/gaits/walk.toml")),
+    ("paper_walk", include_str!("../data/gaits/paper_walk.toml")),
     ("run", include_str!("../data/gaits/run.toml")),
     (
         "crouch_walk",
