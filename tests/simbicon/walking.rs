@@ -4,18 +4,24 @@ use simbicon::ControlMode;
 
 use crate::{Ground, Push, Run, simulate};
 
-#[test]
-fn biped7_paper_walk_with_explicit_pd_at_half_a_millisecond() {
+/// biped7 walks `gait` for 60 s in the paper's setting: explicit PD torques, 0.5 ms steps.
+fn paper_setting(gait: &'static str) -> crate::Outcome {
     let run = Run {
         mode: ControlMode::Torque,
         dt: 0.0005,
         substeps: 1,
         seconds: 60.0,
-        ..Run::new("biped7", "paper_walk")
+        ..Run::new("biped7", gait)
     };
     let o = simulate(&run);
-    eprintln!("biped7 paper_walk, explicit PD, dt 0.5 ms: {o:?}");
+    eprintln!("biped7 {gait}, explicit PD, dt 0.5 ms: {o:?}");
     assert_eq!(o.fell_at, None);
+    o
+}
+
+#[test]
+fn biped7_paper_walk_with_explicit_pd_at_half_a_millisecond() {
+    let o = paper_setting("paper_walk");
     assert!(
         (0.8..=1.2).contains(&o.mean_speed),
         "mean speed {} m/s",
@@ -31,16 +37,7 @@ fn biped7_paper_walk_with_explicit_pd_at_half_a_millisecond() {
 /// The tuned walk keeps working in the paper's setting too.
 #[test]
 fn biped7_tuned_walk_with_explicit_pd_at_half_a_millisecond() {
-    let run = Run {
-        mode: ControlMode::Torque,
-        dt: 0.0005,
-        substeps: 1,
-        seconds: 60.0,
-        ..Run::new("biped7", "walk")
-    };
-    let o = simulate(&run);
-    eprintln!("biped7 walk, explicit PD, dt 0.5 ms: {o:?}");
-    assert_eq!(o.fell_at, None);
+    let o = paper_setting("walk");
     assert!(
         (0.8..=1.3).contains(&o.mean_speed),
         "mean speed {} m/s",
