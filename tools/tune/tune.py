@@ -163,12 +163,12 @@ def score_rough(character, gait_path):
     return total
 
 
-def score_walk(character, gait_path, duration0, switches, stands):
+def score_walk(character, gait_path, duration0, switches, in_place, stands):
     """Flat-ground speed near 1.05 m/s, cost of transport below 0.44, pushes of 1.05 and 0.7
     times 1.5 times the authors' demo (per kilogram) survived at 6 moments of the step both
     ways, gait switches to in_place, crouch_walk, run and rough (and back from rough) survived
-    at `switches` moments of the stride, and walk -> stand (entered within 2.8 s) -> walk at
-    `stands` moments."""
+    at `switches` moments of the stride, walk -> in_place at `in_place` more, and walk -> stand
+    (entered within 2.8 s) -> walk at `stands` moments."""
     r = simulate(scenario(character, gait_path, 30))
     if r is None or r["fell"]:
         return -100.0
@@ -202,6 +202,14 @@ def score_walk(character, gait_path, duration0, switches, stands):
     if runs:
         total += 5 * passed / runs
     passed = 0
+    for k in range(in_place):
+        t = 6.01 + 0.8 * k / in_place
+        rr = simulate(scenario(character, gait_path, 12,
+                               f'[[command]]\ntime = {t}\ngait = "in_place"\n'))
+        passed += rr is not None and not rr["fell"]
+    if in_place:
+        total += 5 * passed / in_place
+    passed = 0
     for k in range(stands):
         t = 6.01 + 0.8 * k / stands
         rr = simulate(scenario(character, gait_path, 18,
@@ -218,7 +226,7 @@ def score_walk(character, gait_path, duration0, switches, stands):
 
 
 def evaluate(job):
-    mode, character, x, rest, gains, tuned_gains, switches, stands = job
+    mode, character, x, rest, gains, tuned_gains, switches, in_place, stands = job
     text = gait_text(x, rest, gains, tuned_gains)
     fd, path = tempfile.mkstemp(suffix=".toml")
     os.write(fd, text.encode())
@@ -227,7 +235,7 @@ def evaluate(job):
         if mode == "rough":
             return score_rough(character, path)
         duration0 = round(min(max(x[0], PARAMS[0][3]), PARAMS[0][4]), 3)
-        return score_walk(character, path, duration0, switches, stands)
+        return score_walk(character, path, duration0, switches, in_place, stands)
     finally:
         os.unlink(path)
 
@@ -241,6 +249,7 @@ def main():
     ap.add_argument("--sigma", type=float, default=1.0, help="initial step, in search scales")
     ap.add_argument("--generations", type=int, default=60)
     ap.add_argument("--switches", type=int, default=4, help="walk: moments per gait switch")
+    ap.add_argument("--in-place", type=int, default=20, help="walk: moments of walk -> in_place")
     ap.add_argument("--stands", type=int, default=40, help="walk: moments of walk -> stand")
     ap.add_argument("--seed", type=int, default=1)
     a = ap.parse_args()
@@ -260,7 +269,8 @@ def main():
             zs = es.ask()
             xs = [list(x0 + scales * np.array(z)) for z in zs]
             scores = list(ex.map(evaluate, [(a.mode, a.character, x, rest, gains, a.gains,
-                                             a.switches, a.stands) for x in xs]))
+                                             a.switches, a.in_place, a.stands)
+                                            for x in xs]))
             es.tell(zs, [-s for s in scores])
             for x, s in zip(xs, scores):
                 if s > best[0]:
