@@ -15,7 +15,13 @@ fn report(file: &str) -> Report {
     run(&s, RunOptions::default()).expect("runs")
 }
 
+/// Runs `file`, asserts that it did not fall and got further than `min_distance` (m).
 fn walks(file: &str, min_distance: f64) {
+    walked(file, min_distance);
+}
+
+/// [`walks`], returning the report for further checks.
+fn walked(file: &str, min_distance: f64) -> Report {
     let r = report(file);
     eprintln!(
         "{file}: fell {:?}, {:.2} m at {:.3} m/s",
@@ -23,14 +29,14 @@ fn walks(file: &str, min_distance: f64) {
     );
     assert!(!r.fell, "{file}: fell at {:?}", r.fall_time);
     assert!(r.distance > min_distance, "{file}: only {} m", r.distance);
+    r
 }
 
 /// The documented outcome of every shipped scenario. A new scenario needs an entry here.
 fn check(file: &str) {
     match file {
         "walk_biped7.toml" => {
-            walks(file, 25.0);
-            let r = report(file);
+            let r = walked(file, 25.0);
             assert!((0.9..1.3).contains(&r.mean_speed), "speed {}", r.mean_speed);
         }
         "walk_human16.toml" => walks(file, 20.0),
@@ -51,8 +57,7 @@ fn check(file: &str) {
         "ball.toml" => walks(file, 10.0),
         // Past the 10 stairs (2 m + 3 m) and 3 m beyond, at the top or the bottom.
         "stairs_up.toml" | "stairs_down.toml" => {
-            walks(file, 8.0);
-            let r = report(file);
+            let r = walked(file, 8.0);
             let end = r.samples.last().expect("samples");
             let drop = if file == "stairs_up.toml" { 1.5 } else { -1.5 };
             let start = r.samples[0].com[1];

@@ -62,9 +62,9 @@ fn walk_to_stepping_in_place_at_any_moment() {
 /// Walk -> stand -> walk: the stand is asked for at `6.0 + 0.04 k` s (k = 0..20), walking again at
 /// 16 s. Every trial must stop (reach the standing gait), stand still (no step, and the centre of
 /// mass moves less than 2 cm from 2 s after the stand began until 16 s), walk off again (faster than
-/// 0.8 m/s from 20 s on) and never fall. Returns the failures and the longest time from the
-/// command to the stand (the target: within 3 s).
-fn walk_stand_walk(character: &str) -> (Vec<String>, f64) {
+/// 0.8 m/s from 20 s on) and never fall, and the stand must be reached within 3 s of the
+/// command (the target).
+fn walk_stand_walk(character: &str) {
     let mut failures = Vec::new();
     let mut slowest: f64 = 0.0;
     for k in 0..20 {
@@ -104,21 +104,21 @@ fn walk_stand_walk(character: &str) -> (Vec<String>, f64) {
             failures.push(format!("{t:.2}: walked off at only {walking:.2} m/s"));
         }
     }
-    (failures, slowest)
+    assert!(
+        failures.is_empty(),
+        "{character} walk -> stand -> walk: {failures:?}"
+    );
+    assert!(slowest < 3.0, "{character} took {slowest:.2} s to stop");
 }
 
 #[test]
 fn walk_stand_walk_at_any_moment_biped7() {
-    let (f, slowest) = walk_stand_walk("biped7");
-    assert!(f.is_empty(), "biped7 walk -> stand -> walk: {f:?}");
-    assert!(slowest < 3.0, "biped7 took {slowest:.2} s to stop");
+    walk_stand_walk("biped7");
 }
 
 #[test]
 fn walk_stand_walk_at_any_moment_human16() {
-    let (f, slowest) = walk_stand_walk("human16");
-    assert!(f.is_empty(), "human16 walk -> stand -> walk: {f:?}");
-    assert!(slowest < 3.0, "human16 took {slowest:.2} s to stop");
+    walk_stand_walk("human16");
 }
 
 mod standing {

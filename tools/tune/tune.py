@@ -77,7 +77,7 @@ def read_start(path):
     return x, rest, gains
 
 
-def gait_text(x, rest, gains, tuned_gains):
+def gait_text(x, rest, gains):
     v = {p[0]: round(min(max(xi, p[3]), p[4]), 3) for p, xi in zip(PARAMS, x)}
     g = dict(gains)
     for (key, _, lo, hi), kp in zip(GAINS, x[len(PARAMS):]):
@@ -226,8 +226,8 @@ def score_walk(character, gait_path, duration0, switches, in_place, stands):
 
 
 def evaluate(job):
-    mode, character, x, rest, gains, tuned_gains, switches, in_place, stands = job
-    text = gait_text(x, rest, gains, tuned_gains)
+    mode, character, x, rest, gains, switches, in_place, stands = job
+    text = gait_text(x, rest, gains)
     fd, path = tempfile.mkstemp(suffix=".toml")
     os.write(fd, text.encode())
     os.close(fd)
@@ -268,7 +268,7 @@ def main():
         for gen in range(a.generations):
             zs = es.ask()
             xs = [list(x0 + scales * np.array(z)) for z in zs]
-            scores = list(ex.map(evaluate, [(a.mode, a.character, x, rest, gains, a.gains,
+            scores = list(ex.map(evaluate, [(a.mode, a.character, x, rest, gains,
                                              a.switches, a.in_place, a.stands)
                                             for x in xs]))
             es.tell(zs, [-s for s in scores])
@@ -276,7 +276,7 @@ def main():
                 if s > best[0]:
                     best = (s, x)
                     with open(out, "w") as f:
-                        f.write(gait_text(x, rest, gains, a.gains))
+                        f.write(gait_text(x, rest, gains))
             print(f"generation {gen}: best of generation {max(scores):.3f}, "
                   f"best so far {best[0]:.3f} ({out})", flush=True)
 
