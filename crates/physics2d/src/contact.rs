@@ -6,7 +6,7 @@ use glam::DVec2;
 use crate::body::Body;
 use crate::collision::Manifold;
 use crate::collision::manifold::collide;
-use crate::collision::toi::place;
+use crate::collision::toi::place_into;
 use crate::id::{BodyId, ShapeId};
 use crate::joint::JointRecord;
 use crate::shape::store::ShapeRecord;
@@ -112,21 +112,22 @@ impl World {
             pair_buffer,
             ..
         } = self;
-        let mut moved = false;
-        for shape in shapes.iter_mut().filter(|s| s.alive) {
+        for (index, shape) in shapes.iter_mut().enumerate() {
+            if !shape.alive {
+                continue;
+            }
             let body = &bodies[shape.body as usize];
             if body.body_type != crate::BodyType::Static {
-                shape.aabb = shape
-                    .core
-                    .aabb(body.transform())
-                    .expanded(crate::SPECULATIVE_DISTANCE);
+                let xf = body.transform();
+                place_into(&shape.core, &mut shape.world, xf.p, xf.q);
+                shape.aabb = shape.world.bounds().expanded(crate::SPECULATIVE_DISTANCE);
                 if !shape.fat_aabb.contains(&shape.aabb) {
                     shape.fat_aabb = shape.aabb.expanded(crate::AABB_MARGIN);
-                    moved = true;
+                    broad_phase.set_aabb(index as u32, shape.fat_aabb);
                 }
             }
         }
-        if moved || broad_phase.dirty {
+        if broad_phase.needs_update() {
             Self::find_pairs(
                 shapes,
                 bodies,
@@ -145,11 +146,7 @@ impl World {
                 c.manifold = Manifold::default();
                 continue;
             }
-            let xa = bodies[c.body_a as usize].transform();
-            let xb = bodies[c.body_b as usize].transform();
-            let ca = place(&sa.core, xa.p, xa.q);
-            let cb = place(&sb.core, xb.p, xb.q);
-            let mut m = collide(&ca, &cb);
+            let mut m = collide(&sa.world, &sb.world);
             // Carry impulses over by feature id.
             for p in &mut m.points[..m.count] {
                 if let Some(o) = c.manifold.points().iter().find(|o| o.id == p.id) {
@@ -161,8 +158,10 @@ impl World {
         }
     }
 
-    /// The pairs whose broad-phase boxes overlap, merged with the existing contacts (sorted by
-    /// key, so persisting contacts keep their manifolds and impulses).
+    /// The pairs of moved shapes whose broad-phase boxes overlap, merged with the existing
+    /// contacts (sorted by key): contacts between shapes that did not move are kept, those of
+    /// moved shapes are kept if their pair still overlaps (with their manifolds and impulses)
+    /// and dropped otherwise, and new pairs get new contacts.
     #[allow(clippy::too_many_arguments)]
     fn find_pairs(
         shapes: &[ShapeRecord],
@@ -174,42 +173,46 @@ impl World {
         pair_buffer: &mut Vec<u64>,
     ) {
         pair_buffer.clear();
-        broad_phase.update_pairs(
-            |s| shapes[s as usize].fat_aabb,
-            |a, b| {
-                if should_collide(shapes, bodies, joints, a, b) {
-                    pair_buffer.push(pair_key(a, b));
-                }
-            },
-        );
+        broad_phase.update_pairs(|a, b| {
+            if should_collide(shapes, bodies, joints, a, b) {
+                pair_buffer.push(pair_key(a, b));
+            }
+        });
         pair_buffer.sort_unstable();
 
-        // Merge the sorted pair list with the sorted old contacts.
+        // Merge the sorted new pairs with the sorted old contacts.
         contacts_scratch.clear();
-        let mut old = 0;
-        for &key in pair_buffer.iter() {
-            while old < contacts.len() && contacts[old].key < key {
-                old += 1;
+        let mut new = pair_buffer.iter().copied().peekable();
+        for c in contacts.iter() {
+            while let Some(key) = new.next_if(|&k| k < c.key) {
+                contacts_scratch.push(Self::new_contact(shapes, key));
             }
-            if old < contacts.len() && contacts[old].key == key {
-                contacts_scratch.push(contacts[old]);
-                old += 1;
-            } else {
-                let (a, b) = ((key >> 32) as u32, key as u32);
-                let (sa, sb) = (&shapes[a as usize], &shapes[b as usize]);
-                contacts_scratch.push(Contact {
-                    key,
-                    shape_a: a,
-                    shape_b: b,
-                    body_a: sa.body,
-                    body_b: sb.body,
-                    friction: (sa.friction * sb.friction).sqrt(),
-                    restitution: sa.restitution.max(sb.restitution),
-                    manifold: Manifold::default(),
-                });
+            if new.next_if_eq(&c.key).is_some()
+                || !(broad_phase.moved(c.shape_a) || broad_phase.moved(c.shape_b))
+            {
+                contacts_scratch.push(*c);
             }
         }
+        for key in new {
+            contacts_scratch.push(Self::new_contact(shapes, key));
+        }
         std::mem::swap(contacts, contacts_scratch);
+        broad_phase.finish_update();
+    }
+
+    fn new_contact(shapes: &[ShapeRecord], key: u64) -> Contact {
+        let (a, b) = ((key >> 32) as u32, key as u32);
+        let (sa, sb) = (&shapes[a as usize], &shapes[b as usize]);
+        Contact {
+            key,
+            shape_a: a,
+            shape_b: b,
+            body_a: sa.body,
+            body_b: sb.body,
+            friction: (sa.friction * sb.friction).sqrt(),
+            restitution: sa.restitution.max(sb.restitution),
+            manifold: Manifold::default(),
+        }
     }
 
     /// Touching shape pairs (a manifold point within the linear slop, 0.005 m), as of the last

@@ -250,18 +250,14 @@ impl World {
                 if self.bodies[o.body as usize].body_type != BodyType::Static {
                     continue;
                 }
-                let fixed = crate::collision::toi::place(
-                    &o.core,
-                    self.bodies[o.body as usize].origin,
-                    self.bodies[o.body as usize].rot,
-                );
+                let fixed = &o.world;
                 for &s in &b.shapes {
                     let mine = &self.shapes[s as usize];
                     if !mine.filter.should_collide(&o.filter) {
                         continue;
                     }
                     if let Some(t) =
-                        time_of_impact(&fixed, &mine.core, &sweep, b.max_extent, crate::LINEAR_SLOP)
+                        time_of_impact(fixed, &mine.core, &sweep, b.max_extent, crate::LINEAR_SLOP)
                         && t < fraction
                     {
                         fraction = t;

@@ -1,112 +1,143 @@
-//! Sweep-and-prune broad phase.
+//! Broad phase: a dynamic tree of the shapes' enlarged boxes, searched only for the shapes that
+//! moved.
 //!
-//! Proxies are kept sorted by the lower x of their box. Bodies move little per step, so the
-//! order from the last step is nearly right and an insertion sort restores it in close to
-//! linear time; the sweep then reports every pair whose boxes overlap. Static-static pairs are
-//! never reported.
-//!
-//! The boxes are enlarged ("fat", as Box2D's): the pair set only changes when a shape leaves
-//! its enlarged box or the world's structure changes (shapes, joints, body types), so the
-//! collide stage runs the sweep only then (`dirty`, or a shape that moved out of its box).
+//! The boxes are enlarged ("fat", as Box2D's): a shape's box in the tree changes only when the
+//! shape leaves it, and then the shape is marked as moved. The pair update queries the tree for
+//! the moved shapes alone, so a settled or slowly moving world costs nothing here. Pairs between
+//! shapes that did not move cannot have changed, so the caller keeps those. When the rules for
+//! pairs change (joints, which disable collision between the bodies they join) every shape
+//! counts as moved. Static-static pairs are never reported.
 
 use super::Aabb;
+use super::tree::Tree;
 
-#[derive(Clone, Copy, Debug)]
-struct Proxy {
-    aabb: Aabb,
-    shape: u32,
-    is_static: bool,
-}
+const NO_LEAF: u32 = u32::MAX;
 
-/// The broad phase: one proxy per shape.
+/// The broad phase: one tree leaf per shape.
 #[derive(Debug, Default)]
 pub(crate) struct BroadPhase {
-    proxies: Vec<Proxy>,
-    /// Set when proxies or the rules for pairs changed since the last sweep.
+    tree: Tree,
+    /// Per shape slot: its leaf in the tree, `NO_LEAF` for none.
+    leaves: Vec<u32>,
+    is_static: Vec<bool>,
+    /// Shapes whose box or kind changed since the last pair update, and a flag per slot.
+    moved: Vec<u32>,
+    is_moved: Vec<bool>,
+    /// Set when the rules for pairs changed: the next update searches for every shape.
     pub dirty: bool,
 }
 
 impl BroadPhase {
-    pub(crate) fn insert(&mut self, shape: u32, aabb: Aabb, is_static: bool) {
-        self.proxies.push(Proxy {
-            aabb,
-            shape,
-            is_static,
-        });
-        self.dirty = true;
+    fn mark_moved(&mut self, shape: u32) {
+        let s = shape as usize;
+        if !self.is_moved[s] {
+            self.is_moved[s] = true;
+            self.moved.push(shape);
+        }
     }
 
+    pub(crate) fn insert(&mut self, shape: u32, aabb: Aabb, is_static: bool) {
+        let s = shape as usize;
+        if self.leaves.len() <= s {
+            self.leaves.resize(s + 1, NO_LEAF);
+            self.is_static.resize(s + 1, false);
+            self.is_moved.resize(s + 1, false);
+        }
+        self.leaves[s] = self.tree.create(aabb, shape);
+        self.is_static[s] = is_static;
+        self.mark_moved(shape);
+    }
+
+    /// Drops a shape's proxy; the caller drops its contacts.
     pub(crate) fn remove(&mut self, shape: u32) {
-        self.proxies.retain(|p| p.shape != shape);
-        self.dirty = true;
+        let s = shape as usize;
+        if let Some(&leaf) = self.leaves.get(s)
+            && leaf != NO_LEAF
+        {
+            self.tree.destroy(leaf);
+            self.leaves[s] = NO_LEAF;
+        }
     }
 
     pub(crate) fn set_static(&mut self, shape: u32, is_static: bool) {
-        for p in &mut self.proxies {
-            if p.shape == shape {
-                p.is_static = is_static;
-            }
-        }
-        self.dirty = true;
-    }
-
-    /// Refreshes every proxy's box from `aabb_of(shape)`, re-sorts and calls `pair(a, b)` for
-    /// each overlapping pair (a before b in sort order). Allocation-free once warm.
-    pub(crate) fn update_pairs(
-        &mut self,
-        aabb_of: impl Fn(u32) -> Aabb,
-        mut pair: impl FnMut(u32, u32),
-    ) {
-        self.dirty = false;
-        for p in &mut self.proxies {
-            p.aabb = aabb_of(p.shape);
-        }
-        // Insertion sort on the lower x, stable so equal keys keep their order (determinism).
-        let proxies = &mut self.proxies;
-        for i in 1..proxies.len() {
-            let mut j = i;
-            let key = proxies[i];
-            while j > 0 && proxies[j - 1].aabb.min.x > key.aabb.min.x {
-                proxies[j] = proxies[j - 1];
-                j -= 1;
-            }
-            proxies[j] = key;
-        }
-        for i in 0..proxies.len() {
-            let a = proxies[i];
-            for b in &proxies[i + 1..] {
-                if b.aabb.min.x > a.aabb.max.x {
-                    break;
-                }
-                if a.is_static && b.is_static {
-                    continue;
-                }
-                if a.aabb.min.y <= b.aabb.max.y && b.aabb.min.y <= a.aabb.max.y {
-                    pair(a.shape, b.shape);
-                }
-            }
+        if let Some(flag) = self.is_static.get_mut(shape as usize) {
+            *flag = is_static;
+            self.mark_moved(shape);
         }
     }
 
-    /// Calls `f` for every shape whose last-refreshed box overlaps `aabb`.
-    pub(crate) fn query(&self, aabb: &Aabb, mut f: impl FnMut(u32)) {
-        for p in &self.proxies {
-            if p.aabb.min.x > aabb.max.x {
-                break;
-            }
-            if p.aabb.overlaps(aabb) {
-                f(p.shape);
-            }
-        }
-    }
-
+    /// Gives a shape's proxy a new (enlarged) box and marks it as moved.
     pub(crate) fn set_aabb(&mut self, shape: u32, aabb: Aabb) {
-        for p in &mut self.proxies {
-            if p.shape == shape {
-                p.aabb = aabb;
+        let s = shape as usize;
+        if let Some(&leaf) = self.leaves.get(s)
+            && leaf != NO_LEAF
+        {
+            self.tree.set_aabb(leaf, aabb);
+            self.mark_moved(shape);
+        }
+    }
+
+    /// Whether the pair set may have changed since the last [`BroadPhase::update_pairs`].
+    pub(crate) fn needs_update(&self) -> bool {
+        self.dirty || !self.moved.is_empty()
+    }
+
+    /// Whether `shape` moved since the last pair update: its pairs are the ones reported by
+    /// the coming or running update, the others still hold. Valid until
+    /// [`BroadPhase::finish_update`].
+    pub(crate) fn moved(&self, shape: u32) -> bool {
+        self.is_moved[shape as usize]
+    }
+
+    /// Calls `pair(a, b)` once for every overlapping pair (`a` moved; not both static) that
+    /// has a moved shape in it. Allocation-free once warm.
+    pub(crate) fn update_pairs(&mut self, mut pair: impl FnMut(u32, u32)) {
+        if self.dirty {
+            self.dirty = false;
+            for s in 0..self.leaves.len() {
+                if self.leaves[s] != NO_LEAF {
+                    self.mark_moved(s as u32);
+                }
             }
         }
-        self.dirty = true;
+        let BroadPhase {
+            tree,
+            leaves,
+            is_static,
+            moved,
+            is_moved,
+            ..
+        } = self;
+        for &m in moved.iter() {
+            let leaf = leaves[m as usize];
+            if leaf == NO_LEAF {
+                continue;
+            }
+            let aabb = tree.aabb(leaf);
+            let m_static = is_static[m as usize];
+            tree.query(&aabb, |o| {
+                // A pair of two moved shapes is reported from the lower one.
+                if o == m || (is_moved[o as usize] && o < m) {
+                    return;
+                }
+                if !(m_static && is_static[o as usize]) {
+                    pair(m, o);
+                }
+            });
+        }
+    }
+
+    /// Ends a pair update: no shape counts as moved any more.
+    pub(crate) fn finish_update(&mut self) {
+        for &m in &self.moved {
+            self.is_moved[m as usize] = false;
+        }
+        self.moved.clear();
+    }
+
+    /// Calls `f` for every shape whose enlarged box overlaps `aabb`.
+    pub(crate) fn query(&mut self, aabb: &Aabb, f: impl FnMut(u32)) {
+        self.tree.query(aabb, f);
     }
 }
 
@@ -115,33 +146,66 @@ mod tests {
     use super::*;
     use glam::DVec2;
 
+    fn pairs(bp: &mut BroadPhase) -> Vec<(u32, u32)> {
+        let mut found = Vec::new();
+        bp.update_pairs(|a, b| found.push((a.min(b), a.max(b))));
+        bp.finish_update();
+        found.sort_unstable();
+        found
+    }
+
+    fn brute(boxes: &[Aabb], statics: &[bool], among: impl Fn(u32) -> bool) -> Vec<(u32, u32)> {
+        let mut out = Vec::new();
+        for i in 0..boxes.len() {
+            for j in i + 1..boxes.len() {
+                let (a, b) = (i as u32, j as u32);
+                if boxes[i].overlaps(&boxes[j])
+                    && !(statics[i] && statics[j])
+                    && (among(a) || among(b))
+                {
+                    out.push((a, b));
+                }
+            }
+        }
+        out
+    }
+
     #[test]
-    fn finds_exactly_the_overlapping_pairs() {
-        let boxes: Vec<Aabb> = (0..50)
+    fn finds_exactly_the_overlapping_pairs_of_moved_shapes() {
+        let mut boxes: Vec<Aabb> = (0..50)
             .map(|i| {
                 let x = ((i * 37) % 50) as f64 * 0.3;
                 let y = ((i * 11) % 7) as f64 * 0.4;
                 Aabb::new(DVec2::new(x, y), DVec2::new(x + 0.5, y + 0.5))
             })
             .collect();
+        let statics: Vec<bool> = (0..50).map(|i| i % 5 == 0).collect();
         let mut bp = BroadPhase::default();
         for (i, b) in boxes.iter().enumerate() {
-            bp.insert(i as u32, *b, false);
+            bp.insert(i as u32, *b, statics[i]);
         }
-        let mut found = Vec::new();
-        bp.update_pairs(
-            |s| boxes[s as usize],
-            |a, b| found.push((a.min(b), a.max(b))),
+        // Everything is new: every pair.
+        assert_eq!(pairs(&mut bp), brute(&boxes, &statics, |_| true));
+        assert!(!bp.needs_update());
+        // Move three shapes: only pairs with one of them.
+        let moved = [3u32, 17, 18];
+        for &m in &moved {
+            let b = &mut boxes[m as usize];
+            *b = Aabb::new(b.min + DVec2::new(1.1, 0.3), b.max + DVec2::new(1.1, 0.3));
+            bp.set_aabb(m, *b);
+        }
+        assert_eq!(
+            pairs(&mut bp),
+            brute(&boxes, &statics, |s| moved.contains(&s))
         );
-        found.sort_unstable();
-        let mut brute = Vec::new();
-        for i in 0..boxes.len() {
-            for j in i + 1..boxes.len() {
-                if boxes[i].overlaps(&boxes[j]) {
-                    brute.push((i as u32, j as u32));
-                }
-            }
-        }
-        assert_eq!(found, brute);
+        // Removed shapes are gone; dirty searches everything again.
+        bp.remove(17);
+        bp.dirty = true;
+        let live = |s: u32| s != 17;
+        let all: Vec<(u32, u32)> = brute(&boxes, &statics, |_| true)
+            .into_iter()
+            .filter(|&(a, b)| live(a) && live(b))
+            .collect();
+        assert_eq!(pairs(&mut bp), all);
     }
 }

@@ -6,6 +6,7 @@ pub(crate) mod distance;
 pub(crate) mod manifold;
 pub(crate) mod ray;
 pub(crate) mod toi;
+pub(crate) mod tree;
 
 #[cfg(test)]
 mod properties;

@@ -67,6 +67,16 @@ pub(crate) fn time_of_impact(
     Some(t)
 }
 
+/// [`place`] into `out`, reusing its storage: `out` becomes `place(core, p, q)`.
+pub(crate) fn place_into(core: &Core, out: &mut Core, p: DVec2, q: Rot) {
+    match (core, out) {
+        (Core::Polygon(local), Core::Polygon(world)) if local.count == world.count => {
+            local.transform_into(world, p, q);
+        }
+        (core, out) => *out = place(core, p, q),
+    }
+}
+
 pub(crate) fn place(core: &Core, p: DVec2, q: Rot) -> Core {
     match core {
         Core::Circle { center, radius } => Core::Circle {

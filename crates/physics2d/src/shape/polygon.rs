@@ -185,6 +185,21 @@ impl Polygon {
         }
     }
 
+    /// Writes `self.transformed(p, q)` into `out`, a polygon with as many vertices.
+    pub(crate) fn transform_into(&self, out: &mut Polygon, p: DVec2, q: Rot) {
+        let n = self.count;
+        for ((w, nw), (v, nv)) in out.vertices[..n]
+            .iter_mut()
+            .zip(&mut out.normals[..n])
+            .zip(self.vertices[..n].iter().zip(&self.normals[..n]))
+        {
+            *w = q.rotate(*v) + p;
+            *nw = q.rotate(*nv);
+        }
+        out.radius = self.radius;
+        out.centroid = q.rotate(self.centroid) + p;
+    }
+
     /// This polygon moved by a transform.
     #[must_use]
     pub(crate) fn transformed(&self, p: DVec2, q: Rot) -> Polygon {

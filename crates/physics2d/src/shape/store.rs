@@ -24,6 +24,9 @@ pub(crate) struct ShapeRecord {
     pub density: f64,
     pub filter: Filter,
     pub user_data: u64,
+    /// `core` placed by the body's transform as of the last collide stage (static bodies: as
+    /// of creation or the last move), for the manifolds.
+    pub world: Core,
     /// World bounding box, grown by the speculative distance (m).
     pub aabb: Aabb,
     /// The broad phase's box (m): `aabb` grown by [`crate::AABB_MARGIN`] when it was last
@@ -46,9 +49,9 @@ impl World {
         check_non_negative("shape restitution", def.restitution)?;
         let b = &self.bodies[body_index];
         let is_static = b.body_type == BodyType::Static;
-        let aabb = shape
-            .aabb(b.transform())
-            .expanded(crate::SPECULATIVE_DISTANCE);
+        let xf = b.transform();
+        let world = crate::collision::toi::place(&shape.core(), xf.p, xf.q);
+        let aabb = world.bounds().expanded(crate::SPECULATIVE_DISTANCE);
         let fat_aabb = if is_static {
             aabb
         } else {
@@ -65,6 +68,7 @@ impl World {
             density: def.density,
             filter: def.filter,
             user_data: def.user_data,
+            world,
             aabb,
             fat_aabb,
         };
@@ -221,10 +225,9 @@ impl World {
     pub(crate) fn refresh_static_aabbs(&mut self, body: usize) {
         let xf = self.bodies[body].transform();
         for &s in &self.bodies[body].shapes {
-            let aabb = self.shapes[s as usize]
-                .core
-                .aabb(xf)
-                .expanded(crate::SPECULATIVE_DISTANCE);
+            let shape = &mut self.shapes[s as usize];
+            shape.world = crate::collision::toi::place(&shape.core, xf.p, xf.q);
+            let aabb = shape.world.bounds().expanded(crate::SPECULATIVE_DISTANCE);
             self.shapes[s as usize].aabb = aabb;
             self.shapes[s as usize].fat_aabb = aabb;
             self.broad_phase.set_aabb(s, aabb);
