@@ -6,7 +6,7 @@ use glam::DVec2;
 
 use crate::body::BodyType;
 use crate::contact_solver::{ContactBody, ContactConstraint};
-use crate::joint::{BodyFrame, NO_BODY};
+use crate::joint::{BodyFrame, JointKind, JointRecord, NO_BODY, PointRow};
 use crate::math::Rot;
 use crate::softness::Softness;
 use crate::world::World;
@@ -86,13 +86,85 @@ pub(crate) struct StepContext {
     pub warm_starting: bool,
 }
 
+/// One joint's place in the solve order: a plain revolute joint's index in the compact
+/// point-row array, or the slot of a joint solved from its record (servos, motors, limits and
+/// drag joints: their rows need the joint's settings anyway).
+#[derive(Clone, Copy, Debug)]
+enum JointRow {
+    Point(u32),
+    Record(u32),
+}
+
+/// The joints' rows for one step, in joint order.
+#[derive(Debug, Default)]
+struct JointRows {
+    order: Vec<JointRow>,
+    points: Vec<PointRow>,
+    /// The slots of the joints solved from their records, in order.
+    records: Vec<u32>,
+}
+
+impl JointRows {
+    fn warm_start(&self, joints: &[JointRecord], states: &mut [BodyState]) {
+        if self.points.is_empty() {
+            for &j in &self.records {
+                joints[j as usize].warm_start(states);
+            }
+            return;
+        }
+        for row in &self.order {
+            match *row {
+                JointRow::Point(k) => self.points[k as usize].warm_start(states),
+                JointRow::Record(j) => joints[j as usize].warm_start(states),
+            }
+        }
+    }
+
+    fn solve(
+        &mut self,
+        joints: &mut [JointRecord],
+        states: &mut [BodyState],
+        ctx: &StepContext,
+        use_bias: bool,
+    ) {
+        // All of one kind (a chain or grid; ragdolls): one array in order, no dispatch.
+        if self.records.is_empty() {
+            for p in &mut self.points {
+                p.solve(states, ctx, use_bias);
+            }
+            return;
+        }
+        if self.points.is_empty() {
+            for &j in &self.records {
+                joints[j as usize].solve(states, ctx, use_bias);
+            }
+            return;
+        }
+        for row in &self.order {
+            match *row {
+                JointRow::Point(k) => self.points[k as usize].solve(states, ctx, use_bias),
+                JointRow::Record(j) => joints[j as usize].solve(states, ctx, use_bias),
+            }
+        }
+    }
+
+    /// Writes the point rows' impulses back into their joints, for reports and warm starting.
+    fn store(&self, joints: &mut [JointRecord]) {
+        for p in &self.points {
+            if let JointKind::Revolute(r) = &mut joints[p.joint as usize].kind {
+                r.impulses.linear = p.linear;
+            }
+        }
+    }
+}
+
 /// Scratch arrays reused every step, so a warm world allocates nothing.
 #[derive(Debug, Default)]
 pub(crate) struct Solver {
     pub states: Vec<BodyState>,
     motions: Vec<BodyMotion>,
     constraints: Vec<ContactConstraint>,
-    joint_order: Vec<u32>,
+    joint_rows: JointRows,
 }
 
 impl World {
@@ -164,8 +236,11 @@ impl World {
             });
         }
 
-        // Prepare joints.
-        solver.joint_order.clear();
+        // Prepare joints: compact rows, in joint order.
+        let rows = &mut solver.joint_rows;
+        rows.order.clear();
+        rows.points.clear();
+        rows.records.clear();
         let frame = |i: u32| {
             let b = &bodies[i as usize];
             BodyFrame {
@@ -181,9 +256,20 @@ impl World {
             if !j.alive {
                 continue;
             }
+            if let JointKind::Revolute(r) = &mut j.kind
+                && r.is_plain()
+                && j.body_a != NO_BODY
+            {
+                let a = (j.body_a, &frame(j.body_a));
+                let b = (j.body_b, &frame(j.body_b));
+                rows.order.push(JointRow::Point(rows.points.len() as u32));
+                rows.points.push(r.point_row(i as u32, a, b, &ctx));
+                continue;
+            }
             let a = (j.body_a != NO_BODY).then(|| frame(j.body_a));
             j.prepare(a.as_ref(), &frame(j.body_b), &ctx);
-            solver.joint_order.push(i as u32);
+            rows.order.push(JointRow::Record(i as u32));
+            rows.records.push(i as u32);
         }
 
         // Prepare contacts.
@@ -213,7 +299,7 @@ impl World {
             states,
             motions,
             constraints,
-            joint_order,
+            joint_rows,
         } = solver;
         // A drag joint's missing body A is never read; the joint solves on B alone.
         for _ in 0..substeps {
@@ -235,16 +321,12 @@ impl World {
                 s.w = w;
             }
             // Warm start.
-            for &j in joint_order.iter() {
-                joints[j as usize].warm_start(states);
-            }
+            joint_rows.warm_start(joints, states);
             for c in constraints.iter() {
                 c.warm_start(states);
             }
             // Solve with bias.
-            for &j in joint_order.iter() {
-                joints[j as usize].solve(states, &ctx, true);
-            }
+            joint_rows.solve(joints, states, &ctx, true);
             for c in constraints.iter_mut() {
                 c.solve(states, &ctx, true);
             }
@@ -258,9 +340,7 @@ impl World {
                 s.da += h * s.w;
             }
             // Relax without bias.
-            for &j in joint_order.iter() {
-                joints[j as usize].solve(states, &ctx, false);
-            }
+            joint_rows.solve(joints, states, &ctx, false);
             for c in constraints.iter_mut() {
                 c.solve(states, &ctx, false);
             }
@@ -271,6 +351,7 @@ impl World {
         for c in constraints.iter() {
             c.store(contacts);
         }
+        joint_rows.store(joints);
         self.last_inv_h = inv_h;
     }
 }

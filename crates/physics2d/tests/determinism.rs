@@ -69,3 +69,41 @@ fn golden_hash_is_unchanged() {
         "the physics changed: if that is intended, set GOLDEN_HASH to {hash:#018x} (see this file's docs)"
     );
 }
+
+/// Joints of every kind interleaved: plain revolute joints (solved from compact rows), servoed
+/// and limited ones (solved from their records) and a drag joint, in one world, so the solve
+/// order across kinds is guarded too.
+fn mixed_joints_hash() -> u64 {
+    let mut scene = physics2d::samples::Scene::default();
+    scene.ragdoll_row(2, 1.5);
+    scene.ball_and_chain(DVec2::new(0.0, 8.0), 12);
+    scene.joint_grid(DVec2::new(6.0, 3.0), 5);
+    let mut w = World::new(WorldDef::default()).expect("world");
+    let handles = scene.build(&mut w).expect("scene");
+    let body = handles.bodies[5];
+    w.create_drag_joint(&physics2d::DragJointDef {
+        body,
+        local_anchor: DVec2::ZERO,
+        target: DVec2::new(1.0, 6.0),
+        hertz: 5.0,
+        damping_ratio: 0.7,
+        max_force: 2000.0,
+    })
+    .expect("drag");
+    for _ in 0..240 {
+        w.step(1.0 / 60.0).expect("step");
+    }
+    w.state_hash()
+}
+
+const GOLDEN_MIXED_HASH: u64 = 0x711e_5a5e_124e_c932;
+
+#[test]
+fn golden_hash_of_mixed_joints_is_unchanged() {
+    let hash = mixed_joints_hash();
+    eprintln!("mixed joints scene hash: {hash:#018x}");
+    assert_eq!(
+        hash, GOLDEN_MIXED_HASH,
+        "the physics changed: if that is intended, set GOLDEN_MIXED_HASH to {hash:#018x}"
+    );
+}

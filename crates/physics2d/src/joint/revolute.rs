@@ -19,7 +19,7 @@ use glam::DVec2;
 
 use crate::math::{Rot, cross, cross_sv, solve22};
 use crate::softness::Softness;
-use crate::solver::{BodyState, StepContext};
+use crate::solver::{BodyState, StepContext, state_pair};
 
 /// A PD servo on a revolute joint, solved implicitly inside the constraint solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,6 +83,30 @@ pub(crate) struct RevoluteJoint {
     inv_i_b: f64,
 }
 
+/// The rows of a revolute joint with no servo, motor or limit, for one step: the point
+/// constraint alone (the joints of chains and grids). The solver iterates a compact array of
+/// these, a third of a joint record's size, and stores the impulse back after the sub-steps.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PointRow {
+    /// The joint's slot, for storing the impulse back.
+    pub joint: u32,
+    body_a: u32,
+    body_b: u32,
+    /// Anchors relative to the centres of mass at the start of the step (m).
+    anchor_a: DVec2,
+    anchor_b: DVec2,
+    /// `c_b - c_a` at the start of the step (m).
+    delta_center: DVec2,
+    inv_mass_a: f64,
+    inv_mass_b: f64,
+    inv_i_a: f64,
+    inv_i_b: f64,
+    /// The warm start's angular impulse (N m s): the rows this joint lacks carry none.
+    axial: f64,
+    /// Accumulated linear impulse (N s).
+    pub linear: DVec2,
+}
+
 /// What `prepare` needs of a body.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct BodyFrame {
@@ -133,6 +157,40 @@ impl RevoluteJoint {
         }
     }
 
+    /// Whether the joint has only its point rows (no servo, motor or limit).
+    pub(crate) fn is_plain(&self) -> bool {
+        self.servo.is_none() && !self.enable_motor && !self.enable_limit
+    }
+
+    /// The compact rows of a plain joint (see [`RevoluteJoint::is_plain`]) between bodies
+    /// `body_a` and `body_b` (slots), for this step.
+    pub(crate) fn point_row(
+        &mut self,
+        joint: u32,
+        (body_a, a): (u32, &BodyFrame),
+        (body_b, b): (u32, &BodyFrame),
+        ctx: &StepContext,
+    ) -> PointRow {
+        if !ctx.warm_starting {
+            self.impulses = Impulses::default();
+        }
+        let i = &self.impulses;
+        PointRow {
+            joint,
+            body_a,
+            body_b,
+            anchor_a: a.rot.rotate(self.local_anchor_a - a.local_center),
+            anchor_b: b.rot.rotate(self.local_anchor_b - b.local_center),
+            delta_center: b.center - a.center,
+            inv_mass_a: a.inv_mass,
+            inv_mass_b: b.inv_mass,
+            inv_i_a: a.inv_inertia,
+            inv_i_b: b.inv_inertia,
+            axial: i.servo + i.motor + i.lower - i.upper,
+            linear: i.linear,
+        }
+    }
+
     pub(crate) fn prepare(&mut self, a: &BodyFrame, b: &BodyFrame, ctx: &StepContext) {
         self.anchor_a = a.rot.rotate(self.local_anchor_a - a.local_center);
         self.anchor_b = b.rot.rotate(self.local_anchor_b - b.local_center);
@@ -178,7 +236,7 @@ impl RevoluteJoint {
         use_bias: bool,
     ) {
         let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
-        let (mut va, mut wa, mut vb, mut wb) = (sa.v, sa.w, sb.v, sb.w);
+        let (va, mut wa, vb, mut wb) = (sa.v, sa.w, sb.v, sb.w);
         let fixed_rotation = ia + ib == 0.0;
         let angle = self.angle(sa, sb);
 
@@ -234,31 +292,82 @@ impl RevoluteJoint {
             wb -= ib * upper;
         }
 
-        // Point constraint.
-        let ra = sa.dq.rotate(self.anchor_a);
-        let rb = sb.dq.rotate(self.anchor_b);
-        let cdot = (vb + cross_sv(wb, rb)) - (va + cross_sv(wa, ra));
-        let (bias, mass_scale, impulse_scale) = if use_bias {
-            let separation = (sb.dp - sa.dp) + (rb - ra) + self.delta_center;
-            let s = ctx.joint_softness;
-            (s.bias_rate * separation, s.mass_scale, s.impulse_scale)
-        } else {
-            (DVec2::ZERO, 1.0, 0.0)
-        };
-        let k11 = ma + mb + ra.y * ra.y * ia + rb.y * rb.y * ib;
-        let k12 = -ra.y * ra.x * ia - rb.y * rb.x * ib;
-        let k22 = ma + mb + ra.x * ra.x * ia + rb.x * rb.x * ib;
-        let b = solve22(k11, k12, k22, cdot + bias);
-        let impulse = -mass_scale * b - impulse_scale * self.impulses.linear;
-        self.impulses.linear += impulse;
-        va -= ma * impulse;
-        wa -= ia * cross(ra, impulse);
-        vb += mb * impulse;
-        wb += ib * cross(rb, impulse);
-
+        let (va, wa, vb, wb) = point_constraint(
+            (sa, sb),
+            (self.anchor_a, self.anchor_b, self.delta_center),
+            (ma, mb, ia, ib),
+            (va, wa, vb, wb),
+            &mut self.impulses.linear,
+            ctx,
+            use_bias,
+        );
         sa.v = va;
         sa.w = wa;
         sb.v = vb;
         sb.w = wb;
     }
+}
+
+impl PointRow {
+    pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
+        let (sa, sb) = state_pair(states, self.body_a, self.body_b);
+        let ra = sa.dq.rotate(self.anchor_a);
+        let rb = sb.dq.rotate(self.anchor_b);
+        sa.v -= self.inv_mass_a * self.linear;
+        sa.w -= self.inv_i_a * (cross(ra, self.linear) + self.axial);
+        sb.v += self.inv_mass_b * self.linear;
+        sb.w += self.inv_i_b * (cross(rb, self.linear) + self.axial);
+    }
+
+    pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
+        let (sa, sb) = state_pair(states, self.body_a, self.body_b);
+        let (va, wa, vb, wb) = point_constraint(
+            (sa, sb),
+            (self.anchor_a, self.anchor_b, self.delta_center),
+            (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b),
+            (sa.v, sa.w, sb.v, sb.w),
+            &mut self.linear,
+            ctx,
+            use_bias,
+        );
+        sa.v = va;
+        sa.w = wa;
+        sb.v = vb;
+        sb.w = wb;
+    }
+}
+
+/// The point constraint's two rows on velocities `(va, wa, vb, wb)`, accumulating into
+/// `linear`; returns the new velocities. The last rows of every revolute joint.
+#[inline(always)]
+fn point_constraint(
+    (sa, sb): (&BodyState, &BodyState),
+    (anchor_a, anchor_b, delta_center): (DVec2, DVec2, DVec2),
+    (ma, mb, ia, ib): (f64, f64, f64, f64),
+    (mut va, mut wa, mut vb, mut wb): (DVec2, f64, DVec2, f64),
+    linear: &mut DVec2,
+    ctx: &StepContext,
+    use_bias: bool,
+) -> (DVec2, f64, DVec2, f64) {
+    let ra = sa.dq.rotate(anchor_a);
+    let rb = sb.dq.rotate(anchor_b);
+    let cdot = (vb + cross_sv(wb, rb)) - (va + cross_sv(wa, ra));
+    let (bias, mass_scale, impulse_scale) = if use_bias {
+        let separation = (sb.dp - sa.dp) + (rb - ra) + delta_center;
+        let s = ctx.joint_softness;
+        (s.bias_rate * separation, s.mass_scale, s.impulse_scale)
+    } else {
+        (DVec2::ZERO, 1.0, 0.0)
+    };
+    let k11 = ma + mb + ra.y * ra.y * ia + rb.y * rb.y * ib;
+    let k12 = -ra.y * ra.x * ia - rb.y * rb.x * ib;
+    let k22 = ma + mb + ra.x * ra.x * ia + rb.x * rb.x * ib;
+    let b = solve22(k11, k12, k22, cdot + bias);
+    let impulse = -mass_scale * b - impulse_scale * *linear;
+    *linear += impulse;
+    va -= ma * impulse;
+    wa -= ia * cross(ra, impulse);
+    vb += mb * impulse;
+    wb += ib * cross(rb, impulse);
+    (va, wa, vb, wb)
 }
