@@ -51,10 +51,9 @@ fn biped7_tracks_speeds_from_minus_half_to_one_and_a_half() {
     tracks("biped7", &[-0.5, 0.0, 0.5, 1.0, 1.5]);
 }
 
-/// Backwards beyond -0.3 m/s human16 still falls (its short heel): not tested here.
 #[test]
-fn human16_tracks_speeds_from_minus_0_3_to_one_and_a_half() {
-    tracks("human16", &[-0.3, 0.0, 0.5, 1.0, 1.5]);
+fn human16_tracks_speeds_from_minus_half_to_one_and_a_half() {
+    tracks("human16", &[-0.5, 0.0, 0.5, 1.0, 1.5]);
 }
 
 /// Regression: human16 used to fall when asked for 0.5 m/s at some moments of its step (the

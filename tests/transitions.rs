@@ -38,20 +38,20 @@ fn never_falls(characters: &[&str], from: &str, to: &str) {
 #[test]
 fn walk_to_run_and_back_at_any_moment() {
     never_falls(&["biped7", "human16"], "walk", "run");
-    never_falls(&["biped7"], "run", "walk");
+    never_falls(&["biped7", "human16"], "run", "walk");
 }
 
 #[test]
-fn walk_to_crouch_walk_at_any_moment() {
+fn walk_to_crouch_walk_and_back_at_any_moment() {
     never_falls(&["biped7", "human16"], "walk", "crouch_walk");
+    never_falls(&["biped7", "human16"], "crouch_walk", "walk");
 }
 
-/// Onto rough ground and off it again. (human16's rough -> walk is not safe at any moment yet:
-/// it falls when switched at 6.16, 6.60, 7.01 and 7.45 s of 40 moments from 6.00 to 7.77 s.)
+/// Onto rough ground and off it again.
 #[test]
 fn walk_to_rough_and_back_at_any_moment() {
     never_falls(&["biped7", "human16"], "walk", "rough");
-    never_falls(&["biped7"], "rough", "walk");
+    never_falls(&["biped7", "human16"], "rough", "walk");
 }
 
 #[test]

@@ -196,8 +196,25 @@ fn a_10000_newton_push() {
         walker.step(&mut world, DT).expect("step");
         assert!(!world.has_non_finite());
     }
-    run(&mut world, &mut walker, 2.0);
+    // 2000 N s launches the 70 kg human at about 28 m/s: it flies and tumbles for some seconds,
+    // each impact opening its joints for a moment. Once it lies still they must be together.
+    let mut seconds = 0.0;
+    while walker_speed(&world, &walker) > 0.2 {
+        run(&mut world, &mut walker, 0.5);
+        seconds += 0.5;
+        assert!(seconds < 15.0, "still moving 15 s after the push");
+    }
     recovers(&mut world, &mut walker, "10 kN push");
+}
+
+/// Fastest link of the walker (m/s).
+fn walker_speed(world: &World, walker: &Walker) -> f64 {
+    walker
+        .biped()
+        .bodies()
+        .iter()
+        .map(|&b| world.linear_velocity(b).expect("body").length())
+        .fold(0.0, f64::max)
 }
 
 #[test]

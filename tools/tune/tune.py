@@ -6,6 +6,7 @@ tools/tune/README.md). Not part of the build or the tests.
 
     python3 tools/tune/tune.py rough biped7 --start crates/simbicon/data/gaits/walk.toml
     python3 tools/tune/tune.py walk human16 --gains --start crates/simbicon/data/gaits/human16_walk.toml
+    python3 tools/tune/tune.py in_place human16 --start crates/simbicon/data/gaits/human16_in_place.toml
 
 The best table so far is written to `tuned_<mode>_<character>.toml` after every generation.
 """
@@ -53,6 +54,13 @@ GAINS = [
     ("swing_hip", 50.0, 80.0, 600.0),
     ("stance_knee", 50.0, 150.0, 900.0),
 ]
+# in_place: the speed-tracking settings (speed_ramp and speed_stop_ramp stay as in the start)
+SPEED = [
+    ("speed_integral_gain", 0.1, 0.0, 1.5),
+    ("speed_integral_limit", 0.1, 0.05, 0.8),
+    ("speed_lean", 0.05, 0.0, 0.4),
+    ("speed_cadence", 0.1, 0.0, 1.0),
+]
 MASS = {"biped7": 90.0, "human16": 70.0}
 
 
@@ -74,20 +82,29 @@ def read_start(path):
         for st in (s0, s1)
     ]
     gains = s0.get("gains", {})
-    return x, rest, gains
+    header = {k: v for k, v in g.items() if k != "states"}
+    return x, rest, gains, header
 
 
-def gait_text(x, rest, gains):
+def gait_text(x, rest, gains, header=None, tune_gains=False):
+    """The gait file of parameter vector `x`: PARAMS, then GAINS' kp with `tune_gains`, then
+    SPEED's values if `x` is longer; other top-level keys come from `header`."""
     v = {p[0]: round(min(max(xi, p[3]), p[4]), 3) for p, xi in zip(PARAMS, x)}
     g = dict(gains)
-    for (key, _, lo, hi), kp in zip(GAINS, x[len(PARAMS):]):
-        kp = round(min(max(kp, lo), hi), 1)
-        g[key] = {"kp": kp, "kd": round(kp / 10, 2)}
+    n = len(PARAMS)
+    if tune_gains:
+        for (key, _, lo, hi), kp in zip(GAINS, x[n:n + len(GAINS)]):
+            kp = round(min(max(kp, lo), hi), 1)
+            g[key] = {"kp": kp, "kd": round(kp / 10, 2)}
+        n += len(GAINS)
+    head = dict(header or {"name": "tuned", "symmetric": True, "initial_speed": 0.3})
+    for (key, _, lo, hi), val in zip(SPEED, x[n:]):
+        head[key] = round(min(max(val, lo), hi), 3)
     gains_line = ""
     if g:
         gains_line = "gains = { " + ", ".join(
             f"{k} = {{ kp = {o['kp']}, kd = {o['kd']} }}" for k, o in g.items()) + " }\n"
-    t = 'name = "tuned"\nsymmetric = true\ninitial_speed = 0.3\n'
+    t = "".join(f"{k} = {toml_value(val)}\n" for k, val in head.items())
     for i, end in ((0, 'end = "time"\nduration = %s\n' % v["dur0"]), (1, 'end = "contact"\n')):
         targets = {k: v[f"{n}{i}"] for n, k in
                    (("tor", "torso"), ("swh", "swing_hip"), ("swk", "swing_knee"),
@@ -99,6 +116,16 @@ def gait_text(x, rest, gains):
         t += "targets = { " + ", ".join(f"{k} = {val}" for k, val in targets.items()) + " }\n"
         t += gains_line
     return t
+
+
+def toml_value(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, list):
+        return "[" + ", ".join(toml_value(e) for e in v) + "]"
+    return repr(float(v)) if not isinstance(v, int) else repr(v)
 
 
 def simulate(text):
@@ -163,7 +190,7 @@ def score_rough(character, gait_path):
     return total
 
 
-def score_walk(character, gait_path, duration0, switches, in_place, stands):
+def score_walk(character, gait_path, duration0, switches, in_place, stands, slopes=False):
     """Flat-ground speed near 1.05 m/s, cost of transport below 0.44, pushes of 1.05 and 0.7
     times 1.5 times the authors' demo (per kilogram) survived at 6 moments of the step both
     ways, gait switches to in_place, crouch_walk, run and rough (and back from rough) survived
@@ -174,6 +201,14 @@ def score_walk(character, gait_path, duration0, switches, in_place, stands):
         return -100.0
     total = -3 * max(0.0, abs(r["mean_speed"] - 1.05) - 0.15)
     total -= 10 * max(0.0, r["cost_of_transport"] - 0.44)
+    if slopes:
+        # 20 m along slopes of 3 and 5 degrees up and 10 down (from x = 2 m), 40 s each.
+        for angle in (3.0, 5.0, -10.0):
+            rr = simulate(scenario(character, gait_path, 40, terrain("slope", angle_deg=angle)))
+            if rr is not None:
+                need = 2.0 + 20.0 * np.cos(np.radians(angle))
+                part = min(max(rr["distance"], 0.0) / need, 1.0)
+                total += 3 * (min(part, 0.9) if rr["fell"] else part)
     scale = MASS[character] / 90.0
     passed = runs = 0
     for duration, force in ((0.1, 1271), (0.2, 665), (0.4, 333)):
@@ -225,40 +260,130 @@ def score_walk(character, gait_path, duration0, switches, in_place, stands):
     return total
 
 
+def mean_speed(report, t0, t1):
+    inside = [q for q in report["samples"] if t0 - 1e-9 <= q["t"] <= t1 + 1e-9]
+    return (inside[-1]["com"][0] - inside[0]["com"][0]) / (inside[-1]["t"] - inside[0]["t"])
+
+
+def tracking(report, segments):
+    """Per (command, end time) segment: 1 if the mean speed over its last 5 s is within
+    0.07 m/s of the command, falling to 0 at 0.2 m/s off; 0 for all after a fall."""
+    if report is None or report["fell"]:
+        return [0.0] * len(segments)
+    return [max(0.0, min(1.0, 1.0 - (abs(mean_speed(report, end - 5.0, end) - v) - 0.07) / 0.13))
+            for v, end in segments]
+
+
+def score_in_place(character, gait_path, walk, moments, stands):
+    """A speed-taking stepping gait, also the approach of the stand: tracks -0.5, 0, 0.5, 1.0 and
+    1.5 m/s from rest (15 s each), 0.5 m/s asked for at 5 moments, a plan of changing commands;
+    `walk` -> it at `moments` moments of the stride; walk -> stand (with it as the approach,
+    entered within 2.8 s) -> walk at `stands` moments; stepping in place at rest -> stand
+    (entered within 1.5 s, then still) at 5 moments."""
+    total = 0.0
+    for v in (-0.5, 0.0, 0.5, 1.0, 1.5):
+        r = simulate(scenario(character, gait_path, 15,
+                              f"sample_interval = 0.1\n[[command]]\ntime = 0.0\nspeed = {v}\n"))
+        total += 2 * tracking(r, [(v, 15.0)])[0]
+    for k in range(5):
+        t = 5.0 + 0.2 * k
+        r = simulate(scenario(character, gait_path, 20,
+                              f"sample_interval = 0.1\n[[command]]\ntime = {t}\nspeed = 0.5\n"))
+        total += 0.6 * tracking(r, [(0.5, 20.0)])[0]
+    plan = [0.5, 1.0, 1.5, 1.0, 0.0, 0.5]
+    r = simulate(scenario(character, gait_path, 15 * len(plan), "sample_interval = 0.1\n" + "".join(
+        f"[[command]]\ntime = {15.0 * i}\nspeed = {v}\n" for i, v in enumerate(plan))))
+    total += 3 * sum(tracking(r, [(v, 15.0 * (i + 1)) for i, v in enumerate(plan)])) / len(plan)
+    passed = 0
+    for k in range(moments):
+        t = 6.01 + 0.8 * k / moments
+        rr = simulate(scenario(character, walk, 14,
+                               f'[[command]]\ntime = {t}\ngait = "{gait_path}"\n'))
+        passed += rr is not None and not rr["fell"]
+    if moments:
+        total += 5 * passed / moments
+    stand_text = open(os.path.join(ROOT, "crates", "simbicon", "data", "gaits", "stand.toml")).read()
+    fd, stand = tempfile.mkstemp(suffix=".toml")
+    os.write(fd, stand_text.replace('approach = "in_place"', f"approach = {json.dumps(gait_path)}").encode())
+    os.close(fd)
+    try:
+        passed = 0
+        for k in range(stands):
+            t = 6.01 + 0.8 * k / stands
+            rr = simulate(scenario(character, walk, 18,
+                                   f'sample_interval = 0.02\n[[command]]\ntime = {t}\ngait = "{stand}"\n'
+                                   f'[[command]]\ntime = 13.0\ngait = "{walk}"\n'))
+            if rr is not None and not rr["fell"]:
+                st = [q["t"] for q in rr["samples"] if q["gait"] == "stand"]
+                passed += bool(st) and st[0] - t < 2.8 and mean_speed(rr, 15.0, 18.0) > 0.7
+        if stands:
+            total += 10 * passed / stands
+        passed = 0
+        for k in range(5):
+            t = 6.0 + 0.1 * k
+            rr = simulate(scenario(character, gait_path, t + 6.0,
+                                   f'sample_interval = 0.02\n[[command]]\ntime = {t}\ngait = "{stand}"\n'))
+            if rr is not None and not rr["fell"]:
+                st = [q["t"] for q in rr["samples"] if q["gait"] == "stand"]
+                passed += bool(st) and st[0] - t < 1.4 and abs(mean_speed(rr, t + 2.5, t + 6.0)) < 0.003
+        total += 5 * passed / 5
+    finally:
+        os.unlink(stand)
+    return total
+
+
 def evaluate(job):
-    mode, character, x, rest, gains, switches, in_place, stands = job
-    text = gait_text(x, rest, gains)
+    mode, character, x, rest, gains, header, tune_gains, a = job
+    text = gait_text(x, rest, gains, header, tune_gains)
     fd, path = tempfile.mkstemp(suffix=".toml")
     os.write(fd, text.encode())
     os.close(fd)
     try:
         if mode == "rough":
             return score_rough(character, path)
+        if mode == "in_place":
+            return score_in_place(character, path, a["walk"], a["in_place"], a["stands"])
         duration0 = round(min(max(x[0], PARAMS[0][3]), PARAMS[0][4]), 3)
-        return score_walk(character, path, duration0, switches, in_place, stands)
+        return score_walk(character, path, duration0, a["switches"], a["in_place"], a["stands"],
+                          a["slopes"])
     finally:
         os.unlink(path)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("mode", choices=["rough", "walk"])
+    ap.add_argument("mode", choices=["rough", "walk", "in_place"])
     ap.add_argument("character", choices=sorted(MASS))
     ap.add_argument("--start", required=True, help="gait file to start from")
     ap.add_argument("--gains", action="store_true", help="also tune kp of torso, swing hip, knees")
     ap.add_argument("--sigma", type=float, default=1.0, help="initial step, in search scales")
     ap.add_argument("--generations", type=int, default=60)
     ap.add_argument("--switches", type=int, default=4, help="walk: moments per gait switch")
-    ap.add_argument("--in-place", type=int, default=20, help="walk: moments of walk -> in_place")
-    ap.add_argument("--stands", type=int, default=40, help="walk: moments of walk -> stand")
+    ap.add_argument("--in-place", type=int, default=20,
+                    help="walk, in_place: moments of walk -> in_place")
+    ap.add_argument("--stands", type=int, default=40,
+                    help="walk, in_place: moments of walk -> stand")
+    ap.add_argument("--walk", default="walk", help="in_place: the walk it is switched from")
+    ap.add_argument("--slopes", action="store_true",
+                    help="walk: also 20 m up 3 and 5 degrees and down 10")
     ap.add_argument("--seed", type=int, default=1)
     a = ap.parse_args()
-    x0, rest, gains = read_start(a.start)
+    x0, rest, gains, header = read_start(a.start)
     scales = [p[2] for p in PARAMS]
     if a.gains:
         for key, scale, *_ in GAINS:
             x0.append(gains.get(key, {"kp": 300.0})["kp"])
             scales.append(scale)
+    # walk and rough candidates get a plain header; in_place keeps the start's (takes_speed,
+    # ramps) and tunes the speed-tracking settings too.
+    if a.mode == "in_place":
+        for key, scale, *_ in SPEED:
+            x0.append(header[key])
+            scales.append(scale)
+    else:
+        header = None
+    counts = {"walk": a.walk, "switches": a.switches, "in_place": a.in_place, "stands": a.stands,
+              "slopes": a.slopes}
     x0, scales = np.array(x0), np.array(scales)
     es = cma.CMAEvolutionStrategy([0.0] * len(x0), a.sigma,
                                   {"popsize": 12, "seed": a.seed, "verb_disp": 0})
@@ -268,15 +393,14 @@ def main():
         for gen in range(a.generations):
             zs = es.ask()
             xs = [list(x0 + scales * np.array(z)) for z in zs]
-            scores = list(ex.map(evaluate, [(a.mode, a.character, x, rest, gains,
-                                             a.switches, a.in_place, a.stands)
-                                            for x in xs]))
+            scores = list(ex.map(evaluate, [(a.mode, a.character, x, rest, gains, header,
+                                             a.gains, counts) for x in xs]))
             es.tell(zs, [-s for s in scores])
             for x, s in zip(xs, scores):
                 if s > best[0]:
                     best = (s, x)
                     with open(out, "w") as f:
-                        f.write(gait_text(x, rest, gains))
+                        f.write(gait_text(x, rest, gains, header, a.gains))
             print(f"generation {gen}: best of generation {max(scores):.3f}, "
                   f"best so far {best[0]:.3f} ({out})", flush=True)
 
