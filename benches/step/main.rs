@@ -117,7 +117,8 @@ fn walker(dt: f64, substeps: u32) -> (World, Walker) {
         ..WorldDef::default()
     })
     .expect("world");
-    samples::flat_ground(&mut world, 1000.0, 1.0).expect("ground");
+    // Long enough for criterion's hundreds of thousands of steps (km of walking).
+    samples::flat_ground(&mut world, 100_000.0, 1.0).expect("ground");
     let human = Character::builtin("human16").expect("character");
     let walk = Gait::builtin_for("human16", "walk").expect("gait");
     let mut walker = Walker::spawn(
@@ -166,6 +167,11 @@ fn walking(c: &mut Criterion) {
         c.bench_function(&format!("walk_human16/{name}"), |b| {
             b.iter(|| black_box(w.step(&mut world, dt).expect("step").len()))
         });
+        println!(
+            "walking human16 {name}: after criterion's {:.0} s of walking, fell: {}",
+            world.time(),
+            w.has_fallen()
+        );
     }
 }
 

@@ -118,9 +118,12 @@ impl World {
             }
             let body = &bodies[shape.body as usize];
             if body.body_type != crate::BodyType::Static {
-                let xf = body.transform();
-                place_into(&shape.core, &mut shape.world, xf.p, xf.q);
-                shape.aabb = shape.world.bounds().expanded(crate::SPECULATIVE_DISTANCE);
+                shape.aabb = shape
+                    .core
+                    .aabb(body.transform())
+                    .expanded(crate::SPECULATIVE_DISTANCE);
+                // Placed on demand below, once, if a manifold needs it.
+                shape.placed = false;
                 if !shape.fat_aabb.contains(&shape.aabb) {
                     shape.fat_aabb = shape.aabb.expanded(crate::AABB_MARGIN);
                     broad_phase.set_aabb(index as u32, shape.fat_aabb);
@@ -140,13 +143,21 @@ impl World {
         }
 
         for c in contacts.iter_mut() {
-            let (sa, sb) = (&shapes[c.shape_a as usize], &shapes[c.shape_b as usize]);
-            if !sa.aabb.overlaps(&sb.aabb) {
+            let (a, b) = (c.shape_a as usize, c.shape_b as usize);
+            if !shapes[a].aabb.overlaps(&shapes[b].aabb) {
                 // Farther apart than twice the speculative distance: no manifold points.
                 c.manifold = Manifold::default();
                 continue;
             }
-            let mut m = collide(&sa.world, &sb.world);
+            for (s, body) in [(a, c.body_a), (b, c.body_b)] {
+                let shape = &mut shapes[s];
+                if !shape.placed {
+                    let xf = bodies[body as usize].transform();
+                    place_into(&shape.core, &mut shape.world, xf.p, xf.q);
+                    shape.placed = true;
+                }
+            }
+            let mut m = collide(&shapes[a].world, &shapes[b].world);
             // Carry impulses over by feature id.
             for p in &mut m.points[..m.count] {
                 if let Some(o) = c.manifold.points().iter().find(|o| o.id == p.id) {

@@ -133,6 +133,7 @@ impl JointRecord {
         }
     }
 
+    #[inline(always)]
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
         match &self.kind {
             JointKind::Revolute(j) => {

@@ -24,9 +24,11 @@ pub(crate) struct ShapeRecord {
     pub density: f64,
     pub filter: Filter,
     pub user_data: u64,
-    /// `core` placed by the body's transform as of the last collide stage (static bodies: as
-    /// of creation or the last move), for the manifolds.
+    /// `core` placed by the body's transform, for the manifolds: static shapes when made or
+    /// moved, the others by the collide stage when a manifold first needs it (`placed`).
     pub world: Core,
+    /// Whether `world` is up to date with the body's transform.
+    pub placed: bool,
     /// World bounding box, grown by the speculative distance (m).
     pub aabb: Aabb,
     /// The broad phase's box (m): `aabb` grown by [`crate::AABB_MARGIN`] when it was last
@@ -69,6 +71,7 @@ impl World {
             filter: def.filter,
             user_data: def.user_data,
             world,
+            placed: true,
             aabb,
             fat_aabb,
         };
@@ -227,6 +230,7 @@ impl World {
         for &s in &self.bodies[body].shapes {
             let shape = &mut self.shapes[s as usize];
             shape.world = crate::collision::toi::place(&shape.core, xf.p, xf.q);
+            shape.placed = true;
             let aabb = shape.world.bounds().expanded(crate::SPECULATIVE_DISTANCE);
             self.shapes[s as usize].aabb = aabb;
             self.shapes[s as usize].fat_aabb = aabb;
