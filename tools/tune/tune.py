@@ -236,28 +236,36 @@ def score_walk(character, gait_path, duration0, switches, in_place, stands, slop
         runs += 1
     if runs:
         total += 5 * passed / runs
-    passed = 0
-    for k in range(in_place):
-        t = 6.01 + 0.8 * k / in_place
-        rr = simulate(scenario(character, gait_path, 12,
-                               f'[[command]]\ntime = {t}\ngait = "in_place"\n'))
-        passed += rr is not None and not rr["fell"]
-    if in_place:
-        total += 5 * passed / in_place
-    passed = 0
-    for k in range(stands):
-        t = 6.01 + 0.8 * k / stands
-        rr = simulate(scenario(character, gait_path, 18,
-                               f'sample_interval = 0.02\n[[command]]\ntime = {t}\ngait = "stand"\n'
-                               f'[[command]]\ntime = 13.0\ngait = "{gait_path}"\n'))
-        if rr is not None and not rr["fell"]:
-            stand = [q["t"] for q in rr["samples"] if q["gait"] == "stand"]
-            late = [q for q in rr["samples"] if q["t"] >= 15.0]
-            speed = (late[-1]["com"][0] - late[0]["com"][0]) / (late[-1]["t"] - late[0]["t"])
-            passed += bool(stand) and stand[0] - t < 2.8 and speed > 0.7
-    if stands:
-        total += 10 * passed / stands
+    total += 5 * switch_survival(character, gait_path, "in_place", in_place, 12)
+    total += 10 * stand_and_walk_again(character, gait_path, "stand", stands)
     return total
+
+
+def switch_survival(character, start, to, moments, duration):
+    """Fraction of `duration` s runs of gait `start`, switched to `to` at `moments` moments of
+    the stride (6.01 + 0.8 k / moments s), that did not fall (0 for no moments)."""
+    passed = 0
+    for k in range(moments):
+        t = 6.01 + 0.8 * k / moments
+        rr = simulate(scenario(character, start, duration,
+                               f'[[command]]\ntime = {t}\ngait = "{to}"\n'))
+        passed += rr is not None and not rr["fell"]
+    return passed / moments if moments else 0.0
+
+
+def stand_and_walk_again(character, walk, stand, moments):
+    """Fraction of runs of `walk` switched to `stand` at `moments` moments of the stride that
+    stood within 2.8 s and, asked to walk again at 13 s, walk faster than 0.7 m/s at 15-18 s."""
+    passed = 0
+    for k in range(moments):
+        t = 6.01 + 0.8 * k / moments
+        rr = simulate(scenario(character, walk, 18,
+                               f'sample_interval = 0.02\n[[command]]\ntime = {t}\ngait = "{stand}"\n'
+                               f'[[command]]\ntime = 13.0\ngait = "{walk}"\n'))
+        if rr is not None and not rr["fell"]:
+            st = [q["t"] for q in rr["samples"] if q["gait"] == "stand"]
+            passed += bool(st) and st[0] - t < 2.8 and mean_speed(rr, 15.0, 18.0) > 0.7
+    return passed / moments if moments else 0.0
 
 
 def mean_speed(report, t0, t1):
@@ -294,30 +302,13 @@ def score_in_place(character, gait_path, walk, moments, stands):
     r = simulate(scenario(character, gait_path, 15 * len(plan), "sample_interval = 0.1\n" + "".join(
         f"[[command]]\ntime = {15.0 * i}\nspeed = {v}\n" for i, v in enumerate(plan))))
     total += 3 * sum(tracking(r, [(v, 15.0 * (i + 1)) for i, v in enumerate(plan)])) / len(plan)
-    passed = 0
-    for k in range(moments):
-        t = 6.01 + 0.8 * k / moments
-        rr = simulate(scenario(character, walk, 14,
-                               f'[[command]]\ntime = {t}\ngait = "{gait_path}"\n'))
-        passed += rr is not None and not rr["fell"]
-    if moments:
-        total += 5 * passed / moments
+    total += 5 * switch_survival(character, walk, gait_path, moments, 14)
     stand_text = open(os.path.join(ROOT, "crates", "simbicon", "data", "gaits", "stand.toml")).read()
     fd, stand = tempfile.mkstemp(suffix=".toml")
     os.write(fd, stand_text.replace('approach = "in_place"', f"approach = {json.dumps(gait_path)}").encode())
     os.close(fd)
     try:
-        passed = 0
-        for k in range(stands):
-            t = 6.01 + 0.8 * k / stands
-            rr = simulate(scenario(character, walk, 18,
-                                   f'sample_interval = 0.02\n[[command]]\ntime = {t}\ngait = "{stand}"\n'
-                                   f'[[command]]\ntime = 13.0\ngait = "{walk}"\n'))
-            if rr is not None and not rr["fell"]:
-                st = [q["t"] for q in rr["samples"] if q["gait"] == "stand"]
-                passed += bool(st) and st[0] - t < 2.8 and mean_speed(rr, 15.0, 18.0) > 0.7
-        if stands:
-            total += 10 * passed / stands
+        total += 10 * stand_and_walk_again(character, walk, stand, stands)
         passed = 0
         for k in range(5):
             t = 6.0 + 0.1 * k

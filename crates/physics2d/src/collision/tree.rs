@@ -169,16 +169,7 @@ impl Tree {
         }
         self.nodes[sibling as usize].parent = parent;
         self.nodes[leaf as usize].parent = parent;
-        if old_parent == NULL {
-            self.root = Some(parent);
-        } else {
-            let op = &mut self.nodes[old_parent as usize];
-            if op.child1 == sibling {
-                op.child1 = parent;
-            } else {
-                op.child2 = parent;
-            }
-        }
+        self.replace_child(old_parent, sibling, parent);
         self.refit_from(parent);
     }
 
@@ -191,20 +182,25 @@ impl Tree {
         let p = self.nodes[parent as usize];
         let sibling = if p.child1 == leaf { p.child2 } else { p.child1 };
         let grand = p.parent;
-        if grand == NULL {
-            self.root = Some(sibling);
-            self.nodes[sibling as usize].parent = NULL;
-            self.release(parent);
-        } else {
-            let g = &mut self.nodes[grand as usize];
-            if g.child1 == parent {
-                g.child1 = sibling;
-            } else {
-                g.child2 = sibling;
-            }
-            self.nodes[sibling as usize].parent = grand;
-            self.release(parent);
+        self.replace_child(grand, parent, sibling);
+        self.nodes[sibling as usize].parent = grand;
+        self.release(parent);
+        if grand != NULL {
             self.refit_from(grand);
+        }
+    }
+
+    /// Puts `new` where `old` was among `parent`'s children (`parent` NULL: at the root).
+    fn replace_child(&mut self, parent: u32, old: u32, new: u32) {
+        if parent == NULL {
+            self.root = Some(new);
+            return;
+        }
+        let p = &mut self.nodes[parent as usize];
+        if p.child1 == old {
+            p.child1 = new;
+        } else {
+            p.child2 = new;
         }
     }
 
@@ -251,16 +247,7 @@ impl Tree {
         self.nodes[up as usize].child1 = a;
         self.nodes[up as usize].parent = a_parent;
         self.nodes[a as usize].parent = up;
-        if a_parent == NULL {
-            self.root = Some(up);
-        } else {
-            let p = &mut self.nodes[a_parent as usize];
-            if p.child1 == a {
-                p.child1 = up;
-            } else {
-                p.child2 = up;
-            }
-        }
+        self.replace_child(a_parent, a, up);
         let (nf, ng) = (self.nodes[f as usize], self.nodes[g as usize]);
         let (keep, give) = if nf.height > ng.height {
             (f, g)
@@ -269,12 +256,7 @@ impl Tree {
         };
         // `up` keeps the taller grandchild; `a` gets the other in `up`'s old slot.
         self.nodes[up as usize].child2 = keep;
-        let na = &mut self.nodes[a as usize];
-        if na.child1 == up {
-            na.child1 = give;
-        } else {
-            na.child2 = give;
-        }
+        self.replace_child(a, up, give);
         self.nodes[give as usize].parent = a;
         let (no, ngive) = (self.nodes[other as usize], self.nodes[give as usize]);
         let na = &mut self.nodes[a as usize];

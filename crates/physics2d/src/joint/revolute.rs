@@ -292,7 +292,7 @@ impl RevoluteJoint {
             wb -= ib * upper;
         }
 
-        let (va, wa, vb, wb) = point_constraint(
+        point_constraint(
             (sa, sb),
             (self.anchor_a, self.anchor_b, self.delta_center),
             (ma, mb, ia, ib),
@@ -301,10 +301,6 @@ impl RevoluteJoint {
             ctx,
             use_bias,
         );
-        sa.v = va;
-        sa.w = wa;
-        sb.v = vb;
-        sb.w = wb;
     }
 }
 
@@ -321,34 +317,32 @@ impl PointRow {
 
     pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
         let (sa, sb) = state_pair(states, self.body_a, self.body_b);
-        let (va, wa, vb, wb) = point_constraint(
+        let velocities = (sa.v, sa.w, sb.v, sb.w);
+        point_constraint(
             (sa, sb),
             (self.anchor_a, self.anchor_b, self.delta_center),
             (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b),
-            (sa.v, sa.w, sb.v, sb.w),
+            velocities,
             &mut self.linear,
             ctx,
             use_bias,
         );
-        sa.v = va;
-        sa.w = wa;
-        sb.v = vb;
-        sb.w = wb;
     }
 }
 
-/// The point constraint's two rows on velocities `(va, wa, vb, wb)`, accumulating into
-/// `linear`; returns the new velocities. The last rows of every revolute joint.
+/// The point constraint's two rows on velocities `(va, wa, vb, wb)` (the bodies' own, after any
+/// earlier rows), accumulating into `linear`; writes the new velocities into the bodies. The
+/// last rows of every revolute joint.
 #[inline(always)]
 fn point_constraint(
-    (sa, sb): (&BodyState, &BodyState),
+    (sa, sb): (&mut BodyState, &mut BodyState),
     (anchor_a, anchor_b, delta_center): (DVec2, DVec2, DVec2),
     (ma, mb, ia, ib): (f64, f64, f64, f64),
     (mut va, mut wa, mut vb, mut wb): (DVec2, f64, DVec2, f64),
     linear: &mut DVec2,
     ctx: &StepContext,
     use_bias: bool,
-) -> (DVec2, f64, DVec2, f64) {
+) {
     let ra = sa.dq.rotate(anchor_a);
     let rb = sb.dq.rotate(anchor_b);
     let cdot = (vb + cross_sv(wb, rb)) - (va + cross_sv(wa, ra));
@@ -369,5 +363,8 @@ fn point_constraint(
     wa -= ia * cross(ra, impulse);
     vb += mb * impulse;
     wb += ib * cross(rb, impulse);
-    (va, wa, vb, wb)
+    sa.v = va;
+    sa.w = wa;
+    sb.v = vb;
+    sb.w = wb;
 }
