@@ -35,11 +35,19 @@ fn walked(file: &str, min_distance: f64) -> Report {
 /// The documented outcome of every shipped scenario. A new scenario needs an entry here.
 fn check(file: &str) {
     match file {
-        "walk_biped7.toml" => {
-            let r = walked(file, 25.0);
+        // Both walks at least as economical as the authors' demo (mechanical cost of
+        // transport 0.465).
+        "walk_biped7.toml" | "walk_human16.toml" => {
+            let min_distance = if file == "walk_biped7.toml" {
+                25.0
+            } else {
+                20.0
+            };
+            let r = walked(file, min_distance);
             assert!((0.9..1.3).contains(&r.mean_speed), "speed {}", r.mean_speed);
+            let cot = r.cost_of_transport.expect("it moved");
+            assert!(cot <= 0.465, "{file}: cost of transport {cot}");
         }
-        "walk_human16.toml" => walks(file, 20.0),
         "torque_control.toml" => {
             let r = report(file);
             assert!(!r.fell);
