@@ -85,7 +85,7 @@ pub(crate) struct RevoluteJoint {
 
 /// The rows of a revolute joint with no servo, motor or limit, for one step: the point
 /// constraint alone (the joints of chains and grids). The solver iterates a compact array of
-/// these, a third of a joint record's size, and stores the impulse back after the sub-steps.
+/// these (120 bytes; a joint record is 312) and stores the impulse back after the sub-steps.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct PointRow {
     /// The joint's slot, for storing the impulse back.
