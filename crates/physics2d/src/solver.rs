@@ -100,18 +100,10 @@ enum JointRow {
 struct JointRows {
     order: Vec<JointRow>,
     points: Vec<PointRow>,
-    /// The slots of the joints solved from their records, in order.
-    records: Vec<u32>,
 }
 
 impl JointRows {
     fn warm_start(&self, joints: &[JointRecord], states: &mut [BodyState]) {
-        if self.points.is_empty() {
-            for &j in &self.records {
-                joints[j as usize].warm_start(states);
-            }
-            return;
-        }
         for row in &self.order {
             match *row {
                 JointRow::Point(k) => self.points[k as usize].warm_start(states),
@@ -127,16 +119,10 @@ impl JointRows {
         ctx: &StepContext,
         use_bias: bool,
     ) {
-        // All of one kind (a chain or grid; ragdolls): one array in order, no dispatch.
-        if self.records.is_empty() {
+        // All plain (a chain, a grid): the compact array in order, without the dispatch.
+        if self.points.len() == self.order.len() {
             for p in &mut self.points {
                 p.solve(states, ctx, use_bias);
-            }
-            return;
-        }
-        if self.points.is_empty() {
-            for &j in &self.records {
-                joints[j as usize].solve(states, ctx, use_bias);
             }
             return;
         }
@@ -240,7 +226,6 @@ impl World {
         let rows = &mut solver.joint_rows;
         rows.order.clear();
         rows.points.clear();
-        rows.records.clear();
         let frame = |i: u32| {
             let b = &bodies[i as usize];
             BodyFrame {
@@ -269,7 +254,6 @@ impl World {
             let a = (j.body_a != NO_BODY).then(|| frame(j.body_a));
             j.prepare(a.as_ref(), &frame(j.body_b), &ctx);
             rows.order.push(JointRow::Record(i as u32));
-            rows.records.push(i as u32);
         }
 
         // Prepare contacts.
