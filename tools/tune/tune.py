@@ -12,6 +12,7 @@ The best table so far is written to `tuned_<mode>_<character>.toml` after every 
 """
 import argparse
 import concurrent.futures as cf
+import contextlib
 import json
 import os
 import subprocess
@@ -106,7 +107,7 @@ def gait_text(x, rest, gains, header=None, tune_gains=False):
             f"{k} = {{ kp = {o['kp']}, kd = {o['kd']} }}" for k, o in g.items()) + " }\n"
     t = "".join(f"{k} = {toml_value(val)}\n" for k, val in head.items())
     for i, end in ((0, 'end = "time"\nduration = %s\n' % v["dur0"]), (1, 'end = "contact"\n')):
-        targets = {k: v[f"{n}{i}"] for n, k in
+        targets = {k: v[f"{short}{i}"] for short, k in
                    (("tor", "torso"), ("swh", "swing_hip"), ("swk", "swing_knee"),
                     ("swa", "swing_ankle"), ("stk", "stance_knee"), ("sta", "stance_ankle"))}
         targets.update(rest[i])
@@ -128,12 +129,21 @@ def toml_value(v):
     return repr(float(v)) if not isinstance(v, int) else repr(v)
 
 
-def simulate(text):
+@contextlib.contextmanager
+def temp_toml(text):
+    """A temporary .toml file holding `text`, removed afterwards; yields its path."""
     fd, path = tempfile.mkstemp(suffix=".toml")
     os.write(fd, text.encode())
     os.close(fd)
-    out = subprocess.run([BIN, "simulate", "--json", path], capture_output=True, text=True)
-    os.unlink(path)
+    try:
+        yield path
+    finally:
+        os.unlink(path)
+
+
+def simulate(text):
+    with temp_toml(text) as path:
+        out = subprocess.run([BIN, "simulate", "--json", path], capture_output=True, text=True)
     try:
         return json.loads(out.stdout)
     except json.JSONDecodeError:
@@ -222,31 +232,22 @@ def score_walk(character, gait_path, duration0, switches, in_place, stands, slop
                     passed += rr is not None and not rr["fell"]
                     runs += 1
     total += 10 * passed / runs
-    passed = runs = 0
-    for k in range(switches):
-        t = 6.013 + 0.8 * k / switches
-        for to in ("in_place", "crouch_walk", "run", "rough"):
-            rr = simulate(scenario(character, gait_path, 12,
-                                   f'[[command]]\ntime = {t}\ngait = "{to}"\n'))
-            passed += rr is not None and not rr["fell"]
-            runs += 1
-        rr = simulate(scenario(character, "rough", 12,
-                               f'[[command]]\ntime = {t}\ngait = "{gait_path}"\n'))
-        passed += rr is not None and not rr["fell"]
-        runs += 1
-    if runs:
-        total += 5 * passed / runs
+    if switches:
+        pairs = [(gait_path, to) for to in ("in_place", "crouch_walk", "run", "rough")]
+        pairs.append(("rough", gait_path))
+        total += 5 * sum(switch_survival(character, a, b, switches, 12, first=6.013)
+                         for a, b in pairs) / len(pairs)
     total += 5 * switch_survival(character, gait_path, "in_place", in_place, 12)
     total += 10 * stand_and_walk_again(character, gait_path, "stand", stands)
     return total
 
 
-def switch_survival(character, start, to, moments, duration):
+def switch_survival(character, start, to, moments, duration, first=6.01):
     """Fraction of `duration` s runs of gait `start`, switched to `to` at `moments` moments of
-    the stride (6.01 + 0.8 k / moments s), that did not fall (0 for no moments)."""
+    the stride (first + 0.8 k / moments s), that did not fall (0 for no moments)."""
     passed = 0
     for k in range(moments):
-        t = 6.01 + 0.8 * k / moments
+        t = first + 0.8 * k / moments
         rr = simulate(scenario(character, start, duration,
                                f'[[command]]\ntime = {t}\ngait = "{to}"\n'))
         passed += rr is not None and not rr["fell"]
@@ -262,10 +263,16 @@ def stand_and_walk_again(character, walk, stand, moments):
         rr = simulate(scenario(character, walk, 18,
                                f'sample_interval = 0.02\n[[command]]\ntime = {t}\ngait = "{stand}"\n'
                                f'[[command]]\ntime = 13.0\ngait = "{walk}"\n'))
-        if rr is not None and not rr["fell"]:
-            st = [q["t"] for q in rr["samples"] if q["gait"] == "stand"]
-            passed += bool(st) and st[0] - t < 2.8 and mean_speed(rr, 15.0, 18.0) > 0.7
+        start = stand_start(rr)
+        passed += start is not None and start - t < 2.8 and mean_speed(rr, 15.0, 18.0) > 0.7
     return passed / moments if moments else 0.0
+
+
+def stand_start(report):
+    """When a run that did not fall first stood (s), or None."""
+    if report is None or report["fell"]:
+        return None
+    return next((q["t"] for q in report["samples"] if q["gait"] == "stand"), None)
 
 
 def mean_speed(report, t0, t1):
@@ -304,32 +311,24 @@ def score_in_place(character, gait_path, walk, moments, stands):
     total += 3 * sum(tracking(r, [(v, 15.0 * (i + 1)) for i, v in enumerate(plan)])) / len(plan)
     total += 5 * switch_survival(character, walk, gait_path, moments, 14)
     stand_text = open(os.path.join(ROOT, "crates", "simbicon", "data", "gaits", "stand.toml")).read()
-    fd, stand = tempfile.mkstemp(suffix=".toml")
-    os.write(fd, stand_text.replace('approach = "in_place"', f"approach = {json.dumps(gait_path)}").encode())
-    os.close(fd)
-    try:
+    with temp_toml(stand_text.replace('approach = "in_place"',
+                                      f"approach = {json.dumps(gait_path)}")) as stand:
         total += 10 * stand_and_walk_again(character, walk, stand, stands)
         passed = 0
         for k in range(5):
             t = 6.0 + 0.1 * k
             rr = simulate(scenario(character, gait_path, t + 6.0,
                                    f'sample_interval = 0.02\n[[command]]\ntime = {t}\ngait = "{stand}"\n'))
-            if rr is not None and not rr["fell"]:
-                st = [q["t"] for q in rr["samples"] if q["gait"] == "stand"]
-                passed += bool(st) and st[0] - t < 1.4 and abs(mean_speed(rr, t + 2.5, t + 6.0)) < 0.003
+            start = stand_start(rr)
+            passed += (start is not None and start - t < 1.4
+                       and abs(mean_speed(rr, t + 2.5, t + 6.0)) < 0.003)
         total += 5 * passed / 5
-    finally:
-        os.unlink(stand)
     return total
 
 
 def evaluate(job):
     mode, character, x, rest, gains, header, tune_gains, a = job
-    text = gait_text(x, rest, gains, header, tune_gains)
-    fd, path = tempfile.mkstemp(suffix=".toml")
-    os.write(fd, text.encode())
-    os.close(fd)
-    try:
+    with temp_toml(gait_text(x, rest, gains, header, tune_gains)) as path:
         if mode == "rough":
             return score_rough(character, path)
         if mode == "in_place":
@@ -337,8 +336,6 @@ def evaluate(job):
         duration0 = round(min(max(x[0], PARAMS[0][3]), PARAMS[0][4]), 3)
         return score_walk(character, path, duration0, a["switches"], a["in_place"], a["stands"],
                           a["slopes"])
-    finally:
-        os.unlink(path)
 
 
 def main():

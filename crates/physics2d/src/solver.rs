@@ -241,18 +241,16 @@ impl World {
             if !j.alive {
                 continue;
             }
-            if let JointKind::Revolute(r) = &mut j.kind
+            let a = (j.body_a != NO_BODY).then(|| frame(j.body_a));
+            j.prepare(a.as_ref(), &frame(j.body_b), &ctx);
+            if let JointKind::Revolute(r) = &j.kind
                 && r.is_plain()
                 && j.body_a != NO_BODY
             {
-                let a = (j.body_a, &frame(j.body_a));
-                let b = (j.body_b, &frame(j.body_b));
                 rows.order.push(JointRow::Point(rows.points.len() as u32));
-                rows.points.push(r.point_row(i as u32, a, b, &ctx));
+                rows.points.push(r.point_row(i as u32, j.body_a, j.body_b));
                 continue;
             }
-            let a = (j.body_a != NO_BODY).then(|| frame(j.body_a));
-            j.prepare(a.as_ref(), &frame(j.body_b), &ctx);
             rows.order.push(JointRow::Record(i as u32));
         }
 

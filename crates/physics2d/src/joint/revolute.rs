@@ -163,29 +163,20 @@ impl RevoluteJoint {
     }
 
     /// The compact rows of a plain joint (see [`RevoluteJoint::is_plain`]) between bodies
-    /// `body_a` and `body_b` (slots), for this step.
-    pub(crate) fn point_row(
-        &mut self,
-        joint: u32,
-        (body_a, a): (u32, &BodyFrame),
-        (body_b, b): (u32, &BodyFrame),
-        ctx: &StepContext,
-    ) -> PointRow {
-        if !ctx.warm_starting {
-            self.impulses = Impulses::default();
-        }
+    /// `body_a` and `body_b` (slots), from what [`RevoluteJoint::prepare`] computed this step.
+    pub(crate) fn point_row(&self, joint: u32, body_a: u32, body_b: u32) -> PointRow {
         let i = &self.impulses;
         PointRow {
             joint,
             body_a,
             body_b,
-            anchor_a: a.rot.rotate(self.local_anchor_a - a.local_center),
-            anchor_b: b.rot.rotate(self.local_anchor_b - b.local_center),
-            delta_center: b.center - a.center,
-            inv_mass_a: a.inv_mass,
-            inv_mass_b: b.inv_mass,
-            inv_i_a: a.inv_inertia,
-            inv_i_b: b.inv_inertia,
+            anchor_a: self.anchor_a,
+            anchor_b: self.anchor_b,
+            delta_center: self.delta_center,
+            inv_mass_a: self.inv_mass_a,
+            inv_mass_b: self.inv_mass_b,
+            inv_i_a: self.inv_i_a,
+            inv_i_b: self.inv_i_b,
             axial: i.servo + i.motor + i.lower - i.upper,
             linear: i.linear,
         }

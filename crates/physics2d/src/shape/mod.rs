@@ -141,28 +141,6 @@ pub(crate) enum Core {
 }
 
 impl Core {
-    /// The bounding box of a core already in world coordinates, rounding radius included;
-    /// equal to `local.aabb(xf)` for `self = place(local, xf)`.
-    #[inline]
-    pub(crate) fn bounds(&self) -> Aabb {
-        match self {
-            Core::Circle { center, radius } => Aabb::new(
-                *center - DVec2::splat(*radius),
-                *center + DVec2::splat(*radius),
-            ),
-            Core::Polygon(p) => {
-                let mut lo = p.vertices[0];
-                let mut hi = lo;
-                for &w in &p.vertices[1..p.count] {
-                    lo = lo.min(w);
-                    hi = hi.max(w);
-                }
-                let r = DVec2::splat(p.radius);
-                Aabb::new(lo - r, hi + r)
-            }
-        }
-    }
-
     /// The bounding box of the core placed by `xf`, rounding radius included.
     #[inline]
     pub(crate) fn aabb(&self, xf: Transform) -> Aabb {

@@ -204,11 +204,7 @@ impl Polygon {
     #[must_use]
     pub(crate) fn transformed(&self, p: DVec2, q: Rot) -> Polygon {
         let mut out = *self;
-        for i in 0..self.count {
-            out.vertices[i] = q.rotate(self.vertices[i]) + p;
-            out.normals[i] = q.rotate(self.normals[i]);
-        }
-        out.centroid = q.rotate(self.centroid) + p;
+        self.transform_into(&mut out, p, q);
         out
     }
 }

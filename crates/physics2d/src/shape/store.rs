@@ -53,7 +53,7 @@ impl World {
         let is_static = b.body_type == BodyType::Static;
         let xf = b.transform();
         let world = crate::collision::toi::place(&shape.core(), xf.p, xf.q);
-        let aabb = world.bounds().expanded(crate::SPECULATIVE_DISTANCE);
+        let aabb = shape.aabb(xf).expanded(crate::SPECULATIVE_DISTANCE);
         let fat_aabb = if is_static {
             aabb
         } else {
@@ -231,10 +231,9 @@ impl World {
             let shape = &mut self.shapes[s as usize];
             shape.world = crate::collision::toi::place(&shape.core, xf.p, xf.q);
             shape.placed = true;
-            let aabb = shape.world.bounds().expanded(crate::SPECULATIVE_DISTANCE);
-            self.shapes[s as usize].aabb = aabb;
-            self.shapes[s as usize].fat_aabb = aabb;
-            self.broad_phase.set_aabb(s, aabb);
+            shape.aabb = shape.core.aabb(xf).expanded(crate::SPECULATIVE_DISTANCE);
+            shape.fat_aabb = shape.aabb;
+            self.broad_phase.set_aabb(s, shape.aabb);
         }
     }
 }
