@@ -1,10 +1,11 @@
 //! The two engines behind one small interface, built from the same `samples::Scene`, with the
 //! settings that make their work equal (see BENCHMARKS.md, "Equal work"), and the quality
-//! figures measured on both.
+//! figures measured on both: joint gaps and servo errors from each engine's own poses,
+//! penetration by one [`Gauge`] that measures both engines' poses with the same geometry.
 
 use glam::DVec2;
 use physics2d::samples::{Scene, SceneShape};
-use physics2d::{BodyType, JointId, World, WorldDef};
+use physics2d::{BodyId, BodyType, JointId, World, WorldDef};
 use rapier2d::prelude as r;
 
 /// Step settings shared by both engines.
@@ -54,21 +55,69 @@ impl Quality {
 pub trait Engine {
     /// Advances one step.
     fn step(&mut self);
-    /// Joint gap (m), penetration (m) and the sum of |servo angle error| (rad) now, with the
-    /// number of servoed joints.
-    fn sample(&self) -> (Quality, f64, usize);
+    /// Joint gap (m) and the sum of |servo angle error| (rad) now, with the number of servoed
+    /// joints.
+    fn sample(&self) -> (f64, f64, usize);
+    /// Every body's origin (m) and angle (rad), in the scene's order.
+    fn poses(&self) -> Vec<(DVec2, f64)>;
+}
+
+/// Measures the deepest overlap of a scene's shapes at given poses, with physics2d's contact
+/// geometry, whichever engine the poses come from. Each engine's own contact data would not
+/// compare: physics2d's manifolds are computed before its last solve, and rapier's (parry's)
+/// manifolds between resting boxes keep points whose `dist` no longer follows the boxes (in
+/// its pyramid they reported no box-box overlap at all, where this gauge finds up to 2.5 cm).
+pub struct Gauge {
+    world: World,
+    bodies: Vec<BodyId>,
+}
+
+impl Gauge {
+    /// A still copy of `scene` (no gravity) to place poses into.
+    pub fn new(scene: &Scene) -> Gauge {
+        let mut world = World::new(WorldDef {
+            gravity: DVec2::ZERO,
+            ..WorldDef::default()
+        })
+        .expect("world");
+        let bodies = scene.build(&mut world).expect("scene").bodies;
+        Gauge { world, bodies }
+    }
+
+    /// Deepest overlap (m, >= 0) between the scene's shapes at `poses` (origin in m, angle in
+    /// rad, one per body in the scene's order). Joined bodies and filtered pairs do not count.
+    pub fn penetration(&mut self, poses: &[(DVec2, f64)]) -> f64 {
+        for (&id, &(position, angle)) in self.bodies.iter().zip(poses) {
+            if self.world.body_type(id).expect("body") == BodyType::Static {
+                continue;
+            }
+            self.world.set_transform(id, position, angle).expect("pose");
+            self.world
+                .set_linear_velocity(id, DVec2::ZERO)
+                .expect("body");
+            self.world.set_angular_velocity(id, 0.0).expect("body");
+        }
+        // A step finds the contacts at these poses before it moves anything (by at most
+        // nanometres here), and the manifolds keep what it found.
+        self.world.step(1e-9).expect("step");
+        self.world.max_penetration()
+    }
 }
 
 /// Steps `engine` for `steps` and returns the worst gap and penetration and the mean servo
 /// error seen.
-pub fn measure(engine: &mut dyn Engine, steps: usize) -> Quality {
+pub fn measure(engine: &mut dyn Engine, gauge: &mut Gauge, steps: usize) -> Quality {
     let mut q = Quality::default();
     let mut error_sum = 0.0;
     let mut samples = 0usize;
     for _ in 0..steps {
         engine.step();
-        let (now, error, servos) = engine.sample();
-        q.merge(now);
+        let (gap, error, servos) = engine.sample();
+        q.merge(Quality {
+            joint_gap: gap,
+            penetration: gauge.penetration(&engine.poses()),
+            tracking: 0.0,
+        });
         error_sum += error;
         samples += servos;
     }
@@ -84,6 +133,7 @@ pub fn measure(engine: &mut dyn Engine, steps: usize) -> Quality {
 pub struct Ours {
     world: World,
     dt: f64,
+    bodies: Vec<BodyId>,
     joints: Vec<JointId>,
     servos: Vec<JointId>,
 }
@@ -107,6 +157,7 @@ impl Ours {
         Ours {
             world,
             dt: stepping.dt,
+            bodies: built.bodies,
             joints: built.joints,
             servos,
         }
@@ -118,7 +169,7 @@ impl Engine for Ours {
         self.world.step(self.dt).expect("step");
     }
 
-    fn sample(&self) -> (Quality, f64, usize) {
+    fn sample(&self) -> (f64, f64, usize) {
         let gap = self
             .joints
             .iter()
@@ -129,18 +180,24 @@ impl Engine for Ours {
             .iter()
             .map(|&j| self.world.revolute_angle(j).expect("joint").abs())
             .sum();
-        let q = Quality {
-            joint_gap: gap,
-            penetration: self.world.max_penetration(),
-            tracking: 0.0,
-        };
-        (q, error, self.servos.len())
+        (gap, error, self.servos.len())
+    }
+
+    fn poses(&self) -> Vec<(DVec2, f64)> {
+        self.bodies
+            .iter()
+            .map(|&b| {
+                let t = self.world.body_transform(b).expect("body");
+                (t.p, t.q.angle())
+            })
+            .collect()
     }
 }
 
 /// rapier2d (f32, one thread, no sleeping) set to do the same work.
 pub struct Rapier {
     world: r::PhysicsWorld,
+    bodies: Vec<r::RigidBodyHandle>,
     joints: Vec<r::ImpulseJointHandle>,
     servos: Vec<r::ImpulseJointHandle>,
 }
@@ -257,6 +314,7 @@ impl Rapier {
         }
         Rapier {
             world,
+            bodies: handles,
             joints,
             servos,
         }
@@ -280,7 +338,7 @@ impl Engine for Rapier {
         self.world.step();
     }
 
-    fn sample(&self) -> (Quality, f64, usize) {
+    fn sample(&self) -> (f64, f64, usize) {
         let gap = self
             .joints
             .iter()
@@ -294,19 +352,20 @@ impl Engine for Rapier {
             .iter()
             .map(|&j| f64::from(self.anchors(j).2.abs()))
             .sum();
-        let mut penetration = 0.0f64;
-        for pair in self.world.narrow_phase.contact_pairs() {
-            for m in pair.manifolds() {
-                for point in &m.points {
-                    penetration = penetration.max(f64::from(-point.dist));
-                }
-            }
-        }
-        let q = Quality {
-            joint_gap: gap,
-            penetration,
-            tracking: 0.0,
-        };
-        (q, error, self.servos.len())
+        (gap, error, self.servos.len())
+    }
+
+    fn poses(&self) -> Vec<(DVec2, f64)> {
+        self.bodies
+            .iter()
+            .map(|&h| {
+                let b = &self.world.bodies[h];
+                let p = b.translation();
+                (
+                    DVec2::new(f64::from(p.x), f64::from(p.y)),
+                    f64::from(b.rotation().angle()),
+                )
+            })
+            .collect()
     }
 }

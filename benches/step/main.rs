@@ -12,7 +12,7 @@ mod engines;
 use std::time::{Duration, Instant};
 
 use criterion::Criterion;
-use engines::{Engine, Ours, Quality, Rapier, Stepping, measure};
+use engines::{Engine, Gauge, Ours, Quality, Rapier, Stepping, measure};
 use glam::DVec2;
 use physics2d::samples::Scene;
 use physics2d::{World, WorldDef, samples};
@@ -95,8 +95,9 @@ fn physics(c: &mut Criterion) {
         let steps = (QUALITY_TIME / case.stepping.dt).round() as usize;
         let mut ours = Ours::new(&case.scene, case.stepping);
         let mut rapier = Rapier::new(&case.scene, case.stepping);
-        let q_ours = measure(&mut ours, steps);
-        let q_rapier = measure(&mut rapier, steps);
+        let mut gauge = Gauge::new(&case.scene);
+        let q_ours = measure(&mut ours, &mut gauge, steps);
+        let q_rapier = measure(&mut rapier, &mut gauge, steps);
         println!(
             "  {:<32} {} | {}",
             case.name,
