@@ -137,6 +137,18 @@ fn walker(dt: f64, substeps: u32) -> (World, Walker) {
     (world, walker)
 }
 
+/// Steps the walker `steps` times.
+#[inline(never)]
+fn walk(world: &mut World, w: &mut Walker, dt: f64, steps: usize) {
+    for _ in 0..steps {
+        black_box(w.step(world, dt).expect("step").len());
+    }
+}
+
+/// Simulated time per real-time-factor window (s), and the number of windows.
+const WINDOW: f64 = 20.0;
+const WINDOWS: usize = 5;
+
 fn walking(c: &mut Criterion) {
     let settings = [
         (
@@ -150,18 +162,24 @@ fn walking(c: &mut Criterion) {
         if !selected(&format!("walk_human16/{name}")) {
             continue;
         }
-        // Real-time factor over 20 simulated seconds, timed as a whole (one figure; criterion's
-        // median per step follows).
+        // Real-time factor over five windows of 20 simulated seconds each, timed as wholes
+        // (one window is 20 ms of wall time here, and single windows move by 10 % with the
+        // machine; criterion's median per step follows).
         let (mut world, mut w) = walker(dt, substeps);
-        let steps = (20.0 / dt).round() as usize;
-        let start = Instant::now();
-        for _ in 0..steps {
-            w.step(&mut world, dt).expect("step");
-        }
-        let wall = start.elapsed().as_secs_f64();
+        let steps = (WINDOW / dt).round() as usize;
+        let mut factors: Vec<f64> = (0..WINDOWS)
+            .map(|_| {
+                let start = Instant::now();
+                walk(&mut world, &mut w, dt, steps);
+                WINDOW / start.elapsed().as_secs_f64()
+            })
+            .collect();
+        let windows: Vec<String> = factors.iter().map(|f| format!("{f:.0}x")).collect();
+        factors.sort_by(f64::total_cmp);
         println!(
-            "walking human16 {name}: {:.0}x real time over 20 s (fell: {})",
-            20.0 / wall,
+            "walking human16 {name}: {:.0}x real time, median of {WINDOWS} windows of {WINDOW} s ({}; fell: {})",
+            factors[WINDOWS / 2],
+            windows.join(", "),
             w.has_fallen()
         );
         let (mut world, mut w) = walker(dt, substeps);

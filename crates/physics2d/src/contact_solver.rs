@@ -16,33 +16,33 @@ use crate::softness::Softness;
 use crate::solver::{BodyState, StepContext, state_pair};
 
 #[derive(Clone, Copy, Debug, Default)]
-struct ConstraintPoint {
-    anchor_a: DVec2,
-    anchor_b: DVec2,
-    base_separation: f64,
-    normal_impulse: f64,
-    tangent_impulse: f64,
-    max_normal_impulse: f64,
-    normal_mass: f64,
-    tangent_mass: f64,
+pub(crate) struct ConstraintPoint {
+    pub anchor_a: DVec2,
+    pub anchor_b: DVec2,
+    pub base_separation: f64,
+    pub normal_impulse: f64,
+    pub tangent_impulse: f64,
+    pub max_normal_impulse: f64,
+    pub normal_mass: f64,
+    pub tangent_mass: f64,
     relative_velocity: f64,
 }
 
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ContactConstraint {
     contact: u32,
-    body_a: u32,
-    body_b: u32,
-    normal: DVec2,
-    friction: f64,
+    pub body_a: u32,
+    pub body_b: u32,
+    pub normal: DVec2,
+    pub friction: f64,
     restitution: f64,
-    softness: Softness,
-    inv_mass_a: f64,
-    inv_i_a: f64,
-    inv_mass_b: f64,
-    inv_i_b: f64,
-    count: usize,
-    points: [ConstraintPoint; 2],
+    pub softness: Softness,
+    pub inv_mass_a: f64,
+    pub inv_i_a: f64,
+    pub inv_mass_b: f64,
+    pub inv_i_b: f64,
+    pub count: usize,
+    pub points: [ConstraintPoint; 2],
 }
 
 /// What prepare needs of a body: centre of mass (m), velocities and inverse mass.

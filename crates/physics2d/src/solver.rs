@@ -5,6 +5,7 @@
 use glam::DVec2;
 
 use crate::body::BodyType;
+use crate::contact_pairs::ContactRows;
 use crate::contact_solver::{ContactBody, ContactConstraint};
 use crate::joint::{BodyFrame, JointKind, JointRecord, NO_BODY, PointRow};
 use crate::math::Rot;
@@ -150,6 +151,8 @@ pub(crate) struct Solver {
     pub states: Vec<BodyState>,
     motions: Vec<BodyMotion>,
     constraints: Vec<ContactConstraint>,
+    contact_rows: ContactRows,
+    fixed: Vec<bool>,
     joint_rows: JointRows,
 }
 
@@ -277,11 +280,22 @@ impl World {
                 .push(ContactConstraint::prepare(i as u32, c, &a, &b, &ctx));
         }
 
+        // Contacts in level order, paired for the two-lane rows (the same results as in order).
+        solver.fixed.clear();
+        solver
+            .fixed
+            .extend(solver.motions.iter().map(|m| m.kind == 0));
+        solver
+            .contact_rows
+            .schedule(&solver.constraints, &solver.fixed);
+
         let Solver {
             states,
             motions,
             constraints,
+            contact_rows,
             joint_rows,
+            ..
         } = solver;
         // A drag joint's missing body A is never read; the joint solves on B alone.
         for _ in 0..substeps {
@@ -304,14 +318,10 @@ impl World {
             }
             // Warm start.
             joint_rows.warm_start(joints, states);
-            for c in constraints.iter() {
-                c.warm_start(states);
-            }
+            contact_rows.warm_start(constraints, states);
             // Solve with bias.
             joint_rows.solve(joints, states, &ctx, true);
-            for c in constraints.iter_mut() {
-                c.solve(states, &ctx, true);
-            }
+            contact_rows.solve(constraints, states, &ctx, true);
             // Integrate positions.
             for (s, m) in states.iter_mut().zip(motions.iter()) {
                 if m.kind == 0 {
@@ -323,10 +333,9 @@ impl World {
             }
             // Relax without bias.
             joint_rows.solve(joints, states, &ctx, false);
-            for c in constraints.iter_mut() {
-                c.solve(states, &ctx, false);
-            }
+            contact_rows.solve(constraints, states, &ctx, false);
         }
+        contact_rows.unpack(constraints);
         for c in constraints.iter_mut() {
             c.apply_restitution(states, &ctx);
         }

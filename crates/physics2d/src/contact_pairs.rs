@@ -1,0 +1,349 @@
+//! Contact constraints solved two at a time, one per SIMD lane (`wide::f64x2`: two f64 lanes,
+//! x86-64's SSE2 baseline), with results bit for bit equal to solving them one after the other.
+//!
+//! Sequential impulses are order-dependent, but only through the bodies constraints share: a
+//! constraint reads and writes the velocities of its two bodies and nothing else (a static
+//! body's velocity stays zero whoever writes it). [`ContactRows::schedule`] gives each
+//! constraint the level after the last earlier constraint on either of its moving bodies, so
+//! within a level no two share a moving body, and running the levels in order keeps every
+//! body's sequence of constraints. Inside a level, two-point constraints go in pairs; the lanes
+//! do exactly the scalar [`ContactConstraint`] rows' arithmetic, operation for operation (no
+//! fused multiply-add, the same expression trees, selects where the scalar code branches), so a
+//! pair's results are those of its two constraints solved alone.
+
+use wide::f64x2;
+
+use crate::contact_solver::ContactConstraint;
+use crate::solver::{BodyState, StepContext};
+
+/// One point of a [`ContactPair`], lane k from constraint k.
+#[derive(Clone, Copy, Debug)]
+struct PairPoint {
+    anchor_a: [f64x2; 2],
+    anchor_b: [f64x2; 2],
+    base_separation: f64x2,
+    normal_impulse: f64x2,
+    tangent_impulse: f64x2,
+    max_normal_impulse: f64x2,
+    normal_mass: f64x2,
+    tangent_mass: f64x2,
+}
+
+/// Two two-point contact constraints that share no moving body, in structure-of-arrays form.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ContactPair {
+    /// The two constraints' slots in the solver's constraint array.
+    constraints: [u32; 2],
+    body_a: [u32; 2],
+    body_b: [u32; 2],
+    normal: [f64x2; 2],
+    friction: f64x2,
+    softness: [f64x2; 3],
+    inv_mass_a: f64x2,
+    inv_i_a: f64x2,
+    inv_mass_b: f64x2,
+    inv_i_b: f64x2,
+    points: [PairPoint; 2],
+}
+
+/// One entry of the contact solve order.
+#[derive(Clone, Copy, Debug)]
+enum ContactRow {
+    /// A [`ContactPair`] (index into [`ContactRows::pairs`]).
+    Pair(u32),
+    /// A constraint solved alone (index into the constraint array).
+    Single(u32),
+}
+
+/// The contact constraints of one step in level order, paired where they can be.
+#[derive(Debug, Default)]
+pub(crate) struct ContactRows {
+    order: Vec<ContactRow>,
+    pairs: Vec<ContactPair>,
+    // Scratch for the schedule.
+    last_level: Vec<u32>,
+    levels: Vec<u32>,
+    starts: Vec<u32>,
+    by_level: Vec<u32>,
+}
+
+fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {
+    f64x2::new([f(0), f(1)])
+}
+
+impl ContactPair {
+    fn new(constraints: &[ContactConstraint], i: u32, j: u32) -> ContactPair {
+        let c = [&constraints[i as usize], &constraints[j as usize]];
+        let point = |p: usize| {
+            let q = |k: usize| &c[k].points[p];
+            PairPoint {
+                anchor_a: [lanes(|k| q(k).anchor_a.x), lanes(|k| q(k).anchor_a.y)],
+                anchor_b: [lanes(|k| q(k).anchor_b.x), lanes(|k| q(k).anchor_b.y)],
+                base_separation: lanes(|k| q(k).base_separation),
+                normal_impulse: lanes(|k| q(k).normal_impulse),
+                tangent_impulse: lanes(|k| q(k).tangent_impulse),
+                max_normal_impulse: lanes(|k| q(k).max_normal_impulse),
+                normal_mass: lanes(|k| q(k).normal_mass),
+                tangent_mass: lanes(|k| q(k).tangent_mass),
+            }
+        };
+        ContactPair {
+            constraints: [i, j],
+            body_a: [c[0].body_a, c[1].body_a],
+            body_b: [c[0].body_b, c[1].body_b],
+            normal: [lanes(|k| c[k].normal.x), lanes(|k| c[k].normal.y)],
+            friction: lanes(|k| c[k].friction),
+            softness: [
+                lanes(|k| c[k].softness.bias_rate),
+                lanes(|k| c[k].softness.mass_scale),
+                lanes(|k| c[k].softness.impulse_scale),
+            ],
+            inv_mass_a: lanes(|k| c[k].inv_mass_a),
+            inv_i_a: lanes(|k| c[k].inv_i_a),
+            inv_mass_b: lanes(|k| c[k].inv_mass_b),
+            inv_i_b: lanes(|k| c[k].inv_i_b),
+            points: [point(0), point(1)],
+        }
+    }
+
+    /// Writes the accumulated impulses back into the two constraints.
+    fn unpack(&self, constraints: &mut [ContactConstraint]) {
+        for (k, &slot) in self.constraints.iter().enumerate() {
+            let c = &mut constraints[slot as usize];
+            for (cp, pp) in c.points.iter_mut().zip(&self.points) {
+                cp.normal_impulse = pp.normal_impulse.to_array()[k];
+                cp.tangent_impulse = pp.tangent_impulse.to_array()[k];
+                cp.max_normal_impulse = pp.max_normal_impulse.to_array()[k];
+            }
+        }
+    }
+
+    /// The two lanes' body velocities: `(v.x, v.y, w)` of A, then of B.
+    fn velocities(&self, states: &[BodyState]) -> [f64x2; 6] {
+        let a = [
+            &states[self.body_a[0] as usize],
+            &states[self.body_a[1] as usize],
+        ];
+        let b = [
+            &states[self.body_b[0] as usize],
+            &states[self.body_b[1] as usize],
+        ];
+        [
+            lanes(|k| a[k].v.x),
+            lanes(|k| a[k].v.y),
+            lanes(|k| a[k].w),
+            lanes(|k| b[k].v.x),
+            lanes(|k| b[k].v.y),
+            lanes(|k| b[k].w),
+        ]
+    }
+
+    fn store_velocities(&self, states: &mut [BodyState], v: [f64x2; 6]) {
+        let v = v.map(f64x2::to_array);
+        for k in 0..2 {
+            let a = &mut states[self.body_a[k] as usize];
+            (a.v.x, a.v.y, a.w) = (v[0][k], v[1][k], v[2][k]);
+            let b = &mut states[self.body_b[k] as usize];
+            (b.v.x, b.v.y, b.w) = (v[3][k], v[4][k], v[5][k]);
+        }
+    }
+
+    /// [`ContactConstraint::warm_start`] in both lanes.
+    fn warm_start(&self, states: &mut [BodyState]) {
+        let [mut vax, mut vay, mut wa, mut vbx, mut vby, mut wb] = self.velocities(states);
+        let [nx, ny] = self.normal;
+        let (tx, ty) = (ny, -nx);
+        for cp in &self.points {
+            let px = cp.normal_impulse * nx + cp.tangent_impulse * tx;
+            let py = cp.normal_impulse * ny + cp.tangent_impulse * ty;
+            let [rax, ray] = cp.anchor_a;
+            let [rbx, rby] = cp.anchor_b;
+            wa -= self.inv_i_a * (rax * py - ray * px);
+            vax -= self.inv_mass_a * px;
+            vay -= self.inv_mass_a * py;
+            wb += self.inv_i_b * (rbx * py - rby * px);
+            vbx += self.inv_mass_b * px;
+            vby += self.inv_mass_b * py;
+        }
+        self.store_velocities(states, [vax, vay, wa, vbx, vby, wb]);
+    }
+
+    /// [`ContactConstraint::solve`] in both lanes.
+    fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
+        let (sa, sb) = (
+            [
+                &states[self.body_a[0] as usize],
+                &states[self.body_a[1] as usize],
+            ],
+            [
+                &states[self.body_b[0] as usize],
+                &states[self.body_b[1] as usize],
+            ],
+        );
+        let dpx = lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x);
+        let dpy = lanes(|k| sb[k].dp.y) - lanes(|k| sa[k].dp.y);
+        let (qac, qas) = (lanes(|k| sa[k].dq.c), lanes(|k| sa[k].dq.s));
+        let (qbc, qbs) = (lanes(|k| sb[k].dq.c), lanes(|k| sb[k].dq.s));
+        let [mut vax, mut vay, mut wa, mut vbx, mut vby, mut wb] = self.velocities(states);
+        let (ma, ia, mb, ib) = (self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b);
+        let [nx, ny] = self.normal;
+        let (tx, ty) = (ny, -nx);
+        let zero = f64x2::ZERO;
+        let one = f64x2::ONE;
+        let inv_h = f64x2::splat(ctx.inv_h);
+        let [bias_rate, soft_mass, soft_impulse] = self.softness;
+        let min_bias = f64x2::splat(-ctx.max_push_speed);
+        for cp in &mut self.points {
+            let [rax, ray] = cp.anchor_a;
+            let [rbx, rby] = cp.anchor_b;
+            // d = dp + (dq_b r_b - dq_a r_a), s = d . n + base
+            let dx = dpx + ((qbc * rbx - qbs * rby) - (qac * rax - qas * ray));
+            let dy = dpy + ((qbs * rbx + qbc * rby) - (qas * rax + qac * ray));
+            let s = (dx * nx + dy * ny) + cp.base_separation;
+            let speculative = s.simd_gt(zero);
+            let (soft_bias, mass_scale, impulse_scale) = if use_bias {
+                ((bias_rate * s).max(min_bias), soft_mass, soft_impulse)
+            } else {
+                (zero, one, zero)
+            };
+            let bias = speculative.select(s * inv_h, soft_bias);
+            let mass_scale = speculative.select(one, mass_scale);
+            let impulse_scale = speculative.select(zero, impulse_scale);
+            let dvx = (vbx + -wb * rby) - (vax + -wa * ray);
+            let dvy = (vby + wb * rbx) - (vay + wa * rax);
+            let vn = dvx * nx + dvy * ny;
+            let impulse =
+                -cp.normal_mass * mass_scale * (vn + bias) - impulse_scale * cp.normal_impulse;
+            let new = (cp.normal_impulse + impulse).max(zero);
+            let impulse = new - cp.normal_impulse;
+            cp.normal_impulse = new;
+            cp.max_normal_impulse = cp.max_normal_impulse.max(impulse);
+            let (px, py) = (impulse * nx, impulse * ny);
+            vax -= ma * px;
+            vay -= ma * py;
+            wa -= ia * (rax * py - ray * px);
+            vbx += mb * px;
+            vby += mb * py;
+            wb += ib * (rbx * py - rby * px);
+        }
+        for cp in &mut self.points {
+            let [rax, ray] = cp.anchor_a;
+            let [rbx, rby] = cp.anchor_b;
+            let dvx = (vbx + -wb * rby) - (vax + -wa * ray);
+            let dvy = (vby + wb * rbx) - (vay + wa * rax);
+            let vt = dvx * tx + dvy * ty;
+            let impulse = -cp.tangent_mass * vt;
+            let max = self.friction * cp.normal_impulse;
+            // f64::clamp: below the minimum, then above the maximum.
+            let new = cp.tangent_impulse + impulse;
+            let new = new.simd_lt(-max).select(-max, new);
+            let new = new.simd_gt(max).select(max, new);
+            let impulse = new - cp.tangent_impulse;
+            cp.tangent_impulse = new;
+            let (px, py) = (impulse * tx, impulse * ty);
+            vax -= ma * px;
+            vay -= ma * py;
+            wa -= ia * (rax * py - ray * px);
+            vbx += mb * px;
+            vby += mb * py;
+            wb += ib * (rbx * py - rby * px);
+        }
+        self.store_velocities(states, [vax, vay, wa, vbx, vby, wb]);
+    }
+}
+
+impl ContactRows {
+    /// Orders `constraints` by level and pairs the two-point ones within each level.
+    /// `is_static[b]` says whether body slot `b` never moves (static or destroyed: the rows
+    /// leave its zero velocity as it is).
+    pub(crate) fn schedule(&mut self, constraints: &[ContactConstraint], is_static: &[bool]) {
+        self.order.clear();
+        self.pairs.clear();
+        self.last_level.clear();
+        self.last_level.resize(is_static.len(), 0);
+        self.levels.clear();
+        let mut top = 0;
+        for c in constraints {
+            let level_of = |b: u32| {
+                if is_static[b as usize] {
+                    0
+                } else {
+                    self.last_level[b as usize]
+                }
+            };
+            let level = 1 + level_of(c.body_a).max(level_of(c.body_b));
+            for b in [c.body_a, c.body_b] {
+                if !is_static[b as usize] {
+                    self.last_level[b as usize] = level;
+                }
+            }
+            self.levels.push(level);
+            top = top.max(level);
+        }
+        // Counting sort by level, keeping the constraint order within a level.
+        self.starts.clear();
+        self.starts.resize(top as usize + 2, 0);
+        for &l in &self.levels {
+            self.starts[l as usize + 1] += 1;
+        }
+        for i in 1..self.starts.len() {
+            self.starts[i] += self.starts[i - 1];
+        }
+        self.by_level.clear();
+        self.by_level.resize(constraints.len(), 0);
+        let mut next = self.starts.clone();
+        for (i, &l) in self.levels.iter().enumerate() {
+            self.by_level[next[l as usize] as usize] = i as u32;
+            next[l as usize] += 1;
+        }
+        for level in 1..=top as usize {
+            let members =
+                &self.by_level[self.starts[level] as usize..self.starts[level + 1] as usize];
+            let mut waiting: Option<u32> = None;
+            for &i in members {
+                if constraints[i as usize].count != 2 {
+                    self.order.push(ContactRow::Single(i));
+                } else if let Some(first) = waiting.take() {
+                    self.order.push(ContactRow::Pair(self.pairs.len() as u32));
+                    self.pairs.push(ContactPair::new(constraints, first, i));
+                } else {
+                    waiting = Some(i);
+                }
+            }
+            if let Some(i) = waiting {
+                self.order.push(ContactRow::Single(i));
+            }
+        }
+    }
+
+    pub(crate) fn warm_start(&self, constraints: &[ContactConstraint], states: &mut [BodyState]) {
+        for row in &self.order {
+            match *row {
+                ContactRow::Pair(p) => self.pairs[p as usize].warm_start(states),
+                ContactRow::Single(i) => constraints[i as usize].warm_start(states),
+            }
+        }
+    }
+
+    pub(crate) fn solve(
+        &mut self,
+        constraints: &mut [ContactConstraint],
+        states: &mut [BodyState],
+        ctx: &StepContext,
+        use_bias: bool,
+    ) {
+        for row in &self.order {
+            match *row {
+                ContactRow::Pair(p) => self.pairs[p as usize].solve(states, ctx, use_bias),
+                ContactRow::Single(i) => constraints[i as usize].solve(states, ctx, use_bias),
+            }
+        }
+    }
+
+    /// Writes the pairs' impulses back into their constraints (for restitution and storing).
+    pub(crate) fn unpack(&self, constraints: &mut [ContactConstraint]) {
+        for p in &self.pairs {
+            p.unpack(constraints);
+        }
+    }
+}
