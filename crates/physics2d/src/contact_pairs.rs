@@ -1,19 +1,16 @@
 //! Contact constraints solved two at a time, one per SIMD lane (`wide::f64x2`: two f64 lanes,
 //! x86-64's SSE2 baseline), with results bit for bit equal to solving them one after the other.
 //!
-//! Sequential impulses are order-dependent, but only through the bodies constraints share: a
-//! constraint reads and writes the velocities of its two bodies and nothing else (a static
-//! body's velocity stays zero whoever writes it). [`ContactRows::schedule`] gives each
-//! constraint the level after the last earlier constraint on either of its moving bodies, so
-//! within a level no two share a moving body, and running the levels in order keeps every
-//! body's sequence of constraints. Inside a level, two-point constraints go in pairs; the lanes
-//! do exactly the scalar [`ContactConstraint`] rows' arithmetic, operation for operation (no
-//! fused multiply-add, the same expression trees, selects where the scalar code branches), so a
-//! pair's results are those of its two constraints solved alone.
+//! [`ContactRows::schedule`] sorts the constraints by dependency level ([`Levels`]) and pairs
+//! the two-point ones within each level. The lanes do exactly the scalar [`ContactConstraint`]
+//! rows' arithmetic, operation for operation (no fused multiply-add, the same expression trees,
+//! selects where the scalar code branches), so a pair's results are those of its two
+//! constraints solved alone, and the whole solve's those of the sequence.
 
 use wide::f64x2;
 
 use crate::contact_solver::ContactConstraint;
+use crate::levels::Levels;
 use crate::solver::{BodyState, StepContext};
 
 /// One point of a [`ContactPair`], lane k from constraint k.
@@ -60,11 +57,7 @@ enum ContactRow {
 pub(crate) struct ContactRows {
     order: Vec<ContactRow>,
     pairs: Vec<ContactPair>,
-    // Scratch for the schedule.
-    last_level: Vec<u32>,
-    levels: Vec<u32>,
-    starts: Vec<u32>,
-    by_level: Vec<u32>,
+    levels: Levels,
 }
 
 fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {
@@ -253,52 +246,14 @@ impl ContactPair {
 }
 
 impl ContactRows {
-    /// Orders `constraints` by level and pairs the two-point ones within each level.
-    /// `is_static[b]` says whether body slot `b` never moves (static or destroyed: the rows
-    /// leave its zero velocity as it is).
-    pub(crate) fn schedule(&mut self, constraints: &[ContactConstraint], is_static: &[bool]) {
+    /// Orders `constraints` by level and pairs the two-point ones within each level; `fixed`
+    /// as for [`Levels::sort`].
+    pub(crate) fn schedule(&mut self, constraints: &[ContactConstraint], fixed: &[bool]) {
         self.order.clear();
         self.pairs.clear();
-        self.last_level.clear();
-        self.last_level.resize(is_static.len(), 0);
-        self.levels.clear();
-        let mut top = 0;
-        for c in constraints {
-            let level_of = |b: u32| {
-                if is_static[b as usize] {
-                    0
-                } else {
-                    self.last_level[b as usize]
-                }
-            };
-            let level = 1 + level_of(c.body_a).max(level_of(c.body_b));
-            for b in [c.body_a, c.body_b] {
-                if !is_static[b as usize] {
-                    self.last_level[b as usize] = level;
-                }
-            }
-            self.levels.push(level);
-            top = top.max(level);
-        }
-        // Counting sort by level, keeping the constraint order within a level.
-        self.starts.clear();
-        self.starts.resize(top as usize + 2, 0);
-        for &l in &self.levels {
-            self.starts[l as usize + 1] += 1;
-        }
-        for i in 1..self.starts.len() {
-            self.starts[i] += self.starts[i - 1];
-        }
-        self.by_level.clear();
-        self.by_level.resize(constraints.len(), 0);
-        let mut next = self.starts.clone();
-        for (i, &l) in self.levels.iter().enumerate() {
-            self.by_level[next[l as usize] as usize] = i as u32;
-            next[l as usize] += 1;
-        }
-        for level in 1..=top as usize {
-            let members =
-                &self.by_level[self.starts[level] as usize..self.starts[level + 1] as usize];
+        self.levels
+            .sort(constraints.iter().map(|c| [c.body_a, c.body_b]), fixed);
+        for members in self.levels.each() {
             let mut waiting: Option<u32> = None;
             for &i in members {
                 if constraints[i as usize].count != 2 {

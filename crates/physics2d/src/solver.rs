@@ -7,7 +7,8 @@ use glam::DVec2;
 use crate::body::BodyType;
 use crate::contact_pairs::ContactRows;
 use crate::contact_solver::{ContactBody, ContactConstraint};
-use crate::joint::{BodyFrame, JointKind, JointRecord, NO_BODY, PointRow};
+use crate::joint::{BodyFrame, JointKind, JointRecord, NO_BODY, PointRow, ServoPair};
+use crate::levels::Levels;
 use crate::math::Rot;
 use crate::softness::Softness;
 use crate::world::World;
@@ -88,27 +89,89 @@ pub(crate) struct StepContext {
 }
 
 /// One joint's place in the solve order: a plain revolute joint's index in the compact
-/// point-row array, or the slot of a joint solved from its record (servos, motors, limits and
-/// drag joints: their rows need the joint's settings anyway).
+/// point-row array, the slot of a joint solved from its record (servos, motors, limits and
+/// drag joints: their rows need the joint's settings anyway), or two servoed joints solved side
+/// by side (an index into the pairs).
 #[derive(Clone, Copy, Debug)]
 enum JointRow {
     Point(u32),
     Record(u32),
+    Pair(u32),
 }
 
-/// The joints' rows for one step, in joint order.
+/// The joints' rows for one step, in dependency-level order (see [`Levels`]).
 #[derive(Debug, Default)]
 struct JointRows {
     order: Vec<JointRow>,
     points: Vec<PointRow>,
+    pairs: Vec<ServoPair>,
+    levels: Levels,
+    scratch: Vec<JointRow>,
 }
 
 impl JointRows {
+    /// Sorts the rows (built in joint order) by level and pairs the servoed revolute joints
+    /// [`ServoPair`] can solve within each level; `fixed` as for [`Levels::sort`].
+    fn schedule(&mut self, joints: &[JointRecord], fixed: &[bool]) {
+        let JointRows {
+            order,
+            points,
+            pairs,
+            levels,
+            scratch,
+        } = self;
+        pairs.clear();
+        levels.sort(
+            order.iter().map(|row| match *row {
+                JointRow::Point(k) => points[k as usize].bodies(),
+                JointRow::Record(j) | JointRow::Pair(j) => {
+                    let r = &joints[j as usize];
+                    [r.body_a, r.body_b]
+                }
+            }),
+            fixed,
+        );
+        let pairable = |j: u32| {
+            let r = &joints[j as usize];
+            r.body_a != NO_BODY && matches!(&r.kind, JointKind::Revolute(rj) if rj.is_pairable())
+        };
+        scratch.clear();
+        for members in levels.each() {
+            let mut waiting: Option<u32> = None;
+            for &i in members {
+                match order[i as usize] {
+                    JointRow::Record(j) if pairable(j) => match waiting.take() {
+                        Some(first) => {
+                            let (a, b) = (&joints[first as usize], &joints[j as usize]);
+                            if let (JointKind::Revolute(ra), JointKind::Revolute(rb)) =
+                                (&a.kind, &b.kind)
+                            {
+                                scratch.push(JointRow::Pair(pairs.len() as u32));
+                                pairs.push(ServoPair::new(
+                                    [ra, rb],
+                                    [first, j],
+                                    [[a.body_a, a.body_b], [b.body_a, b.body_b]],
+                                ));
+                            }
+                        }
+                        None => waiting = Some(j),
+                    },
+                    row => scratch.push(row),
+                }
+            }
+            if let Some(j) = waiting {
+                scratch.push(JointRow::Record(j));
+            }
+        }
+        std::mem::swap(order, scratch);
+    }
+
     fn warm_start(&self, joints: &[JointRecord], states: &mut [BodyState]) {
         for row in &self.order {
             match *row {
                 JointRow::Point(k) => self.points[k as usize].warm_start(states),
                 JointRow::Record(j) => joints[j as usize].warm_start(states),
+                JointRow::Pair(p) => self.pairs[p as usize].warm_start(states),
             }
         }
     }
@@ -131,15 +194,24 @@ impl JointRows {
             match *row {
                 JointRow::Point(k) => self.points[k as usize].solve(states, ctx, use_bias),
                 JointRow::Record(j) => joints[j as usize].solve(states, ctx, use_bias),
+                JointRow::Pair(p) => self.pairs[p as usize].solve(states, ctx, use_bias),
             }
         }
     }
 
-    /// Writes the point rows' impulses back into their joints, for reports and warm starting.
+    /// Writes the point rows' and pairs' impulses back into their joints, for reports and warm
+    /// starting.
     fn store(&self, joints: &mut [JointRecord]) {
         for p in &self.points {
             if let JointKind::Revolute(r) = &mut joints[p.joint as usize].kind {
                 r.impulses.linear = p.linear;
+            }
+        }
+        for pair in &self.pairs {
+            for (k, &j) in pair.joints.iter().enumerate() {
+                if let JointKind::Revolute(r) = &mut joints[j as usize].kind {
+                    pair.unpack(k, r);
+                }
             }
         }
     }
@@ -280,11 +352,13 @@ impl World {
                 .push(ContactConstraint::prepare(i as u32, c, &a, &b, &ctx));
         }
 
-        // Contacts in level order, paired for the two-lane rows (the same results as in order).
+        // Joints and contacts in level order, paired for the two-lane rows (the same results
+        // as in sequence).
         solver.fixed.clear();
         solver
             .fixed
             .extend(solver.motions.iter().map(|m| m.kind == 0));
+        solver.joint_rows.schedule(joints, &solver.fixed);
         solver
             .contact_rows
             .schedule(&solver.constraints, &solver.fixed);

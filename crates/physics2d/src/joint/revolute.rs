@@ -16,6 +16,7 @@
 //! Row order, as Box2D: servo, motor, limits, point.
 
 use glam::DVec2;
+use wide::f64x2;
 
 use crate::math::{Rot, cross, cross_sv, solve22};
 use crate::softness::Softness;
@@ -296,6 +297,11 @@ impl RevoluteJoint {
 }
 
 impl PointRow {
+    /// The joint's two body slots, A then B.
+    pub(crate) fn bodies(&self) -> [u32; 2] {
+        [self.body_a, self.body_b]
+    }
+
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
         let (sa, sb) = state_pair(states, self.body_a, self.body_b);
         let ra = sa.dq.rotate(self.anchor_a);
@@ -358,4 +364,273 @@ fn point_constraint(
     sa.w = wa;
     sb.v = vb;
     sb.w = wb;
+}
+
+/// Two revolute joints with a servo and limits (and no motor) side by side, one per f64 lane,
+/// lane k from joint k: [`RevoluteJoint::warm_start`] and [`RevoluteJoint::solve`] operation
+/// for operation (see `contact_pairs` for why the results are bit for bit those of solving the
+/// two alone, given that they share no moving body).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ServoPair {
+    /// The two joints' slots.
+    pub joints: [u32; 2],
+    body_a: [u32; 2],
+    body_b: [u32; 2],
+    anchor_a: [f64x2; 2],
+    anchor_b: [f64x2; 2],
+    delta_center: [f64x2; 2],
+    delta_angle: f64x2,
+    axial_mass: f64x2,
+    inv_mass_a: f64x2,
+    inv_mass_b: f64x2,
+    inv_i_a: f64x2,
+    inv_i_b: f64x2,
+    servo_softness: [f64x2; 3],
+    target_angle: f64x2,
+    target_rate: f64x2,
+    max_torque: f64x2,
+    lower_angle: f64x2,
+    upper_angle: f64x2,
+    linear: [f64x2; 2],
+    servo: f64x2,
+    /// The motor row's impulse: not solved (no motor), but part of the warm start.
+    motor: f64x2,
+    lower: f64x2,
+    upper: f64x2,
+}
+
+fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {
+    f64x2::new([f(0), f(1)])
+}
+
+impl RevoluteJoint {
+    /// Whether [`ServoPair`] can solve this joint: a servo and limits, no motor, and a body
+    /// free to rotate (the scalar rows skip the angular rows otherwise).
+    pub(crate) fn is_pairable(&self) -> bool {
+        self.servo.is_some()
+            && self.enable_limit
+            && !self.enable_motor
+            && self.inv_i_a + self.inv_i_b != 0.0
+    }
+}
+
+impl ServoPair {
+    /// The pair of joints `joints` (slots) between bodies `bodies` (slots, A then B), both
+    /// prepared this step and [`RevoluteJoint::is_pairable`].
+    pub(crate) fn new(
+        j: [&RevoluteJoint; 2],
+        joints: [u32; 2],
+        bodies: [[u32; 2]; 2],
+    ) -> ServoPair {
+        let servo = |k: usize| j[k].servo.unwrap_or_default();
+        ServoPair {
+            joints,
+            body_a: [bodies[0][0], bodies[1][0]],
+            body_b: [bodies[0][1], bodies[1][1]],
+            anchor_a: [lanes(|k| j[k].anchor_a.x), lanes(|k| j[k].anchor_a.y)],
+            anchor_b: [lanes(|k| j[k].anchor_b.x), lanes(|k| j[k].anchor_b.y)],
+            delta_center: [
+                lanes(|k| j[k].delta_center.x),
+                lanes(|k| j[k].delta_center.y),
+            ],
+            delta_angle: lanes(|k| j[k].delta_angle),
+            axial_mass: lanes(|k| j[k].axial_mass),
+            inv_mass_a: lanes(|k| j[k].inv_mass_a),
+            inv_mass_b: lanes(|k| j[k].inv_mass_b),
+            inv_i_a: lanes(|k| j[k].inv_i_a),
+            inv_i_b: lanes(|k| j[k].inv_i_b),
+            servo_softness: [
+                lanes(|k| j[k].servo_softness.bias_rate),
+                lanes(|k| j[k].servo_softness.mass_scale),
+                lanes(|k| j[k].servo_softness.impulse_scale),
+            ],
+            target_angle: lanes(|k| servo(k).target_angle),
+            target_rate: lanes(|k| servo(k).target_rate),
+            max_torque: lanes(|k| servo(k).max_torque),
+            lower_angle: lanes(|k| j[k].lower_angle),
+            upper_angle: lanes(|k| j[k].upper_angle),
+            linear: [
+                lanes(|k| j[k].impulses.linear.x),
+                lanes(|k| j[k].impulses.linear.y),
+            ],
+            servo: lanes(|k| j[k].impulses.servo),
+            motor: lanes(|k| j[k].impulses.motor),
+            lower: lanes(|k| j[k].impulses.lower),
+            upper: lanes(|k| j[k].impulses.upper),
+        }
+    }
+
+    /// Writes lane `k`'s impulses back into its joint.
+    pub(crate) fn unpack(&self, k: usize, joint: &mut RevoluteJoint) {
+        let i = &mut joint.impulses;
+        i.linear = DVec2::new(self.linear[0].to_array()[k], self.linear[1].to_array()[k]);
+        i.servo = self.servo.to_array()[k];
+        i.lower = self.lower.to_array()[k];
+        i.upper = self.upper.to_array()[k];
+    }
+
+    fn states<'a>(&self, states: &'a [BodyState]) -> ([&'a BodyState; 2], [&'a BodyState; 2]) {
+        (
+            [
+                &states[self.body_a[0] as usize],
+                &states[self.body_a[1] as usize],
+            ],
+            [
+                &states[self.body_b[0] as usize],
+                &states[self.body_b[1] as usize],
+            ],
+        )
+    }
+
+    fn store(&self, states: &mut [BodyState], v: [f64x2; 6]) {
+        let v = v.map(f64x2::to_array);
+        for k in 0..2 {
+            let a = &mut states[self.body_a[k] as usize];
+            (a.v.x, a.v.y, a.w) = (v[0][k], v[1][k], v[2][k]);
+            let b = &mut states[self.body_b[k] as usize];
+            (b.v.x, b.v.y, b.w) = (v[3][k], v[4][k], v[5][k]);
+        }
+    }
+
+    /// `(q.c, q.s)` of the rotations since the step began, of A then of B.
+    fn rotations(sa: [&BodyState; 2], sb: [&BodyState; 2]) -> [f64x2; 4] {
+        [
+            lanes(|k| sa[k].dq.c),
+            lanes(|k| sa[k].dq.s),
+            lanes(|k| sb[k].dq.c),
+            lanes(|k| sb[k].dq.s),
+        ]
+    }
+
+    pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
+        let (sa, sb) = self.states(states);
+        let [qac, qas, qbc, qbs] = Self::rotations(sa, sb);
+        let (rax, ray) = rotate(qac, qas, self.anchor_a);
+        let (rbx, rby) = rotate(qbc, qbs, self.anchor_b);
+        let [lx, ly] = self.linear;
+        let axial = self.servo + self.motor + self.lower - self.upper;
+        let v = [
+            lanes(|k| sa[k].v.x) - self.inv_mass_a * lx,
+            lanes(|k| sa[k].v.y) - self.inv_mass_a * ly,
+            lanes(|k| sa[k].w) - self.inv_i_a * ((rax * ly - ray * lx) + axial),
+            lanes(|k| sb[k].v.x) + self.inv_mass_b * lx,
+            lanes(|k| sb[k].v.y) + self.inv_mass_b * ly,
+            lanes(|k| sb[k].w) + self.inv_i_b * ((rbx * ly - rby * lx) + axial),
+        ];
+        self.store(states, v);
+    }
+
+    pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
+        let (sa, sb) = self.states(states);
+        let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
+        let (vax, vay) = (lanes(|k| sa[k].v.x), lanes(|k| sa[k].v.y));
+        let (vbx, vby) = (lanes(|k| sb[k].v.x), lanes(|k| sb[k].v.y));
+        let (mut wa, mut wb) = (lanes(|k| sa[k].w), lanes(|k| sb[k].w));
+        let angle = self.delta_angle + (lanes(|k| sb[k].da) - lanes(|k| sa[k].da));
+        let [qac, qas, qbc, qbs] = Self::rotations(sa, sb);
+        let dpx = lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x);
+        let dpy = lanes(|k| sb[k].dp.y) - lanes(|k| sa[k].dp.y);
+        let zero = f64x2::ZERO;
+        let one = f64x2::ONE;
+
+        // Servo.
+        let c = angle - self.target_angle;
+        let [bias_rate, mass_scale, impulse_scale] = self.servo_softness;
+        let cdot = wb - wa - self.target_rate;
+        let impulse =
+            -mass_scale * self.axial_mass * (cdot + bias_rate * c) - impulse_scale * self.servo;
+        let max = f64x2::splat(ctx.h) * self.max_torque;
+        let old = self.servo;
+        self.servo = clamp(old + impulse, -max, max);
+        let impulse = self.servo - old;
+        wa -= ia * impulse;
+        wb += ib * impulse;
+
+        // Limits.
+        let inv_h = f64x2::splat(ctx.inv_h);
+        let js = ctx.joint_softness;
+        let (soft_bias, soft_mass, soft_impulse) = if use_bias {
+            (
+                f64x2::splat(js.bias_rate),
+                f64x2::splat(js.mass_scale),
+                f64x2::splat(js.impulse_scale),
+            )
+        } else {
+            (zero, one, zero)
+        };
+        let axial_mass = self.axial_mass;
+        let row = |c: f64x2, accumulated: &mut f64x2, cdot: f64x2| -> f64x2 {
+            let inactive = c.simd_gt(zero);
+            let bias = inactive.select(c * inv_h, if use_bias { soft_bias * c } else { zero });
+            let mass_scale = inactive.select(one, soft_mass);
+            let impulse_scale = inactive.select(zero, soft_impulse);
+            let impulse = -axial_mass * mass_scale * (cdot + bias) - impulse_scale * *accumulated;
+            let new = (*accumulated + impulse).max(zero);
+            let applied = new - *accumulated;
+            *accumulated = new;
+            applied
+        };
+        let lower = row(angle - self.lower_angle, &mut self.lower, wb - wa);
+        wa -= ia * lower;
+        wb += ib * lower;
+        let upper = row(self.upper_angle - angle, &mut self.upper, wa - wb);
+        wa += ia * upper;
+        wb -= ib * upper;
+
+        // Point.
+        let (rax, ray) = rotate(qac, qas, self.anchor_a);
+        let (rbx, rby) = rotate(qbc, qbs, self.anchor_b);
+        let cdx = (vbx + -wb * rby) - (vax + -wa * ray);
+        let cdy = (vby + wb * rbx) - (vay + wa * rax);
+        let (bx, by, mass_scale, impulse_scale) = if use_bias {
+            let [dcx, dcy] = self.delta_center;
+            let sx = (dpx + (rbx - rax)) + dcx;
+            let sy = (dpy + (rby - ray)) + dcy;
+            let br = f64x2::splat(js.bias_rate);
+            (
+                br * sx,
+                br * sy,
+                f64x2::splat(js.mass_scale),
+                f64x2::splat(js.impulse_scale),
+            )
+        } else {
+            (zero, zero, one, zero)
+        };
+        let k11 = ma + mb + ray * ray * ia + rby * rby * ib;
+        let k12 = -ray * rax * ia - rby * rbx * ib;
+        let k22 = ma + mb + rax * rax * ia + rbx * rbx * ib;
+        // solve22: zero when K is singular.
+        let (b1, b2) = (cdx + bx, cdy + by);
+        let det = k11 * k22 - k12 * k12;
+        let singular = det.simd_eq(zero);
+        let inv = one / det;
+        let x1 = singular.select(zero, inv * (k22 * b1 - k12 * b2));
+        let x2 = singular.select(zero, inv * (k11 * b2 - k12 * b1));
+        let [lx, ly] = self.linear;
+        let px = -mass_scale * x1 - impulse_scale * lx;
+        let py = -mass_scale * x2 - impulse_scale * ly;
+        self.linear = [lx + px, ly + py];
+        let v = [
+            vax - ma * px,
+            vay - ma * py,
+            wa - ia * (rax * py - ray * px),
+            vbx + mb * px,
+            vby + mb * py,
+            wb + ib * (rbx * py - rby * px),
+        ];
+        self.store(states, v);
+    }
+}
+
+/// `Rot::rotate` in both lanes: `(c x - s y, s x + c y)`.
+#[inline(always)]
+fn rotate(c: f64x2, s: f64x2, [x, y]: [f64x2; 2]) -> (f64x2, f64x2) {
+    (c * x - s * y, s * x + c * y)
+}
+
+/// `f64::clamp` in both lanes: below the minimum, then above the maximum.
+#[inline(always)]
+fn clamp(x: f64x2, min: f64x2, max: f64x2) -> f64x2 {
+    let x = x.simd_lt(min).select(min, x);
+    x.simd_gt(max).select(max, x)
 }
