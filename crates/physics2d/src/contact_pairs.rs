@@ -246,11 +246,22 @@ impl ContactPair {
 }
 
 impl ContactRows {
-    /// Orders `constraints` by level and pairs the two-point ones within each level; `fixed`
-    /// as for [`Levels::sort`].
-    pub(crate) fn schedule(&mut self, constraints: &[ContactConstraint], fixed: &[bool]) {
+    /// Orders `constraints` by level and pairs the two-point ones within each level (when
+    /// `pairing`; otherwise keeps them in sequence); `fixed` as for [`Levels::sort`].
+    pub(crate) fn schedule(
+        &mut self,
+        constraints: &[ContactConstraint],
+        fixed: &[bool],
+        pairing: bool,
+    ) {
         self.order.clear();
         self.pairs.clear();
+        // Fewer than two two-point constraints (circles, one foot): the order as it is.
+        if !pairing || constraints.iter().filter(|c| c.count == 2).nth(1).is_none() {
+            self.order
+                .extend((0..constraints.len() as u32).map(ContactRow::Single));
+            return;
+        }
         self.levels
             .sort(constraints.iter().map(|c| [c.body_a, c.body_b]), fixed);
         for members in self.levels.each() {
@@ -293,6 +304,12 @@ impl ContactRows {
                 ContactRow::Single(i) => constraints[i as usize].solve(states, ctx, use_bias),
             }
         }
+    }
+
+    /// How many pairs this step's schedule formed.
+    #[cfg(test)]
+    pub(crate) fn pair_count(&self) -> usize {
+        self.pairs.len()
     }
 
     /// Writes the pairs' impulses back into their constraints (for restitution and storing).

@@ -90,78 +90,84 @@ pub(crate) struct StepContext {
 
 /// One joint's place in the solve order: a plain revolute joint's index in the compact
 /// point-row array, the slot of a joint solved from its record (servos, motors, limits and
-/// drag joints: their rows need the joint's settings anyway), or two servoed joints solved side
-/// by side (an index into the pairs).
+/// drag joints: their rows need the joint's settings anyway), or two servoed joints solved
+/// side by side (an index into the servo pairs).
 #[derive(Clone, Copy, Debug)]
 enum JointRow {
     Point(u32),
     Record(u32),
-    Pair(u32),
+    ServoPair(u32),
 }
 
 /// The joints' rows for one step, in dependency-level order (see [`Levels`]).
 #[derive(Debug, Default)]
-struct JointRows {
+pub(crate) struct JointRows {
     order: Vec<JointRow>,
     points: Vec<PointRow>,
-    pairs: Vec<ServoPair>,
+    pub(crate) servo_pairs: Vec<ServoPair>,
     levels: Levels,
     scratch: Vec<JointRow>,
 }
 
 impl JointRows {
-    /// Sorts the rows (built in joint order) by level and pairs the servoed revolute joints
-    /// [`ServoPair`] can solve within each level; `fixed` as for [`Levels::sort`].
+    /// Sorts the rows (built in joint order) by level and pairs, within each level, the
+    /// servoed joints [`ServoPair`] can solve; `fixed` as for [`Levels::sort`]. Plain joints are
+    /// not paired: for a grid's 20 000 the schedule and the jumps through memory it makes cost
+    /// more than the second lane saves (measured: 13 % slower).
     fn schedule(&mut self, joints: &[JointRecord], fixed: &[bool]) {
         let JointRows {
             order,
             points,
-            pairs,
+            servo_pairs,
             levels,
             scratch,
         } = self;
-        pairs.clear();
-        levels.sort(
-            order.iter().map(|row| match *row {
-                JointRow::Point(k) => points[k as usize].bodies(),
-                JointRow::Record(j) | JointRow::Pair(j) => {
-                    let r = &joints[j as usize];
-                    [r.body_a, r.body_b]
-                }
-            }),
-            fixed,
-        );
-        let pairable = |j: u32| {
+        servo_pairs.clear();
+        let servo_pairable = |j: u32| {
             let r = &joints[j as usize];
             r.body_a != NO_BODY && matches!(&r.kind, JointKind::Revolute(rj) if rj.is_pairable())
         };
+        // Nothing to pair: joint order is a valid order.
+        let pairable = |row: &JointRow| matches!(*row, JointRow::Record(j) if servo_pairable(j));
+        if order.iter().filter(|row| pairable(row)).nth(1).is_none() {
+            return;
+        }
+        let record_bodies = |j: u32| {
+            let r = &joints[j as usize];
+            [r.body_a, r.body_b]
+        };
+        levels.sort(
+            order.iter().map(|row| match *row {
+                JointRow::Point(k) => points[k as usize].bodies(),
+                JointRow::Record(j) => record_bodies(j),
+                JointRow::ServoPair(_) => [NO_BODY, NO_BODY],
+            }),
+            fixed,
+        );
         scratch.clear();
         for members in levels.each() {
-            let mut waiting: Option<u32> = None;
+            let mut servo: Option<u32> = None;
             for &i in members {
                 match order[i as usize] {
-                    JointRow::Record(j) if pairable(j) => match waiting.take() {
+                    JointRow::Record(j) if servo_pairable(j) => match servo.take() {
                         Some(first) => {
-                            let (a, b) = (&joints[first as usize], &joints[j as usize]);
-                            if let (JointKind::Revolute(ra), JointKind::Revolute(rb)) =
-                                (&a.kind, &b.kind)
+                            if let (JointKind::Revolute(a), JointKind::Revolute(b)) =
+                                (&joints[first as usize].kind, &joints[j as usize].kind)
                             {
-                                scratch.push(JointRow::Pair(pairs.len() as u32));
-                                pairs.push(ServoPair::new(
-                                    [ra, rb],
+                                scratch.push(JointRow::ServoPair(servo_pairs.len() as u32));
+                                servo_pairs.push(ServoPair::new(
+                                    [a, b],
                                     [first, j],
-                                    [[a.body_a, a.body_b], [b.body_a, b.body_b]],
+                                    [record_bodies(first), record_bodies(j)],
                                 ));
                             }
                         }
-                        None => waiting = Some(j),
+                        None => servo = Some(j),
                     },
                     row => scratch.push(row),
                 }
             }
-            if let Some(j) = waiting {
-                scratch.push(JointRow::Record(j));
-            }
+            scratch.extend(servo.map(JointRow::Record));
         }
         std::mem::swap(order, scratch);
     }
@@ -171,7 +177,7 @@ impl JointRows {
             match *row {
                 JointRow::Point(k) => self.points[k as usize].warm_start(states),
                 JointRow::Record(j) => joints[j as usize].warm_start(states),
-                JointRow::Pair(p) => self.pairs[p as usize].warm_start(states),
+                JointRow::ServoPair(p) => self.servo_pairs[p as usize].warm_start(states),
             }
         }
     }
@@ -183,8 +189,8 @@ impl JointRows {
         ctx: &StepContext,
         use_bias: bool,
     ) {
-        // All plain (a chain, a grid): the compact array in order, without the dispatch.
-        if self.points.len() == self.order.len() {
+        // All plain and unpaired (a chain): the compact array in order, without the dispatch.
+        if self.servo_pairs.is_empty() && self.points.len() == self.order.len() {
             for p in &mut self.points {
                 p.solve(states, ctx, use_bias);
             }
@@ -194,7 +200,9 @@ impl JointRows {
             match *row {
                 JointRow::Point(k) => self.points[k as usize].solve(states, ctx, use_bias),
                 JointRow::Record(j) => joints[j as usize].solve(states, ctx, use_bias),
-                JointRow::Pair(p) => self.pairs[p as usize].solve(states, ctx, use_bias),
+                JointRow::ServoPair(p) => {
+                    self.servo_pairs[p as usize].solve(states, ctx, use_bias);
+                }
             }
         }
     }
@@ -207,7 +215,7 @@ impl JointRows {
                 r.impulses.linear = p.linear;
             }
         }
-        for pair in &self.pairs {
+        for pair in &self.servo_pairs {
             for (k, &j) in pair.joints.iter().enumerate() {
                 if let JointKind::Revolute(r) = &mut joints[j as usize].kind {
                     pair.unpack(k, r);
@@ -223,9 +231,12 @@ pub(crate) struct Solver {
     pub states: Vec<BodyState>,
     motions: Vec<BodyMotion>,
     constraints: Vec<ContactConstraint>,
-    contact_rows: ContactRows,
+    pub(crate) contact_rows: ContactRows,
     fixed: Vec<bool>,
-    joint_rows: JointRows,
+    pub(crate) joint_rows: JointRows,
+    /// Off: every constraint alone, in sequence (the reference the lanes must equal).
+    #[cfg(test)]
+    pub sequential: bool,
 }
 
 impl World {
@@ -358,10 +369,16 @@ impl World {
         solver
             .fixed
             .extend(solver.motions.iter().map(|m| m.kind == 0));
-        solver.joint_rows.schedule(joints, &solver.fixed);
+        #[cfg(test)]
+        let pairing = !solver.sequential;
+        #[cfg(not(test))]
+        let pairing = true;
+        if pairing {
+            solver.joint_rows.schedule(joints, &solver.fixed);
+        }
         solver
             .contact_rows
-            .schedule(&solver.constraints, &solver.fixed);
+            .schedule(&solver.constraints, &solver.fixed, pairing);
 
         let Solver {
             states,
@@ -418,5 +435,61 @@ impl World {
         }
         joint_rows.store(joints);
         self.last_inv_h = inv_h;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec2;
+
+    use crate::samples::Scene;
+    use crate::{World, WorldDef};
+
+    /// Steps `scene` with the paired lanes and strictly in sequence; returns both state hashes
+    /// and the most pairs (contact, joint) seen in a step.
+    fn both_ways(scene: &Scene, hz: f64, substeps: u32, steps: usize) -> (u64, u64, usize, usize) {
+        let mut hashes = [0; 2];
+        let mut most = (0, 0);
+        for (k, sequential) in [false, true].into_iter().enumerate() {
+            let mut world = World::new(WorldDef {
+                substeps,
+                ..WorldDef::default()
+            })
+            .expect("world");
+            scene.build(&mut world).expect("scene");
+            world.solver.sequential = sequential;
+            for _ in 0..steps {
+                world.step(1.0 / hz).expect("step");
+                most.0 = most.0.max(world.solver.contact_rows.pair_count());
+                most.1 = most.1.max(world.solver.joint_rows.servo_pairs.len());
+            }
+            hashes[k] = world.state_hash();
+        }
+        (hashes[0], hashes[1], most.0, most.1)
+    }
+
+    #[test]
+    fn paired_lanes_equal_the_sequential_solve_bit_for_bit() {
+        // Boxes on boxes (two-point contacts in pairs), ragdolls (servoed joints in pairs,
+        // their feet's contacts), and a pile where everything touches everything.
+        let mut stack = Scene::default();
+        stack.box_ground(0.0, 20.0, 0.6);
+        stack.pyramid(DVec2::ZERO, 12, 0.5, 0.0);
+        let mut ragdolls = Scene::default();
+        ragdolls.ragdoll_row(3, 1.5);
+        let mut pile = Scene::default();
+        pile.ragdoll_pile(4);
+        // (The pile's ragdolls are limp: no servos to pair.)
+        for (name, scene, hz, substeps, servos) in [
+            ("pyramid", &stack, 60.0, 4, false),
+            ("ragdolls", &ragdolls, 480.0, 2, true),
+            ("pile", &pile, 60.0, 4, false),
+        ] {
+            let (paired, sequential, contact_pairs, joint_pairs) =
+                both_ways(scene, hz, substeps, 240);
+            assert_eq!(paired, sequential, "{name}: lanes differ from the sequence");
+            assert!(contact_pairs > 0, "{name}: no contact pairs were formed");
+            assert_eq!(joint_pairs > 0, servos, "{name}: joint pairs {joint_pairs}");
+        }
     }
 }

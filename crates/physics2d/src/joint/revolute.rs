@@ -366,41 +366,201 @@ fn point_constraint(
     sb.w = wb;
 }
 
-/// Two revolute joints with a servo and limits (and no motor) side by side, one per f64 lane,
-/// lane k from joint k: [`RevoluteJoint::warm_start`] and [`RevoluteJoint::solve`] operation
-/// for operation (see `contact_pairs` for why the results are bit for bit those of solving the
-/// two alone, given that they share no moving body).
+/// The point constraint of two revolute joints side by side, one per f64 lane (lane k from
+/// joint k): [`ServoPair`]'s last rows, operation for operation the scalar `point_constraint`
+/// and warm start (see `levels` for why two joints that share no
+/// moving body give bit for bit the results of solving them one after the other).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct ServoPair {
-    /// The two joints' slots.
-    pub joints: [u32; 2],
+struct PointLanes {
     body_a: [u32; 2],
     body_b: [u32; 2],
     anchor_a: [f64x2; 2],
     anchor_b: [f64x2; 2],
     delta_center: [f64x2; 2],
-    delta_angle: f64x2,
-    axial_mass: f64x2,
     inv_mass_a: f64x2,
     inv_mass_b: f64x2,
     inv_i_a: f64x2,
     inv_i_b: f64x2,
+    /// Accumulated linear impulse (N s).
+    linear: [f64x2; 2],
+}
+
+/// The two lanes' body states, gathered: velocities, angles, rotations and displacements
+/// since the step began.
+#[derive(Clone, Copy, Debug)]
+struct Gathered {
+    va: [f64x2; 2],
+    wa: f64x2,
+    vb: [f64x2; 2],
+    wb: f64x2,
+    /// `sb.da - sa.da` (rad).
+    dda: f64x2,
+    qa: [f64x2; 2],
+    qb: [f64x2; 2],
+    /// `sb.dp - sa.dp` (m).
+    dp: [f64x2; 2],
+}
+
+fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {
+    f64x2::new([f(0), f(1)])
+}
+
+impl PointLanes {
+    fn new(j: [&RevoluteJoint; 2], bodies: [[u32; 2]; 2]) -> PointLanes {
+        PointLanes {
+            body_a: [bodies[0][0], bodies[1][0]],
+            body_b: [bodies[0][1], bodies[1][1]],
+            anchor_a: [lanes(|k| j[k].anchor_a.x), lanes(|k| j[k].anchor_a.y)],
+            anchor_b: [lanes(|k| j[k].anchor_b.x), lanes(|k| j[k].anchor_b.y)],
+            delta_center: [
+                lanes(|k| j[k].delta_center.x),
+                lanes(|k| j[k].delta_center.y),
+            ],
+            inv_mass_a: lanes(|k| j[k].inv_mass_a),
+            inv_mass_b: lanes(|k| j[k].inv_mass_b),
+            inv_i_a: lanes(|k| j[k].inv_i_a),
+            inv_i_b: lanes(|k| j[k].inv_i_b),
+            linear: [
+                lanes(|k| j[k].impulses.linear.x),
+                lanes(|k| j[k].impulses.linear.y),
+            ],
+        }
+    }
+
+    fn linear(&self, k: usize) -> DVec2 {
+        DVec2::new(self.linear[0].to_array()[k], self.linear[1].to_array()[k])
+    }
+
+    fn gather(&self, states: &[BodyState]) -> Gathered {
+        let sa = [
+            &states[self.body_a[0] as usize],
+            &states[self.body_a[1] as usize],
+        ];
+        let sb = [
+            &states[self.body_b[0] as usize],
+            &states[self.body_b[1] as usize],
+        ];
+        Gathered {
+            va: [lanes(|k| sa[k].v.x), lanes(|k| sa[k].v.y)],
+            wa: lanes(|k| sa[k].w),
+            vb: [lanes(|k| sb[k].v.x), lanes(|k| sb[k].v.y)],
+            wb: lanes(|k| sb[k].w),
+            dda: lanes(|k| sb[k].da) - lanes(|k| sa[k].da),
+            qa: [lanes(|k| sa[k].dq.c), lanes(|k| sa[k].dq.s)],
+            qb: [lanes(|k| sb[k].dq.c), lanes(|k| sb[k].dq.s)],
+            dp: [
+                lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x),
+                lanes(|k| sb[k].dp.y) - lanes(|k| sa[k].dp.y),
+            ],
+        }
+    }
+
+    /// Writes the two lanes' velocities `[va.x, va.y, wa, vb.x, vb.y, wb]` back.
+    fn store(&self, states: &mut [BodyState], v: [f64x2; 6]) {
+        let v = v.map(f64x2::to_array);
+        for k in 0..2 {
+            let a = &mut states[self.body_a[k] as usize];
+            (a.v.x, a.v.y, a.w) = (v[0][k], v[1][k], v[2][k]);
+            let b = &mut states[self.body_b[k] as usize];
+            (b.v.x, b.v.y, b.w) = (v[3][k], v[4][k], v[5][k]);
+        }
+    }
+
+    /// The warm start with angular impulse `axial` (N m s) from the joint's other rows.
+    fn warm_start(&self, states: &mut [BodyState], axial: f64x2) {
+        let g = self.gather(states);
+        let (rax, ray) = rotate(g.qa, self.anchor_a);
+        let (rbx, rby) = rotate(g.qb, self.anchor_b);
+        let [lx, ly] = self.linear;
+        let v = [
+            g.va[0] - self.inv_mass_a * lx,
+            g.va[1] - self.inv_mass_a * ly,
+            g.wa - self.inv_i_a * ((rax * ly - ray * lx) + axial),
+            g.vb[0] + self.inv_mass_b * lx,
+            g.vb[1] + self.inv_mass_b * ly,
+            g.wb + self.inv_i_b * ((rbx * ly - rby * lx) + axial),
+        ];
+        self.store(states, v);
+    }
+
+    /// The point rows on the gathered states, with angular velocities `(wa, wb)` after the
+    /// joint's earlier rows; writes the new velocities back.
+    fn solve(
+        &mut self,
+        states: &mut [BodyState],
+        g: &Gathered,
+        (wa, wb): (f64x2, f64x2),
+        ctx: &StepContext,
+        use_bias: bool,
+    ) {
+        let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
+        let ([vax, vay], [vbx, vby]) = (g.va, g.vb);
+        let zero = f64x2::ZERO;
+        let (rax, ray) = rotate(g.qa, self.anchor_a);
+        let (rbx, rby) = rotate(g.qb, self.anchor_b);
+        let cdx = (vbx + -wb * rby) - (vax + -wa * ray);
+        let cdy = (vby + wb * rbx) - (vay + wa * rax);
+        let js = ctx.joint_softness;
+        let (bx, by, mass_scale, impulse_scale) = if use_bias {
+            let [dcx, dcy] = self.delta_center;
+            let sx = (g.dp[0] + (rbx - rax)) + dcx;
+            let sy = (g.dp[1] + (rby - ray)) + dcy;
+            let br = f64x2::splat(js.bias_rate);
+            (
+                br * sx,
+                br * sy,
+                f64x2::splat(js.mass_scale),
+                f64x2::splat(js.impulse_scale),
+            )
+        } else {
+            (zero, zero, f64x2::ONE, zero)
+        };
+        let k11 = ma + mb + ray * ray * ia + rby * rby * ib;
+        let k12 = -ray * rax * ia - rby * rbx * ib;
+        let k22 = ma + mb + rax * rax * ia + rbx * rbx * ib;
+        // solve22: zero where K is singular.
+        let (b1, b2) = (cdx + bx, cdy + by);
+        let det = k11 * k22 - k12 * k12;
+        let singular = det.simd_eq(zero);
+        let inv = f64x2::ONE / det;
+        let x1 = singular.select(zero, inv * (k22 * b1 - k12 * b2));
+        let x2 = singular.select(zero, inv * (k11 * b2 - k12 * b1));
+        let [lx, ly] = self.linear;
+        let px = -mass_scale * x1 - impulse_scale * lx;
+        let py = -mass_scale * x2 - impulse_scale * ly;
+        self.linear = [lx + px, ly + py];
+        let v = [
+            vax - ma * px,
+            vay - ma * py,
+            wa - ia * (rax * py - ray * px),
+            vbx + mb * px,
+            vby + mb * py,
+            wb + ib * (rbx * py - rby * px),
+        ];
+        self.store(states, v);
+    }
+}
+
+/// Two revolute joints with a servo and limits (and no motor) side by side: the scalar
+/// [`RevoluteJoint`] rows (servo, limits, point) operation for operation.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ServoPair {
+    /// The two joints' slots.
+    pub joints: [u32; 2],
+    point: PointLanes,
+    delta_angle: f64x2,
+    axial_mass: f64x2,
     servo_softness: [f64x2; 3],
     target_angle: f64x2,
     target_rate: f64x2,
     max_torque: f64x2,
     lower_angle: f64x2,
     upper_angle: f64x2,
-    linear: [f64x2; 2],
     servo: f64x2,
     /// The motor row's impulse: not solved (no motor), but part of the warm start.
     motor: f64x2,
     lower: f64x2,
     upper: f64x2,
-}
-
-fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {
-    f64x2::new([f(0), f(1)])
 }
 
 impl RevoluteJoint {
@@ -425,20 +585,9 @@ impl ServoPair {
         let servo = |k: usize| j[k].servo.unwrap_or_default();
         ServoPair {
             joints,
-            body_a: [bodies[0][0], bodies[1][0]],
-            body_b: [bodies[0][1], bodies[1][1]],
-            anchor_a: [lanes(|k| j[k].anchor_a.x), lanes(|k| j[k].anchor_a.y)],
-            anchor_b: [lanes(|k| j[k].anchor_b.x), lanes(|k| j[k].anchor_b.y)],
-            delta_center: [
-                lanes(|k| j[k].delta_center.x),
-                lanes(|k| j[k].delta_center.y),
-            ],
+            point: PointLanes::new(j, bodies),
             delta_angle: lanes(|k| j[k].delta_angle),
             axial_mass: lanes(|k| j[k].axial_mass),
-            inv_mass_a: lanes(|k| j[k].inv_mass_a),
-            inv_mass_b: lanes(|k| j[k].inv_mass_b),
-            inv_i_a: lanes(|k| j[k].inv_i_a),
-            inv_i_b: lanes(|k| j[k].inv_i_b),
             servo_softness: [
                 lanes(|k| j[k].servo_softness.bias_rate),
                 lanes(|k| j[k].servo_softness.mass_scale),
@@ -449,10 +598,6 @@ impl ServoPair {
             max_torque: lanes(|k| servo(k).max_torque),
             lower_angle: lanes(|k| j[k].lower_angle),
             upper_angle: lanes(|k| j[k].upper_angle),
-            linear: [
-                lanes(|k| j[k].impulses.linear.x),
-                lanes(|k| j[k].impulses.linear.y),
-            ],
             servo: lanes(|k| j[k].impulses.servo),
             motor: lanes(|k| j[k].impulses.motor),
             lower: lanes(|k| j[k].impulses.lower),
@@ -463,73 +608,22 @@ impl ServoPair {
     /// Writes lane `k`'s impulses back into its joint.
     pub(crate) fn unpack(&self, k: usize, joint: &mut RevoluteJoint) {
         let i = &mut joint.impulses;
-        i.linear = DVec2::new(self.linear[0].to_array()[k], self.linear[1].to_array()[k]);
+        i.linear = self.point.linear(k);
         i.servo = self.servo.to_array()[k];
         i.lower = self.lower.to_array()[k];
         i.upper = self.upper.to_array()[k];
     }
 
-    fn states<'a>(&self, states: &'a [BodyState]) -> ([&'a BodyState; 2], [&'a BodyState; 2]) {
-        (
-            [
-                &states[self.body_a[0] as usize],
-                &states[self.body_a[1] as usize],
-            ],
-            [
-                &states[self.body_b[0] as usize],
-                &states[self.body_b[1] as usize],
-            ],
-        )
-    }
-
-    fn store(&self, states: &mut [BodyState], v: [f64x2; 6]) {
-        let v = v.map(f64x2::to_array);
-        for k in 0..2 {
-            let a = &mut states[self.body_a[k] as usize];
-            (a.v.x, a.v.y, a.w) = (v[0][k], v[1][k], v[2][k]);
-            let b = &mut states[self.body_b[k] as usize];
-            (b.v.x, b.v.y, b.w) = (v[3][k], v[4][k], v[5][k]);
-        }
-    }
-
-    /// `(q.c, q.s)` of the rotations since the step began, of A then of B.
-    fn rotations(sa: [&BodyState; 2], sb: [&BodyState; 2]) -> [f64x2; 4] {
-        [
-            lanes(|k| sa[k].dq.c),
-            lanes(|k| sa[k].dq.s),
-            lanes(|k| sb[k].dq.c),
-            lanes(|k| sb[k].dq.s),
-        ]
-    }
-
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
-        let (sa, sb) = self.states(states);
-        let [qac, qas, qbc, qbs] = Self::rotations(sa, sb);
-        let (rax, ray) = rotate(qac, qas, self.anchor_a);
-        let (rbx, rby) = rotate(qbc, qbs, self.anchor_b);
-        let [lx, ly] = self.linear;
         let axial = self.servo + self.motor + self.lower - self.upper;
-        let v = [
-            lanes(|k| sa[k].v.x) - self.inv_mass_a * lx,
-            lanes(|k| sa[k].v.y) - self.inv_mass_a * ly,
-            lanes(|k| sa[k].w) - self.inv_i_a * ((rax * ly - ray * lx) + axial),
-            lanes(|k| sb[k].v.x) + self.inv_mass_b * lx,
-            lanes(|k| sb[k].v.y) + self.inv_mass_b * ly,
-            lanes(|k| sb[k].w) + self.inv_i_b * ((rbx * ly - rby * lx) + axial),
-        ];
-        self.store(states, v);
+        self.point.warm_start(states, axial);
     }
 
     pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
-        let (sa, sb) = self.states(states);
-        let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
-        let (vax, vay) = (lanes(|k| sa[k].v.x), lanes(|k| sa[k].v.y));
-        let (vbx, vby) = (lanes(|k| sb[k].v.x), lanes(|k| sb[k].v.y));
-        let (mut wa, mut wb) = (lanes(|k| sa[k].w), lanes(|k| sb[k].w));
-        let angle = self.delta_angle + (lanes(|k| sb[k].da) - lanes(|k| sa[k].da));
-        let [qac, qas, qbc, qbs] = Self::rotations(sa, sb);
-        let dpx = lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x);
-        let dpy = lanes(|k| sb[k].dp.y) - lanes(|k| sa[k].dp.y);
+        let g = self.point.gather(states);
+        let (ia, ib) = (self.point.inv_i_a, self.point.inv_i_b);
+        let (mut wa, mut wb) = (g.wa, g.wb);
+        let angle = self.delta_angle + g.dda;
         let zero = f64x2::ZERO;
         let one = f64x2::ONE;
 
@@ -546,22 +640,23 @@ impl ServoPair {
         wa -= ia * impulse;
         wb += ib * impulse;
 
-        // Limits.
+        // Limits: speculative while inactive, soft (or rigid in the relax pass) while violated.
         let inv_h = f64x2::splat(ctx.inv_h);
         let js = ctx.joint_softness;
-        let (soft_bias, soft_mass, soft_impulse) = if use_bias {
-            (
-                f64x2::splat(js.bias_rate),
-                f64x2::splat(js.mass_scale),
-                f64x2::splat(js.impulse_scale),
-            )
+        let (soft_mass, soft_impulse) = if use_bias {
+            (f64x2::splat(js.mass_scale), f64x2::splat(js.impulse_scale))
         } else {
-            (zero, one, zero)
+            (one, zero)
         };
         let axial_mass = self.axial_mass;
         let row = |c: f64x2, accumulated: &mut f64x2, cdot: f64x2| -> f64x2 {
             let inactive = c.simd_gt(zero);
-            let bias = inactive.select(c * inv_h, if use_bias { soft_bias * c } else { zero });
+            let soft_bias = if use_bias {
+                f64x2::splat(js.bias_rate) * c
+            } else {
+                zero
+            };
+            let bias = inactive.select(c * inv_h, soft_bias);
             let mass_scale = inactive.select(one, soft_mass);
             let impulse_scale = inactive.select(zero, soft_impulse);
             let impulse = -axial_mass * mass_scale * (cdot + bias) - impulse_scale * *accumulated;
@@ -577,54 +672,13 @@ impl ServoPair {
         wa += ia * upper;
         wb -= ib * upper;
 
-        // Point.
-        let (rax, ray) = rotate(qac, qas, self.anchor_a);
-        let (rbx, rby) = rotate(qbc, qbs, self.anchor_b);
-        let cdx = (vbx + -wb * rby) - (vax + -wa * ray);
-        let cdy = (vby + wb * rbx) - (vay + wa * rax);
-        let (bx, by, mass_scale, impulse_scale) = if use_bias {
-            let [dcx, dcy] = self.delta_center;
-            let sx = (dpx + (rbx - rax)) + dcx;
-            let sy = (dpy + (rby - ray)) + dcy;
-            let br = f64x2::splat(js.bias_rate);
-            (
-                br * sx,
-                br * sy,
-                f64x2::splat(js.mass_scale),
-                f64x2::splat(js.impulse_scale),
-            )
-        } else {
-            (zero, zero, one, zero)
-        };
-        let k11 = ma + mb + ray * ray * ia + rby * rby * ib;
-        let k12 = -ray * rax * ia - rby * rbx * ib;
-        let k22 = ma + mb + rax * rax * ia + rbx * rbx * ib;
-        // solve22: zero when K is singular.
-        let (b1, b2) = (cdx + bx, cdy + by);
-        let det = k11 * k22 - k12 * k12;
-        let singular = det.simd_eq(zero);
-        let inv = one / det;
-        let x1 = singular.select(zero, inv * (k22 * b1 - k12 * b2));
-        let x2 = singular.select(zero, inv * (k11 * b2 - k12 * b1));
-        let [lx, ly] = self.linear;
-        let px = -mass_scale * x1 - impulse_scale * lx;
-        let py = -mass_scale * x2 - impulse_scale * ly;
-        self.linear = [lx + px, ly + py];
-        let v = [
-            vax - ma * px,
-            vay - ma * py,
-            wa - ia * (rax * py - ray * px),
-            vbx + mb * px,
-            vby + mb * py,
-            wb + ib * (rbx * py - rby * px),
-        ];
-        self.store(states, v);
+        self.point.solve(states, &g, (wa, wb), ctx, use_bias);
     }
 }
 
 /// `Rot::rotate` in both lanes: `(c x - s y, s x + c y)`.
 #[inline(always)]
-fn rotate(c: f64x2, s: f64x2, [x, y]: [f64x2; 2]) -> (f64x2, f64x2) {
+fn rotate([c, s]: [f64x2; 2], [x, y]: [f64x2; 2]) -> (f64x2, f64x2) {
     (c * x - s * y, s * x + c * y)
 }
 
