@@ -10,6 +10,7 @@
 use wide::f64x2;
 
 use crate::contact_solver::ContactConstraint;
+use crate::lanes::{PairBodies, apply_impulse, clamp, lanes};
 use crate::levels::Levels;
 use crate::solver::{BodyState, StepContext};
 
@@ -31,8 +32,7 @@ struct PairPoint {
 pub(crate) struct ContactPair {
     /// The two constraints' slots in the solver's constraint array.
     constraints: [u32; 2],
-    body_a: [u32; 2],
-    body_b: [u32; 2],
+    bodies: PairBodies,
     normal: [f64x2; 2],
     friction: f64x2,
     softness: [f64x2; 3],
@@ -60,10 +60,6 @@ pub(crate) struct ContactRows {
     levels: Levels,
 }
 
-fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {
-    f64x2::new([f(0), f(1)])
-}
-
 impl ContactPair {
     fn new(constraints: &[ContactConstraint], i: u32, j: u32) -> ContactPair {
         let c = [&constraints[i as usize], &constraints[j as usize]];
@@ -82,8 +78,10 @@ impl ContactPair {
         };
         ContactPair {
             constraints: [i, j],
-            body_a: [c[0].body_a, c[1].body_a],
-            body_b: [c[0].body_b, c[1].body_b],
+            bodies: PairBodies {
+                a: [c[0].body_a, c[1].body_a],
+                b: [c[0].body_b, c[1].body_b],
+            },
             normal: [lanes(|k| c[k].normal.x), lanes(|k| c[k].normal.y)],
             friction: lanes(|k| c[k].friction),
             softness: [
@@ -111,16 +109,18 @@ impl ContactPair {
         }
     }
 
+    /// The two lanes' bodies' states, A then B.
+    fn states<'a>(&self, states: &'a [BodyState]) -> ([&'a BodyState; 2], [&'a BodyState; 2]) {
+        let (a, b) = (self.bodies.a, self.bodies.b);
+        (
+            [&states[a[0] as usize], &states[a[1] as usize]],
+            [&states[b[0] as usize], &states[b[1] as usize]],
+        )
+    }
+
     /// The two lanes' body velocities: `(v.x, v.y, w)` of A, then of B.
     fn velocities(&self, states: &[BodyState]) -> [f64x2; 6] {
-        let a = [
-            &states[self.body_a[0] as usize],
-            &states[self.body_a[1] as usize],
-        ];
-        let b = [
-            &states[self.body_b[0] as usize],
-            &states[self.body_b[1] as usize],
-        ];
+        let (a, b) = self.states(states);
         [
             lanes(|k| a[k].v.x),
             lanes(|k| a[k].v.y),
@@ -131,54 +131,29 @@ impl ContactPair {
         ]
     }
 
-    fn store_velocities(&self, states: &mut [BodyState], v: [f64x2; 6]) {
-        let v = v.map(f64x2::to_array);
-        for k in 0..2 {
-            let a = &mut states[self.body_a[k] as usize];
-            (a.v.x, a.v.y, a.w) = (v[0][k], v[1][k], v[2][k]);
-            let b = &mut states[self.body_b[k] as usize];
-            (b.v.x, b.v.y, b.w) = (v[3][k], v[4][k], v[5][k]);
-        }
-    }
-
     /// [`ContactConstraint::warm_start`] in both lanes.
     fn warm_start(&self, states: &mut [BodyState]) {
-        let [mut vax, mut vay, mut wa, mut vbx, mut vby, mut wb] = self.velocities(states);
+        let mut v = self.velocities(states);
+        let masses = [self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b];
         let [nx, ny] = self.normal;
         let (tx, ty) = (ny, -nx);
         for cp in &self.points {
             let px = cp.normal_impulse * nx + cp.tangent_impulse * tx;
             let py = cp.normal_impulse * ny + cp.tangent_impulse * ty;
-            let [rax, ray] = cp.anchor_a;
-            let [rbx, rby] = cp.anchor_b;
-            wa -= self.inv_i_a * (rax * py - ray * px);
-            vax -= self.inv_mass_a * px;
-            vay -= self.inv_mass_a * py;
-            wb += self.inv_i_b * (rbx * py - rby * px);
-            vbx += self.inv_mass_b * px;
-            vby += self.inv_mass_b * py;
+            apply_impulse(&mut v, masses, cp.anchor_a, cp.anchor_b, [px, py]);
         }
-        self.store_velocities(states, [vax, vay, wa, vbx, vby, wb]);
+        self.bodies.store(states, v);
     }
 
     /// [`ContactConstraint::solve`] in both lanes.
     fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
-        let (sa, sb) = (
-            [
-                &states[self.body_a[0] as usize],
-                &states[self.body_a[1] as usize],
-            ],
-            [
-                &states[self.body_b[0] as usize],
-                &states[self.body_b[1] as usize],
-            ],
-        );
+        let (sa, sb) = self.states(states);
         let dpx = lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x);
         let dpy = lanes(|k| sb[k].dp.y) - lanes(|k| sa[k].dp.y);
         let (qac, qas) = (lanes(|k| sa[k].dq.c), lanes(|k| sa[k].dq.s));
         let (qbc, qbs) = (lanes(|k| sb[k].dq.c), lanes(|k| sb[k].dq.s));
-        let [mut vax, mut vay, mut wa, mut vbx, mut vby, mut wb] = self.velocities(states);
-        let (ma, ia, mb, ib) = (self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b);
+        let mut v = self.velocities(states);
+        let masses = [self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b];
         let [nx, ny] = self.normal;
         let (tx, ty) = (ny, -nx);
         let zero = f64x2::ZERO;
@@ -202,6 +177,7 @@ impl ContactPair {
             let bias = speculative.select(s * inv_h, soft_bias);
             let mass_scale = speculative.select(one, mass_scale);
             let impulse_scale = speculative.select(zero, impulse_scale);
+            let [vax, vay, wa, vbx, vby, wb] = v;
             let dvx = (vbx + -wb * rby) - (vax + -wa * ray);
             let dvy = (vby + wb * rbx) - (vay + wa * rax);
             let vn = dvx * nx + dvy * ny;
@@ -211,37 +187,25 @@ impl ContactPair {
             let impulse = new - cp.normal_impulse;
             cp.normal_impulse = new;
             cp.max_normal_impulse = cp.max_normal_impulse.max(impulse);
-            let (px, py) = (impulse * nx, impulse * ny);
-            vax -= ma * px;
-            vay -= ma * py;
-            wa -= ia * (rax * py - ray * px);
-            vbx += mb * px;
-            vby += mb * py;
-            wb += ib * (rbx * py - rby * px);
+            let p = [impulse * nx, impulse * ny];
+            apply_impulse(&mut v, masses, cp.anchor_a, cp.anchor_b, p);
         }
         for cp in &mut self.points {
             let [rax, ray] = cp.anchor_a;
             let [rbx, rby] = cp.anchor_b;
+            let [vax, vay, wa, vbx, vby, wb] = v;
             let dvx = (vbx + -wb * rby) - (vax + -wa * ray);
             let dvy = (vby + wb * rbx) - (vay + wa * rax);
             let vt = dvx * tx + dvy * ty;
             let impulse = -cp.tangent_mass * vt;
             let max = self.friction * cp.normal_impulse;
-            // f64::clamp: below the minimum, then above the maximum.
-            let new = cp.tangent_impulse + impulse;
-            let new = new.simd_lt(-max).select(-max, new);
-            let new = new.simd_gt(max).select(max, new);
+            let new = clamp(cp.tangent_impulse + impulse, -max, max);
             let impulse = new - cp.tangent_impulse;
             cp.tangent_impulse = new;
-            let (px, py) = (impulse * tx, impulse * ty);
-            vax -= ma * px;
-            vay -= ma * py;
-            wa -= ia * (rax * py - ray * px);
-            vbx += mb * px;
-            vby += mb * py;
-            wb += ib * (rbx * py - rby * px);
+            let p = [impulse * tx, impulse * ty];
+            apply_impulse(&mut v, masses, cp.anchor_a, cp.anchor_b, p);
         }
-        self.store_velocities(states, [vax, vay, wa, vbx, vby, wb]);
+        self.bodies.store(states, v);
     }
 }
 

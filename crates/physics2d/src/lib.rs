@@ -56,6 +56,7 @@ mod contact_solver;
 mod error;
 mod id;
 mod joint;
+mod lanes;
 mod levels;
 mod math;
 mod query;

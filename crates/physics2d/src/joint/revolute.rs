@@ -18,6 +18,8 @@
 use glam::DVec2;
 use wide::f64x2;
 
+use crate::lanes::{Gathered, PairBodies, apply_impulse, clamp, lanes, rotate};
+
 use crate::math::{Rot, cross, cross_sv, solve22};
 use crate::softness::Softness;
 use crate::solver::{BodyState, StepContext, state_pair};
@@ -372,8 +374,7 @@ fn point_constraint(
 /// moving body give bit for bit the results of solving them one after the other).
 #[derive(Clone, Copy, Debug)]
 struct PointLanes {
-    body_a: [u32; 2],
-    body_b: [u32; 2],
+    bodies: PairBodies,
     anchor_a: [f64x2; 2],
     anchor_b: [f64x2; 2],
     delta_center: [f64x2; 2],
@@ -385,31 +386,13 @@ struct PointLanes {
     linear: [f64x2; 2],
 }
 
-/// The two lanes' body states, gathered: velocities, angles, rotations and displacements
-/// since the step began.
-#[derive(Clone, Copy, Debug)]
-struct Gathered {
-    va: [f64x2; 2],
-    wa: f64x2,
-    vb: [f64x2; 2],
-    wb: f64x2,
-    /// `sb.da - sa.da` (rad).
-    dda: f64x2,
-    qa: [f64x2; 2],
-    qb: [f64x2; 2],
-    /// `sb.dp - sa.dp` (m).
-    dp: [f64x2; 2],
-}
-
-fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {
-    f64x2::new([f(0), f(1)])
-}
-
 impl PointLanes {
     fn new(j: [&RevoluteJoint; 2], bodies: [[u32; 2]; 2]) -> PointLanes {
         PointLanes {
-            body_a: [bodies[0][0], bodies[1][0]],
-            body_b: [bodies[0][1], bodies[1][1]],
+            bodies: PairBodies {
+                a: [bodies[0][0], bodies[1][0]],
+                b: [bodies[0][1], bodies[1][1]],
+            },
             anchor_a: [lanes(|k| j[k].anchor_a.x), lanes(|k| j[k].anchor_a.y)],
             anchor_b: [lanes(|k| j[k].anchor_b.x), lanes(|k| j[k].anchor_b.y)],
             delta_center: [
@@ -431,44 +414,9 @@ impl PointLanes {
         DVec2::new(self.linear[0].to_array()[k], self.linear[1].to_array()[k])
     }
 
-    fn gather(&self, states: &[BodyState]) -> Gathered {
-        let sa = [
-            &states[self.body_a[0] as usize],
-            &states[self.body_a[1] as usize],
-        ];
-        let sb = [
-            &states[self.body_b[0] as usize],
-            &states[self.body_b[1] as usize],
-        ];
-        Gathered {
-            va: [lanes(|k| sa[k].v.x), lanes(|k| sa[k].v.y)],
-            wa: lanes(|k| sa[k].w),
-            vb: [lanes(|k| sb[k].v.x), lanes(|k| sb[k].v.y)],
-            wb: lanes(|k| sb[k].w),
-            dda: lanes(|k| sb[k].da) - lanes(|k| sa[k].da),
-            qa: [lanes(|k| sa[k].dq.c), lanes(|k| sa[k].dq.s)],
-            qb: [lanes(|k| sb[k].dq.c), lanes(|k| sb[k].dq.s)],
-            dp: [
-                lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x),
-                lanes(|k| sb[k].dp.y) - lanes(|k| sa[k].dp.y),
-            ],
-        }
-    }
-
-    /// Writes the two lanes' velocities `[va.x, va.y, wa, vb.x, vb.y, wb]` back.
-    fn store(&self, states: &mut [BodyState], v: [f64x2; 6]) {
-        let v = v.map(f64x2::to_array);
-        for k in 0..2 {
-            let a = &mut states[self.body_a[k] as usize];
-            (a.v.x, a.v.y, a.w) = (v[0][k], v[1][k], v[2][k]);
-            let b = &mut states[self.body_b[k] as usize];
-            (b.v.x, b.v.y, b.w) = (v[3][k], v[4][k], v[5][k]);
-        }
-    }
-
     /// The warm start with angular impulse `axial` (N m s) from the joint's other rows.
     fn warm_start(&self, states: &mut [BodyState], axial: f64x2) {
-        let g = self.gather(states);
+        let g = self.bodies.gather(states);
         let (rax, ray) = rotate(g.qa, self.anchor_a);
         let (rbx, rby) = rotate(g.qb, self.anchor_b);
         let [lx, ly] = self.linear;
@@ -480,7 +428,7 @@ impl PointLanes {
             g.vb[1] + self.inv_mass_b * ly,
             g.wb + self.inv_i_b * ((rbx * ly - rby * lx) + axial),
         ];
-        self.store(states, v);
+        self.bodies.store(states, v);
     }
 
     /// The point rows on the gathered states, with angular velocities `(wa, wb)` after the
@@ -529,15 +477,10 @@ impl PointLanes {
         let px = -mass_scale * x1 - impulse_scale * lx;
         let py = -mass_scale * x2 - impulse_scale * ly;
         self.linear = [lx + px, ly + py];
-        let v = [
-            vax - ma * px,
-            vay - ma * py,
-            wa - ia * (rax * py - ray * px),
-            vbx + mb * px,
-            vby + mb * py,
-            wb + ib * (rbx * py - rby * px),
-        ];
-        self.store(states, v);
+        let mut v = [vax, vay, wa, vbx, vby, wb];
+        let (ra, rb) = ([rax, ray], [rbx, rby]);
+        apply_impulse(&mut v, [ma, ia, mb, ib], ra, rb, [px, py]);
+        self.bodies.store(states, v);
     }
 }
 
@@ -620,7 +563,7 @@ impl ServoPair {
     }
 
     pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
-        let g = self.point.gather(states);
+        let g = self.point.bodies.gather(states);
         let (ia, ib) = (self.point.inv_i_a, self.point.inv_i_b);
         let (mut wa, mut wb) = (g.wa, g.wb);
         let angle = self.delta_angle + g.dda;
@@ -674,17 +617,4 @@ impl ServoPair {
 
         self.point.solve(states, &g, (wa, wb), ctx, use_bias);
     }
-}
-
-/// `Rot::rotate` in both lanes: `(c x - s y, s x + c y)`.
-#[inline(always)]
-fn rotate([c, s]: [f64x2; 2], [x, y]: [f64x2; 2]) -> (f64x2, f64x2) {
-    (c * x - s * y, s * x + c * y)
-}
-
-/// `f64::clamp` in both lanes: below the minimum, then above the maximum.
-#[inline(always)]
-fn clamp(x: f64x2, min: f64x2, max: f64x2) -> f64x2 {
-    let x = x.simd_lt(min).select(min, x);
-    x.simd_gt(max).select(max, x)
 }

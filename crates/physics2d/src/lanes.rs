@@ -1,0 +1,104 @@
+//! Two f64 lanes (`wide::f64x2`, x86-64's SSE2 baseline) for the paired rows of
+//! `contact_pairs.rs` and `joint/revolute.rs`: gathering two constraints' body states into
+//! lanes and scattering the velocities back. Lane k always belongs to constraint k.
+
+use wide::f64x2;
+
+use crate::solver::BodyState;
+
+/// The lanes `[f(0), f(1)]`.
+#[inline(always)]
+pub(crate) fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {
+    f64x2::new([f(0), f(1)])
+}
+
+/// Two constraints' body states, gathered: velocities, and the displacements, rotations and
+/// angles since the step began.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Gathered {
+    /// Velocities of the A bodies (m/s).
+    pub va: [f64x2; 2],
+    /// Angular velocities of the A bodies (rad/s).
+    pub wa: f64x2,
+    pub vb: [f64x2; 2],
+    pub wb: f64x2,
+    /// `dp_b - dp_a` (m).
+    pub dp: [f64x2; 2],
+    /// `(c, s)` of the A bodies' rotations since the step began.
+    pub qa: [f64x2; 2],
+    pub qb: [f64x2; 2],
+    /// `da_b - da_a` (rad).
+    pub dda: f64x2,
+}
+
+/// The body slots of a pair of constraints: A and B of lane 0, A and B of lane 1.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PairBodies {
+    pub a: [u32; 2],
+    pub b: [u32; 2],
+}
+
+impl PairBodies {
+    pub(crate) fn gather(&self, states: &[BodyState]) -> Gathered {
+        let sa = [&states[self.a[0] as usize], &states[self.a[1] as usize]];
+        let sb = [&states[self.b[0] as usize], &states[self.b[1] as usize]];
+        Gathered {
+            va: [lanes(|k| sa[k].v.x), lanes(|k| sa[k].v.y)],
+            wa: lanes(|k| sa[k].w),
+            vb: [lanes(|k| sb[k].v.x), lanes(|k| sb[k].v.y)],
+            wb: lanes(|k| sb[k].w),
+            dp: [
+                lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x),
+                lanes(|k| sb[k].dp.y) - lanes(|k| sa[k].dp.y),
+            ],
+            qa: [lanes(|k| sa[k].dq.c), lanes(|k| sa[k].dq.s)],
+            qb: [lanes(|k| sb[k].dq.c), lanes(|k| sb[k].dq.s)],
+            dda: lanes(|k| sb[k].da) - lanes(|k| sa[k].da),
+        }
+    }
+
+    /// Writes the velocities `[va.x, va.y, wa, vb.x, vb.y, wb]` back, lane by lane. Two lanes
+    /// may share only a static body, whose velocity both leave at zero.
+    pub(crate) fn store(&self, states: &mut [BodyState], v: [f64x2; 6]) {
+        let v = v.map(f64x2::to_array);
+        for k in 0..2 {
+            let a = &mut states[self.a[k] as usize];
+            (a.v.x, a.v.y, a.w) = (v[0][k], v[1][k], v[2][k]);
+            let b = &mut states[self.b[k] as usize];
+            (b.v.x, b.v.y, b.w) = (v[3][k], v[4][k], v[5][k]);
+        }
+    }
+}
+
+/// `Rot::rotate` in both lanes: `(c x - s y, s x + c y)`.
+#[inline(always)]
+pub(crate) fn rotate([c, s]: [f64x2; 2], [x, y]: [f64x2; 2]) -> (f64x2, f64x2) {
+    (c * x - s * y, s * x + c * y)
+}
+
+/// `f64::clamp` in both lanes: below the minimum, then above the maximum.
+#[inline(always)]
+pub(crate) fn clamp(x: f64x2, min: f64x2, max: f64x2) -> f64x2 {
+    let x = x.simd_lt(min).select(min, x);
+    x.simd_gt(max).select(max, x)
+}
+
+/// Applies the impulse `p` (N s, world axes) at anchors `ra` and `rb` (m) to the velocities
+/// `v = [va.x, va.y, wa, vb.x, vb.y, wb]`, with inverse masses and inertias
+/// `[ma, ia, mb, ib]`: A gets `-p`, B gets `+p` (the scalar rows' `va -= ma * p`,
+/// `wa -= ia * cross(ra, p)`, ...).
+#[inline(always)]
+pub(crate) fn apply_impulse(
+    v: &mut [f64x2; 6],
+    [ma, ia, mb, ib]: [f64x2; 4],
+    [rax, ray]: [f64x2; 2],
+    [rbx, rby]: [f64x2; 2],
+    [px, py]: [f64x2; 2],
+) {
+    v[0] -= ma * px;
+    v[1] -= ma * py;
+    v[2] -= ia * (rax * py - ray * px);
+    v[3] += mb * px;
+    v[4] += mb * py;
+    v[5] += ib * (rbx * py - rby * px);
+}
