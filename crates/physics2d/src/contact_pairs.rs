@@ -2,7 +2,7 @@
 //! x86-64's SSE2 baseline), with results bit for bit equal to solving them one after the other.
 //!
 //! [`ContactRows::schedule`] sorts the constraints by dependency level ([`Levels`]) and pairs
-//! the two-point ones within each level. The lanes do exactly the scalar [`ContactConstraint`]
+//! those of equal point count within each level. The lanes do exactly the scalar [`ContactConstraint`]
 //! rows' arithmetic, operation for operation (no fused multiply-add, the same expression trees,
 //! selects where the scalar code branches), so a pair's results are those of its two
 //! constraints solved alone, and the whole solve's those of the sequence.
@@ -27,9 +27,10 @@ struct PairPoint {
     tangent_mass: f64x2,
 }
 
-/// Two two-point contact constraints that share no moving body, in structure-of-arrays form.
+/// Two contact constraints of `N` points each that share no moving body, in
+/// structure-of-arrays form.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct ContactPair {
+pub(crate) struct ContactPair<const N: usize> {
     /// The two constraints' slots in the solver's constraint array.
     constraints: [u32; 2],
     bodies: PairBodies,
@@ -40,14 +41,16 @@ pub(crate) struct ContactPair {
     inv_i_a: f64x2,
     inv_mass_b: f64x2,
     inv_i_b: f64x2,
-    points: [PairPoint; 2],
+    points: [PairPoint; N],
 }
 
 /// One entry of the contact solve order.
 #[derive(Clone, Copy, Debug)]
 enum ContactRow {
-    /// A [`ContactPair`] (index into [`ContactRows::pairs`]).
-    Pair(u32),
+    /// A pair of one-point constraints (index into [`ContactRows::ones`]).
+    Ones(u32),
+    /// A pair of two-point constraints (index into [`ContactRows::twos`]).
+    Twos(u32),
     /// A constraint solved alone (index into the constraint array).
     Single(u32),
 }
@@ -56,12 +59,13 @@ enum ContactRow {
 #[derive(Debug, Default)]
 pub(crate) struct ContactRows {
     order: Vec<ContactRow>,
-    pairs: Vec<ContactPair>,
+    ones: Vec<ContactPair<1>>,
+    twos: Vec<ContactPair<2>>,
     levels: Levels,
 }
 
-impl ContactPair {
-    fn new(constraints: &[ContactConstraint], i: u32, j: u32) -> ContactPair {
+impl<const N: usize> ContactPair<N> {
+    fn new(constraints: &[ContactConstraint], i: u32, j: u32) -> ContactPair<N> {
         let c = [&constraints[i as usize], &constraints[j as usize]];
         let point = |p: usize| {
             let q = |k: usize| &c[k].points[p];
@@ -93,7 +97,7 @@ impl ContactPair {
             inv_i_a: lanes(|k| c[k].inv_i_a),
             inv_mass_b: lanes(|k| c[k].inv_mass_b),
             inv_i_b: lanes(|k| c[k].inv_i_b),
-            points: [point(0), point(1)],
+            points: std::array::from_fn(point),
         }
     }
 
@@ -210,7 +214,7 @@ impl ContactPair {
 }
 
 impl ContactRows {
-    /// Orders `constraints` by level and pairs the two-point ones within each level (when
+    /// Orders `constraints` by level and pairs those of equal point count within each level (when
     /// `pairing`; otherwise keeps them in sequence); `fixed` as for [`Levels::sort`].
     pub(crate) fn schedule(
         &mut self,
@@ -219,9 +223,10 @@ impl ContactRows {
         pairing: bool,
     ) {
         self.order.clear();
-        self.pairs.clear();
-        // Fewer than two two-point constraints (circles, one foot): the order as it is.
-        if !pairing || constraints.iter().filter(|c| c.count == 2).nth(1).is_none() {
+        self.ones.clear();
+        self.twos.clear();
+        // Fewer than two constraints: the order as it is.
+        if !pairing || constraints.len() < 2 {
             self.order
                 .extend((0..constraints.len() as u32).map(ContactRow::Single));
             return;
@@ -229,27 +234,32 @@ impl ContactRows {
         self.levels
             .sort(constraints.iter().map(|c| [c.body_a, c.body_b]), fixed);
         for members in self.levels.each() {
-            let mut waiting: Option<u32> = None;
+            // The constraint waiting for a partner, by point count.
+            let mut waiting: [Option<u32>; 2] = [None, None];
             for &i in members {
-                if constraints[i as usize].count != 2 {
-                    self.order.push(ContactRow::Single(i));
-                } else if let Some(first) = waiting.take() {
-                    self.order.push(ContactRow::Pair(self.pairs.len() as u32));
-                    self.pairs.push(ContactPair::new(constraints, first, i));
-                } else {
-                    waiting = Some(i);
+                let count = constraints[i as usize].count;
+                match waiting[count - 1].take() {
+                    None => waiting[count - 1] = Some(i),
+                    Some(first) if count == 1 => {
+                        self.order.push(ContactRow::Ones(self.ones.len() as u32));
+                        self.ones.push(ContactPair::new(constraints, first, i));
+                    }
+                    Some(first) => {
+                        self.order.push(ContactRow::Twos(self.twos.len() as u32));
+                        self.twos.push(ContactPair::new(constraints, first, i));
+                    }
                 }
             }
-            if let Some(i) = waiting {
-                self.order.push(ContactRow::Single(i));
-            }
+            self.order
+                .extend(waiting.into_iter().flatten().map(ContactRow::Single));
         }
     }
 
     pub(crate) fn warm_start(&self, constraints: &[ContactConstraint], states: &mut [BodyState]) {
         for row in &self.order {
             match *row {
-                ContactRow::Pair(p) => self.pairs[p as usize].warm_start(states),
+                ContactRow::Ones(p) => self.ones[p as usize].warm_start(states),
+                ContactRow::Twos(p) => self.twos[p as usize].warm_start(states),
                 ContactRow::Single(i) => constraints[i as usize].warm_start(states),
             }
         }
@@ -264,21 +274,25 @@ impl ContactRows {
     ) {
         for row in &self.order {
             match *row {
-                ContactRow::Pair(p) => self.pairs[p as usize].solve(states, ctx, use_bias),
+                ContactRow::Ones(p) => self.ones[p as usize].solve(states, ctx, use_bias),
+                ContactRow::Twos(p) => self.twos[p as usize].solve(states, ctx, use_bias),
                 ContactRow::Single(i) => constraints[i as usize].solve(states, ctx, use_bias),
             }
         }
     }
 
-    /// How many pairs this step's schedule formed.
+    /// How many pairs of one-point and of two-point constraints this step's schedule formed.
     #[cfg(test)]
-    pub(crate) fn pair_count(&self) -> usize {
-        self.pairs.len()
+    pub(crate) fn pair_counts(&self) -> (usize, usize) {
+        (self.ones.len(), self.twos.len())
     }
 
     /// Writes the pairs' impulses back into their constraints (for restitution and storing).
     pub(crate) fn unpack(&self, constraints: &mut [ContactConstraint]) {
-        for p in &self.pairs {
+        for p in &self.ones {
+            p.unpack(constraints);
+        }
+        for p in &self.twos {
             p.unpack(constraints);
         }
     }

@@ -446,10 +446,10 @@ mod tests {
     use crate::{World, WorldDef};
 
     /// Steps `scene` with the paired lanes and strictly in sequence; returns both state hashes
-    /// and the most pairs (contact, joint) seen in a step.
-    fn both_ways(scene: &Scene, hz: f64, substeps: u32, steps: usize) -> (u64, u64, usize, usize) {
+    /// and the most pairs (one-point contacts, two-point contacts, joints) seen in a step.
+    fn both_ways(scene: &Scene, hz: f64, substeps: u32, steps: usize) -> (u64, u64, [usize; 3]) {
         let mut hashes = [0; 2];
-        let mut most = (0, 0);
+        let mut most = [0; 3];
         for (k, sequential) in [false, true].into_iter().enumerate() {
             let mut world = World::new(WorldDef {
                 substeps,
@@ -460,12 +460,15 @@ mod tests {
             world.solver.sequential = sequential;
             for _ in 0..steps {
                 world.step(1.0 / hz).expect("step");
-                most.0 = most.0.max(world.solver.contact_rows.pair_count());
-                most.1 = most.1.max(world.solver.joint_rows.servo_pairs.len());
+                let (ones, twos) = world.solver.contact_rows.pair_counts();
+                let joints = world.solver.joint_rows.servo_pairs.len();
+                for (m, n) in most.iter_mut().zip([ones, twos, joints]) {
+                    *m = (*m).max(n);
+                }
             }
             hashes[k] = world.state_hash();
         }
-        (hashes[0], hashes[1], most.0, most.1)
+        (hashes[0], hashes[1], most)
     }
 
     #[test]
@@ -480,16 +483,20 @@ mod tests {
         let mut pile = Scene::default();
         pile.ragdoll_pile(4);
         // (The pile's ragdolls are limp: no servos to pair.)
+        let mut formed = [0; 3];
         for (name, scene, hz, substeps, servos) in [
             ("pyramid", &stack, 60.0, 4, false),
             ("ragdolls", &ragdolls, 480.0, 2, true),
             ("pile", &pile, 60.0, 4, false),
         ] {
-            let (paired, sequential, contact_pairs, joint_pairs) =
-                both_ways(scene, hz, substeps, 240);
+            let (paired, sequential, most) = both_ways(scene, hz, substeps, 240);
             assert_eq!(paired, sequential, "{name}: lanes differ from the sequence");
-            assert!(contact_pairs > 0, "{name}: no contact pairs were formed");
-            assert_eq!(joint_pairs > 0, servos, "{name}: joint pairs {joint_pairs}");
+            assert_eq!(most[2] > 0, servos, "{name}: joint pairs {}", most[2]);
+            for (f, m) in formed.iter_mut().zip(most) {
+                *f += m;
+            }
         }
+        // Every kind of pair was exercised.
+        assert!(formed.iter().all(|&f| f > 0), "pairs formed: {formed:?}");
     }
 }
