@@ -7,6 +7,10 @@
 //! (contact softness, push-out speed capped). Friction rows are rigid and bounded by
 //! `friction * normal impulse`. The relax pass repeats the rows without bias; restitution
 //! runs once after the sub-steps for points that approached faster than the threshold.
+//!
+//! `contact_pairs.rs` runs the same warm start and rows for two constraints at a time, one per
+//! SIMD lane, operation for operation: a change to the arithmetic here must be made there too
+//! (`solver::tests::paired_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
 
 use glam::DVec2;
 

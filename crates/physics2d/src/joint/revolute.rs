@@ -14,6 +14,11 @@
 //!   speculative (`bias = C / h`) while inactive, impulses one-sided.
 //!
 //! Row order, as Box2D: servo, motor, limits, point.
+//!
+//! [`ServoPair`] runs the warm start and the servo, limit and point rows of two joints at a
+//! time, one per SIMD lane, operation for operation: a change to the arithmetic of
+//! [`RevoluteJoint::solve`] or `point_constraint` must be made there too
+//! (`solver::tests::paired_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
 
 use glam::DVec2;
 use wide::f64x2;
