@@ -2,10 +2,10 @@
 //! x86-64's SSE2 baseline), with results bit for bit equal to solving them one after the other.
 //!
 //! [`ContactRows::schedule`] sorts the constraints by dependency level ([`Levels`]) and pairs
-//! those of equal point count within each level. The lanes do exactly the scalar [`ContactConstraint`]
-//! rows' arithmetic, operation for operation (no fused multiply-add, the same expression trees,
-//! selects where the scalar code branches), so a pair's results are those of its two
-//! constraints solved alone, and the whole solve's those of the sequence.
+//! those of equal point count within each level. The lanes do exactly the scalar
+//! [`ContactConstraint`] rows' arithmetic, operation for operation (no fused multiply-add, the
+//! same expression trees, selects where the scalar code branches), so a pair's results are
+//! those of its two constraints solved alone, and the whole solve's those of the sequence.
 
 use wide::f64x2;
 
@@ -149,7 +149,8 @@ impl<const N: usize> ContactPair<N> {
         self.bodies.store(states, v);
     }
 
-    /// [`ContactConstraint::solve`] in both lanes.
+    /// [`ContactConstraint::solve`] in both lanes. (Its own loads, not `PairBodies::gather`,
+    /// which also loads the angles: that version measured 9 % slower on the pyramid.)
     fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
         let (sa, sb) = self.states(states);
         let dpx = lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x);

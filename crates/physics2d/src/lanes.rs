@@ -20,12 +20,15 @@ pub(crate) struct Gathered {
     pub va: [f64x2; 2],
     /// Angular velocities of the A bodies (rad/s).
     pub wa: f64x2,
+    /// Velocities of the B bodies (m/s).
     pub vb: [f64x2; 2],
+    /// Angular velocities of the B bodies (rad/s).
     pub wb: f64x2,
     /// `dp_b - dp_a` (m).
     pub dp: [f64x2; 2],
     /// `(c, s)` of the A bodies' rotations since the step began.
     pub qa: [f64x2; 2],
+    /// `(c, s)` of the B bodies' rotations since the step began.
     pub qb: [f64x2; 2],
     /// `da_b - da_a` (rad).
     pub dda: f64x2,
@@ -34,7 +37,9 @@ pub(crate) struct Gathered {
 /// The body slots of a pair of constraints: A and B of lane 0, A and B of lane 1.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct PairBodies {
+    /// Body A's slot of each lane.
     pub a: [u32; 2],
+    /// Body B's slot of each lane.
     pub b: [u32; 2],
 }
 

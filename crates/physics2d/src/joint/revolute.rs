@@ -375,8 +375,8 @@ fn point_constraint(
 
 /// The point constraint of two revolute joints side by side, one per f64 lane (lane k from
 /// joint k): [`ServoPair`]'s last rows, operation for operation the scalar `point_constraint`
-/// and warm start (see `levels` for why two joints that share no
-/// moving body give bit for bit the results of solving them one after the other).
+/// and warm start (see `levels` for why two joints that share no moving body give bit for bit
+/// the results of solving them one after the other).
 #[derive(Clone, Copy, Debug)]
 struct PointLanes {
     bodies: PairBodies,
