@@ -10,7 +10,9 @@
 use wide::f64x2;
 
 use crate::contact_solver::ContactConstraint;
-use crate::lanes::{PairBodies, apply_impulse, clamp, lanes};
+use crate::lanes::{
+    PairBodies, apply_impulse, clamp, lanes, mass_lanes, softness_lanes, vec_lanes,
+};
 use crate::levels::Levels;
 use crate::solver::{BodyState, StepContext};
 
@@ -37,10 +39,8 @@ pub(crate) struct ContactPair<const N: usize> {
     normal: [f64x2; 2],
     friction: f64x2,
     softness: [f64x2; 3],
-    inv_mass_a: f64x2,
-    inv_i_a: f64x2,
-    inv_mass_b: f64x2,
-    inv_i_b: f64x2,
+    /// `[ma, ia, mb, ib]`: inverse masses (1/kg) and inertias (1/(kg m^2)).
+    masses: [f64x2; 4],
     points: [PairPoint; N],
 }
 
@@ -70,8 +70,8 @@ impl<const N: usize> ContactPair<N> {
         let point = |p: usize| {
             let q = |k: usize| &c[k].points[p];
             PairPoint {
-                anchor_a: [lanes(|k| q(k).anchor_a.x), lanes(|k| q(k).anchor_a.y)],
-                anchor_b: [lanes(|k| q(k).anchor_b.x), lanes(|k| q(k).anchor_b.y)],
+                anchor_a: vec_lanes(|k| q(k).anchor_a),
+                anchor_b: vec_lanes(|k| q(k).anchor_b),
                 base_separation: lanes(|k| q(k).base_separation),
                 normal_impulse: lanes(|k| q(k).normal_impulse),
                 tangent_impulse: lanes(|k| q(k).tangent_impulse),
@@ -86,17 +86,10 @@ impl<const N: usize> ContactPair<N> {
                 a: [c[0].body_a, c[1].body_a],
                 b: [c[0].body_b, c[1].body_b],
             },
-            normal: [lanes(|k| c[k].normal.x), lanes(|k| c[k].normal.y)],
+            normal: vec_lanes(|k| c[k].normal),
             friction: lanes(|k| c[k].friction),
-            softness: [
-                lanes(|k| c[k].softness.bias_rate),
-                lanes(|k| c[k].softness.mass_scale),
-                lanes(|k| c[k].softness.impulse_scale),
-            ],
-            inv_mass_a: lanes(|k| c[k].inv_mass_a),
-            inv_i_a: lanes(|k| c[k].inv_i_a),
-            inv_mass_b: lanes(|k| c[k].inv_mass_b),
-            inv_i_b: lanes(|k| c[k].inv_i_b),
+            softness: softness_lanes(|k| c[k].softness),
+            masses: mass_lanes(|k| [c[k].inv_mass_a, c[k].inv_i_a, c[k].inv_mass_b, c[k].inv_i_b]),
             points: std::array::from_fn(point),
         }
     }
@@ -138,7 +131,7 @@ impl<const N: usize> ContactPair<N> {
     /// [`ContactConstraint::warm_start`] in both lanes.
     fn warm_start(&self, states: &mut [BodyState]) {
         let mut v = self.velocities(states);
-        let masses = [self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b];
+        let masses = self.masses;
         let [nx, ny] = self.normal;
         let (tx, ty) = (ny, -nx);
         for cp in &self.points {
@@ -158,7 +151,7 @@ impl<const N: usize> ContactPair<N> {
         let (qac, qas) = (lanes(|k| sa[k].dq.c), lanes(|k| sa[k].dq.s));
         let (qbc, qbs) = (lanes(|k| sb[k].dq.c), lanes(|k| sb[k].dq.s));
         let mut v = self.velocities(states);
-        let masses = [self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b];
+        let masses = self.masses;
         let [nx, ny] = self.normal;
         let (tx, ty) = (ny, -nx);
         let zero = f64x2::ZERO;

@@ -2,14 +2,39 @@
 //! `contact_pairs.rs` and `joint/revolute.rs`: gathering two constraints' body states into
 //! lanes and scattering the velocities back. Lane k always belongs to constraint k.
 
+use glam::DVec2;
 use wide::f64x2;
 
+use crate::softness::Softness;
 use crate::solver::BodyState;
 
 /// The lanes `[f(0), f(1)]`.
 #[inline(always)]
 pub(crate) fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {
     f64x2::new([f(0), f(1)])
+}
+
+/// A vector's lanes: `[x, y]`, each `[f(0), f(1)]`.
+#[inline(always)]
+pub(crate) fn vec_lanes(f: impl Fn(usize) -> DVec2) -> [f64x2; 2] {
+    [lanes(|k| f(k).x), lanes(|k| f(k).y)]
+}
+
+/// Inverse masses and inertias in lanes, `[ma, ia, mb, ib]` (1/kg, 1/(kg m^2)): the order
+/// [`apply_impulse`] takes them in. `f(k)` gives constraint k's, in that order.
+#[inline(always)]
+pub(crate) fn mass_lanes(f: impl Fn(usize) -> [f64; 4]) -> [f64x2; 4] {
+    std::array::from_fn(|i| lanes(|k| f(k)[i]))
+}
+
+/// A soft row's coefficients in lanes: `[bias_rate, mass_scale, impulse_scale]`.
+#[inline(always)]
+pub(crate) fn softness_lanes(f: impl Fn(usize) -> Softness) -> [f64x2; 3] {
+    [
+        lanes(|k| f(k).bias_rate),
+        lanes(|k| f(k).mass_scale),
+        lanes(|k| f(k).impulse_scale),
+    ]
 }
 
 /// Two constraints' body states, gathered: velocities, and the displacements, rotations and

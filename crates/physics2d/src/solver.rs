@@ -7,7 +7,9 @@ use glam::DVec2;
 use crate::body::BodyType;
 use crate::contact_pairs::ContactRows;
 use crate::contact_solver::{ContactBody, ContactConstraint};
-use crate::joint::{BodyFrame, JointKind, JointRecord, NO_BODY, PointRow, ServoPair};
+use crate::joint::{
+    BodyFrame, JointKind, JointRecord, NO_BODY, PointRow, RevoluteJoint, ServoPair,
+};
 use crate::levels::Levels;
 use crate::math::Rot;
 use crate::softness::Softness;
@@ -111,10 +113,11 @@ pub(crate) struct JointRows {
 
 impl JointRows {
     /// Sorts the rows (built in joint order) by level and pairs, within each level, the
-    /// servoed joints [`ServoPair`] can solve; `fixed` as for [`Levels::sort`]. Plain joints are
-    /// not paired: for a grid's 20 000 the schedule and the jumps through memory it makes cost
-    /// more than the second lane saves (measured: 13 % slower).
-    fn schedule(&mut self, joints: &[JointRecord], fixed: &[bool]) {
+    /// servoed joints [`ServoPair`] can solve (when `pairing`; otherwise leaves joint order);
+    /// `fixed` as for [`Levels::sort`]. Plain joints are not paired: for a grid's 20 000 the
+    /// schedule and the jumps through memory it makes cost more than the second lane saves
+    /// (measured: 13 % slower).
+    fn schedule(&mut self, joints: &[JointRecord], fixed: &[bool], pairing: bool) {
         let JointRows {
             order,
             points,
@@ -123,13 +126,19 @@ impl JointRows {
             scratch,
         } = self;
         servo_pairs.clear();
-        let servo_pairable = |j: u32| {
-            let r = &joints[j as usize];
-            r.body_a != NO_BODY && matches!(&r.kind, JointKind::Revolute(rj) if rj.is_pairable())
+        // The joint in slot `j` if a servo pair can take it.
+        let servo_joint = |j: u32| match &joints[j as usize] {
+            JointRecord {
+                body_a,
+                kind: JointKind::Revolute(r),
+                ..
+            } if *body_a != NO_BODY && r.is_pairable() => Some(r),
+            _ => None,
         };
+        let pairable =
+            |row: &JointRow| matches!(*row, JointRow::Record(j) if servo_joint(j).is_some());
         // Nothing to pair: joint order is a valid order.
-        let pairable = |row: &JointRow| matches!(*row, JointRow::Record(j) if servo_pairable(j));
-        if order.iter().filter(|row| pairable(row)).nth(1).is_none() {
+        if !pairing || order.iter().filter(|row| pairable(row)).nth(1).is_none() {
             return;
         }
         let record_bodies = |j: u32| {
@@ -140,34 +149,38 @@ impl JointRows {
             order.iter().map(|row| match *row {
                 JointRow::Point(k) => points[k as usize].bodies(),
                 JointRow::Record(j) => record_bodies(j),
+                // Not yet formed: the order comes from prepare, in joint order.
                 JointRow::ServoPair(_) => [NO_BODY, NO_BODY],
             }),
             fixed,
         );
         scratch.clear();
         for members in levels.each() {
-            let mut servo: Option<u32> = None;
+            // A pairable joint of this level waiting for a partner.
+            let mut waiting: Option<(u32, &RevoluteJoint)> = None;
             for &i in members {
-                match order[i as usize] {
-                    JointRow::Record(j) if servo_pairable(j) => match servo.take() {
-                        Some(first) => {
-                            if let (JointKind::Revolute(a), JointKind::Revolute(b)) =
-                                (&joints[first as usize].kind, &joints[j as usize].kind)
-                            {
-                                scratch.push(JointRow::ServoPair(servo_pairs.len() as u32));
-                                servo_pairs.push(ServoPair::new(
-                                    [a, b],
-                                    [first, j],
-                                    [record_bodies(first), record_bodies(j)],
-                                ));
-                            }
-                        }
-                        None => servo = Some(j),
-                    },
-                    row => scratch.push(row),
+                let row = order[i as usize];
+                let JointRow::Record(j) = row else {
+                    scratch.push(row);
+                    continue;
+                };
+                let Some(r) = servo_joint(j) else {
+                    scratch.push(row);
+                    continue;
+                };
+                match waiting.take() {
+                    Some((first, a)) => {
+                        scratch.push(JointRow::ServoPair(servo_pairs.len() as u32));
+                        servo_pairs.push(ServoPair::new(
+                            [a, r],
+                            [first, j],
+                            [record_bodies(first), record_bodies(j)],
+                        ));
+                    }
+                    None => waiting = Some((j, r)),
                 }
             }
-            scratch.extend(servo.map(JointRow::Record));
+            scratch.extend(waiting.map(|(j, _)| JointRow::Record(j)));
         }
         std::mem::swap(order, scratch);
     }
@@ -373,9 +386,7 @@ impl World {
         let pairing = !solver.sequential;
         #[cfg(not(test))]
         let pairing = true;
-        if pairing {
-            solver.joint_rows.schedule(joints, &solver.fixed);
-        }
+        solver.joint_rows.schedule(joints, &solver.fixed, pairing);
         solver
             .contact_rows
             .schedule(&solver.constraints, &solver.fixed, pairing);

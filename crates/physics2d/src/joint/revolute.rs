@@ -23,7 +23,10 @@
 use glam::DVec2;
 use wide::f64x2;
 
-use crate::lanes::{Gathered, PairBodies, apply_impulse, clamp, lanes, rotate};
+use crate::lanes::{
+    Gathered, PairBodies, apply_impulse, clamp, lanes, mass_lanes, rotate, softness_lanes,
+    vec_lanes,
+};
 
 use crate::math::{Rot, cross, cross_sv, solve22};
 use crate::softness::Softness;
@@ -383,10 +386,8 @@ struct PointLanes {
     anchor_a: [f64x2; 2],
     anchor_b: [f64x2; 2],
     delta_center: [f64x2; 2],
-    inv_mass_a: f64x2,
-    inv_mass_b: f64x2,
-    inv_i_a: f64x2,
-    inv_i_b: f64x2,
+    /// `[ma, ia, mb, ib]`: inverse masses (1/kg) and inertias (1/(kg m^2)).
+    masses: [f64x2; 4],
     /// Accumulated linear impulse (N s).
     linear: [f64x2; 2],
 }
@@ -398,20 +399,11 @@ impl PointLanes {
                 a: [bodies[0][0], bodies[1][0]],
                 b: [bodies[0][1], bodies[1][1]],
             },
-            anchor_a: [lanes(|k| j[k].anchor_a.x), lanes(|k| j[k].anchor_a.y)],
-            anchor_b: [lanes(|k| j[k].anchor_b.x), lanes(|k| j[k].anchor_b.y)],
-            delta_center: [
-                lanes(|k| j[k].delta_center.x),
-                lanes(|k| j[k].delta_center.y),
-            ],
-            inv_mass_a: lanes(|k| j[k].inv_mass_a),
-            inv_mass_b: lanes(|k| j[k].inv_mass_b),
-            inv_i_a: lanes(|k| j[k].inv_i_a),
-            inv_i_b: lanes(|k| j[k].inv_i_b),
-            linear: [
-                lanes(|k| j[k].impulses.linear.x),
-                lanes(|k| j[k].impulses.linear.y),
-            ],
+            anchor_a: vec_lanes(|k| j[k].anchor_a),
+            anchor_b: vec_lanes(|k| j[k].anchor_b),
+            delta_center: vec_lanes(|k| j[k].delta_center),
+            masses: mass_lanes(|k| [j[k].inv_mass_a, j[k].inv_i_a, j[k].inv_mass_b, j[k].inv_i_b]),
+            linear: vec_lanes(|k| j[k].impulses.linear),
         }
     }
 
@@ -425,13 +417,14 @@ impl PointLanes {
         let (rax, ray) = rotate(g.qa, self.anchor_a);
         let (rbx, rby) = rotate(g.qb, self.anchor_b);
         let [lx, ly] = self.linear;
+        let [ma, ia, mb, ib] = self.masses;
         let v = [
-            g.va[0] - self.inv_mass_a * lx,
-            g.va[1] - self.inv_mass_a * ly,
-            g.wa - self.inv_i_a * ((rax * ly - ray * lx) + axial),
-            g.vb[0] + self.inv_mass_b * lx,
-            g.vb[1] + self.inv_mass_b * ly,
-            g.wb + self.inv_i_b * ((rbx * ly - rby * lx) + axial),
+            g.va[0] - ma * lx,
+            g.va[1] - ma * ly,
+            g.wa - ia * ((rax * ly - ray * lx) + axial),
+            g.vb[0] + mb * lx,
+            g.vb[1] + mb * ly,
+            g.wb + ib * ((rbx * ly - rby * lx) + axial),
         ];
         self.bodies.store(states, v);
     }
@@ -446,7 +439,7 @@ impl PointLanes {
         ctx: &StepContext,
         use_bias: bool,
     ) {
-        let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
+        let [ma, ia, mb, ib] = self.masses;
         let ([vax, vay], [vbx, vby]) = (g.va, g.vb);
         let zero = f64x2::ZERO;
         let (rax, ray) = rotate(g.qa, self.anchor_a);
@@ -484,7 +477,7 @@ impl PointLanes {
         self.linear = [lx + px, ly + py];
         let mut v = [vax, vay, wa, vbx, vby, wb];
         let (ra, rb) = ([rax, ray], [rbx, rby]);
-        apply_impulse(&mut v, [ma, ia, mb, ib], ra, rb, [px, py]);
+        apply_impulse(&mut v, self.masses, ra, rb, [px, py]);
         self.bodies.store(states, v);
     }
 }
@@ -536,11 +529,7 @@ impl ServoPair {
             point: PointLanes::new(j, bodies),
             delta_angle: lanes(|k| j[k].delta_angle),
             axial_mass: lanes(|k| j[k].axial_mass),
-            servo_softness: [
-                lanes(|k| j[k].servo_softness.bias_rate),
-                lanes(|k| j[k].servo_softness.mass_scale),
-                lanes(|k| j[k].servo_softness.impulse_scale),
-            ],
+            servo_softness: softness_lanes(|k| j[k].servo_softness),
             target_angle: lanes(|k| servo(k).target_angle),
             target_rate: lanes(|k| servo(k).target_rate),
             max_torque: lanes(|k| servo(k).max_torque),
@@ -569,7 +558,7 @@ impl ServoPair {
 
     pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
         let g = self.point.bodies.gather(states);
-        let (ia, ib) = (self.point.inv_i_a, self.point.inv_i_b);
+        let [_, ia, _, ib] = self.point.masses;
         let (mut wa, mut wb) = (g.wa, g.wb);
         let angle = self.delta_angle + g.dda;
         let zero = f64x2::ZERO;
