@@ -145,8 +145,11 @@ impl World {
         for c in contacts.iter_mut() {
             let (a, b) = (c.shape_a as usize, c.shape_b as usize);
             if !shapes[a].aabb.overlaps(&shapes[b].aabb) {
-                // Farther apart than twice the speculative distance: no manifold points.
-                c.manifold = Manifold::default();
+                // Farther apart than twice the speculative distance: no manifold points. (Most
+                // such contacts had none last step either: nothing to clear.)
+                if c.manifold.count != 0 {
+                    c.manifold = Manifold::default();
+                }
                 continue;
             }
             for (s, body) in [(a, c.body_a), (b, c.body_b)] {

@@ -65,7 +65,7 @@ pub(crate) struct ContactRows {
 }
 
 impl<const N: usize> ContactPair<N> {
-    fn new(constraints: &[ContactConstraint], i: u32, j: u32) -> ContactPair<N> {
+    fn new(constraints: &[ContactConstraint], i: u32, j: u32, fixed: &[bool]) -> ContactPair<N> {
         let c = [&constraints[i as usize], &constraints[j as usize]];
         let point = |p: usize| {
             let q = |k: usize| &c[k].points[p];
@@ -82,10 +82,11 @@ impl<const N: usize> ContactPair<N> {
         };
         ContactPair {
             constraints: [i, j],
-            bodies: PairBodies {
-                a: [c[0].body_a, c[1].body_a],
-                b: [c[0].body_b, c[1].body_b],
-            },
+            bodies: PairBodies::new(
+                [c[0].body_a, c[1].body_a],
+                [c[0].body_b, c[1].body_b],
+                fixed,
+            ),
             normal: vec_lanes(|k| c[k].normal),
             friction: lanes(|k| c[k].friction),
             softness: softness_lanes(|k| c[k].softness),
@@ -236,11 +237,13 @@ impl ContactRows {
                     None => waiting[count - 1] = Some(i),
                     Some(first) if count == 1 => {
                         self.order.push(ContactRow::Ones(self.ones.len() as u32));
-                        self.ones.push(ContactPair::new(constraints, first, i));
+                        self.ones
+                            .push(ContactPair::new(constraints, first, i, fixed));
                     }
                     Some(first) => {
                         self.order.push(ContactRow::Twos(self.twos.len() as u32));
-                        self.twos.push(ContactPair::new(constraints, first, i));
+                        self.twos
+                            .push(ContactPair::new(constraints, first, i, fixed));
                     }
                 }
             }

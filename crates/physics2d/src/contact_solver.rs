@@ -47,6 +47,8 @@ pub(crate) struct ContactConstraint {
     pub inv_i_b: f64,
     pub count: usize,
     pub points: [ConstraintPoint; 2],
+    /// Whether A and B move (are not static): only those velocities are written back.
+    moves: [bool; 2],
 }
 
 /// What prepare needs of a body: centre of mass (m), velocities and inverse mass.
@@ -121,18 +123,41 @@ impl ContactConstraint {
             inv_i_b: b.inv_inertia,
             count: m.count,
             points,
+            moves: [!a.is_static, !b.is_static],
         }
     }
 
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
         let (sa, sb) = state_pair(states, self.body_a, self.body_b);
         let tangent = right_perp(self.normal);
+        let (mut va, mut wa, mut vb, mut wb) = (sa.v, sa.w, sb.v, sb.w);
         for cp in &self.points[..self.count] {
             let p = cp.normal_impulse * self.normal + cp.tangent_impulse * tangent;
-            sa.w -= self.inv_i_a * cross(cp.anchor_a, p);
-            sa.v -= self.inv_mass_a * p;
-            sb.w += self.inv_i_b * cross(cp.anchor_b, p);
-            sb.v += self.inv_mass_b * p;
+            wa -= self.inv_i_a * cross(cp.anchor_a, p);
+            va -= self.inv_mass_a * p;
+            wb += self.inv_i_b * cross(cp.anchor_b, p);
+            vb += self.inv_mass_b * p;
+        }
+        self.write_back(sa, sb, (va, wa), (vb, wb));
+    }
+
+    /// Writes the velocities of the bodies that move back (see `PairBodies::store`: a static
+    /// body's stay zero, and not writing them keeps the next ground contact from waiting).
+    #[inline(always)]
+    fn write_back(
+        &self,
+        sa: &mut BodyState,
+        sb: &mut BodyState,
+        (va, wa): (DVec2, f64),
+        (vb, wb): (DVec2, f64),
+    ) {
+        if self.moves[0] {
+            sa.v = va;
+            sa.w = wa;
+        }
+        if self.moves[1] {
+            sb.v = vb;
+            sb.w = wb;
         }
     }
 
@@ -188,10 +213,7 @@ impl ContactConstraint {
             vb += mb * p;
             wb += ib * cross(rb, p);
         }
-        sa.v = va;
-        sa.w = wa;
-        sb.v = vb;
-        sb.w = wb;
+        self.write_back(sa, sb, (va, wa), (vb, wb));
     }
 
     pub(crate) fn apply_restitution(&mut self, states: &mut [BodyState], ctx: &StepContext) {

@@ -66,9 +66,21 @@ pub(crate) struct PairBodies {
     pub a: [u32; 2],
     /// Body B's slot of each lane.
     pub b: [u32; 2],
+    /// Whether each lane's A and B move (are not fixed): only those are written back.
+    moves: [[bool; 2]; 2],
 }
 
 impl PairBodies {
+    /// Lane k joins bodies `a[k]` and `b[k]` (slots); `fixed` as for `Levels::sort`.
+    pub(crate) fn new(a: [u32; 2], b: [u32; 2], fixed: &[bool]) -> PairBodies {
+        let moves = |i: u32| !fixed[i as usize];
+        PairBodies {
+            a,
+            b,
+            moves: [a.map(moves), b.map(moves)],
+        }
+    }
+
     pub(crate) fn gather(&self, states: &[BodyState]) -> Gathered {
         let sa = [&states[self.a[0] as usize], &states[self.a[1] as usize]];
         let sb = [&states[self.b[0] as usize], &states[self.b[1] as usize]];
@@ -87,15 +99,21 @@ impl PairBodies {
         }
     }
 
-    /// Writes the velocities `[va.x, va.y, wa, vb.x, vb.y, wb]` back, lane by lane. Two lanes
-    /// may share only a static body, whose velocity both leave at zero.
+    /// Writes the velocities `[va.x, va.y, wa, vb.x, vb.y, wb]` of the moving bodies back, lane
+    /// by lane. A fixed body's velocity is zero and the rows leave it so (its inverse mass is
+    /// zero); not writing it keeps every constraint on the ground from waiting for the
+    /// previous one's store.
     pub(crate) fn store(&self, states: &mut [BodyState], v: [f64x2; 6]) {
         let v = v.map(f64x2::to_array);
         for k in 0..2 {
-            let a = &mut states[self.a[k] as usize];
-            (a.v.x, a.v.y, a.w) = (v[0][k], v[1][k], v[2][k]);
-            let b = &mut states[self.b[k] as usize];
-            (b.v.x, b.v.y, b.w) = (v[3][k], v[4][k], v[5][k]);
+            if self.moves[0][k] {
+                let a = &mut states[self.a[k] as usize];
+                (a.v.x, a.v.y, a.w) = (v[0][k], v[1][k], v[2][k]);
+            }
+            if self.moves[1][k] {
+                let b = &mut states[self.b[k] as usize];
+                (b.v.x, b.v.y, b.w) = (v[3][k], v[4][k], v[5][k]);
+            }
         }
     }
 }

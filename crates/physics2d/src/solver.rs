@@ -7,9 +7,7 @@ use glam::DVec2;
 use crate::body::BodyType;
 use crate::contact_pairs::ContactRows;
 use crate::contact_solver::{ContactBody, ContactConstraint};
-use crate::joint::{
-    BodyFrame, JointKind, JointRecord, NO_BODY, PointRow, RevoluteJoint, ServoPair,
-};
+use crate::joint::{BodyFrame, JointKind, JointRecord, NO_BODY, PointRow, ServoPair};
 use crate::levels::Levels;
 use crate::math::Rot;
 use crate::softness::Softness;
@@ -94,11 +92,72 @@ pub(crate) struct StepContext {
 /// point-row array, the slot of a joint solved from its record (servos, motors, limits and
 /// drag joints: their rows need the joint's settings anyway), or two servoed joints solved
 /// side by side (an index into the servo pairs).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum JointRow {
     Point(u32),
     Record(u32),
     ServoPair(u32),
+}
+
+/// What the joint schedule depends on, per row in joint order: the row, its two body slots and
+/// whether a servo pair could take it. With the same keys and the same fixed bodies, last
+/// step's schedule is this step's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct RowKey {
+    row: JointRow,
+    bodies: [u32; 2],
+    pairable: bool,
+}
+
+/// Last step's joint schedule, reused while the constraint graph is unchanged (a ragdoll's
+/// joints stay the same step after step; sorting them by level cost 10 % of a 100-ragdoll
+/// step).
+#[derive(Debug, Default)]
+struct JointPlan {
+    /// The rows the schedule was made for, and the fixed bodies it assumed.
+    keys: Vec<RowKey>,
+    fixed: Vec<bool>,
+    /// The scheduled order (`ServoPair(p)` for the p-th entry of `pairs`).
+    order: Vec<JointRow>,
+    /// Each servo pair's two joint slots.
+    pairs: Vec<[u32; 2]>,
+}
+
+impl JointPlan {
+    /// Sorts the rows `keys` (in joint order) by level and pairs the pairable ones within each
+    /// level; with fewer than two pairable rows, joint order is the plan.
+    fn make(&mut self, keys: &[RowKey], fixed: &[bool], levels: &mut Levels) {
+        self.keys.clear();
+        self.keys.extend_from_slice(keys);
+        self.fixed.clear();
+        self.fixed.extend_from_slice(fixed);
+        self.order.clear();
+        self.pairs.clear();
+        if keys.iter().filter(|k| k.pairable).nth(1).is_none() {
+            self.order.extend(keys.iter().map(|k| k.row));
+            return;
+        }
+        levels.sort(keys.iter().map(|k| k.bodies), fixed);
+        for members in levels.each() {
+            // A pairable joint of this level waiting for a partner.
+            let mut waiting: Option<u32> = None;
+            for &i in members {
+                let key = keys[i as usize];
+                match (key.row, key.pairable) {
+                    (JointRow::Record(j), true) => match waiting.take() {
+                        Some(first) => {
+                            self.order
+                                .push(JointRow::ServoPair(self.pairs.len() as u32));
+                            self.pairs.push([first, j]);
+                        }
+                        None => waiting = Some(j),
+                    },
+                    (row, _) => self.order.push(row),
+                }
+            }
+            self.order.extend(waiting.map(JointRow::Record));
+        }
+    }
 }
 
 /// The joints' rows for one step, in dependency-level order (see [`Levels`]).
@@ -109,14 +168,21 @@ pub(crate) struct JointRows {
     pub(crate) servo_pairs: Vec<ServoPair>,
     levels: Levels,
     scratch: Vec<JointRow>,
+    keys: Vec<RowKey>,
+    plan: JointPlan,
+    /// How many steps reused the plan (for the test that checks the reuse).
+    #[cfg(test)]
+    pub(crate) reused: usize,
 }
 
 impl JointRows {
     /// Sorts the rows (built in joint order) by level and pairs, within each level, the
     /// servoed joints [`ServoPair`] can solve (when `pairing`; otherwise leaves joint order);
-    /// `fixed` as for [`Levels::sort`]. Plain joints are not paired: for a grid's 20 000 the
-    /// schedule and the jumps through memory it makes cost more than the second lane saves
-    /// (measured: 13 % slower).
+    /// `fixed` as for [`Levels::sort`]. The sort and pairing are redone only when the rows, their
+    /// bodies, their pairability or the fixed bodies changed since the last step; the pairs are
+    /// packed from this step's prepared joints every step. Plain joints are not paired: for a
+    /// grid's 20 000 the schedule and the jumps through memory it makes cost more than the
+    /// second lane saves (measured: 13 % slower).
     fn schedule(&mut self, joints: &[JointRecord], fixed: &[bool], pairing: bool) {
         let JointRows {
             order,
@@ -124,8 +190,15 @@ impl JointRows {
             servo_pairs,
             levels,
             scratch,
+            keys,
+            plan,
+            #[cfg(test)]
+            reused,
         } = self;
         servo_pairs.clear();
+        if !pairing {
+            return;
+        }
         // The joint in slot `j` if a servo pair can take it.
         let servo_joint = |j: u32| match &joints[j as usize] {
             JointRecord {
@@ -135,52 +208,53 @@ impl JointRows {
             } if *body_a != NO_BODY && r.is_pairable() => Some(r),
             _ => None,
         };
-        let pairable =
-            |row: &JointRow| matches!(*row, JointRow::Record(j) if servo_joint(j).is_some());
-        // Nothing to pair: joint order is a valid order.
-        if !pairing || order.iter().filter(|row| pairable(row)).nth(1).is_none() {
-            return;
-        }
         let record_bodies = |j: u32| {
             let r = &joints[j as usize];
             [r.body_a, r.body_b]
         };
-        levels.sort(
-            order.iter().map(|row| match *row {
-                JointRow::Point(k) => points[k as usize].bodies(),
-                JointRow::Record(j) => record_bodies(j),
+        keys.clear();
+        keys.extend(order.iter().map(|&row| {
+            let (bodies, pairable) = match row {
+                JointRow::Point(k) => (points[k as usize].bodies(), false),
+                JointRow::Record(j) => (record_bodies(j), servo_joint(j).is_some()),
                 // Not yet formed: the order comes from prepare, in joint order.
-                JointRow::ServoPair(_) => [NO_BODY, NO_BODY],
-            }),
-            fixed,
-        );
-        scratch.clear();
-        for members in levels.each() {
-            // A pairable joint of this level waiting for a partner.
-            let mut waiting: Option<(u32, &RevoluteJoint)> = None;
-            for &i in members {
-                let row = order[i as usize];
-                let JointRow::Record(j) = row else {
-                    scratch.push(row);
-                    continue;
-                };
-                let Some(r) = servo_joint(j) else {
-                    scratch.push(row);
-                    continue;
-                };
-                match waiting.take() {
-                    Some((first, a)) => {
-                        scratch.push(JointRow::ServoPair(servo_pairs.len() as u32));
-                        servo_pairs.push(ServoPair::new(
-                            [a, r],
-                            [first, j],
-                            [record_bodies(first), record_bodies(j)],
-                        ));
-                    }
-                    None => waiting = Some((j, r)),
-                }
+                JointRow::ServoPair(_) => ([NO_BODY, NO_BODY], false),
+            };
+            RowKey {
+                row,
+                bodies,
+                pairable,
             }
-            scratch.extend(waiting.map(|(j, _)| JointRow::Record(j)));
+        }));
+        if *keys == plan.keys && fixed == plan.fixed.as_slice() {
+            #[cfg(test)]
+            {
+                *reused += 1;
+            }
+        } else {
+            plan.make(keys, fixed, levels);
+        }
+        scratch.clear();
+        for &row in &plan.order {
+            let JointRow::ServoPair(p) = row else {
+                scratch.push(row);
+                continue;
+            };
+            let [first, second] = plan.pairs[p as usize];
+            match (servo_joint(first), servo_joint(second)) {
+                (Some(a), Some(b)) => {
+                    scratch.push(JointRow::ServoPair(servo_pairs.len() as u32));
+                    servo_pairs.push(ServoPair::new(
+                        [a, b],
+                        [first, second],
+                        [record_bodies(first), record_bodies(second)],
+                        fixed,
+                    ));
+                }
+                // Not reached (the keys say both are pairable). Two joints of one level share
+                // no moving body, so solving them one after the other gives the same result.
+                _ => scratch.extend([JointRow::Record(first), JointRow::Record(second)]),
+            }
         }
         std::mem::swap(order, scratch);
     }
@@ -454,7 +528,7 @@ mod tests {
     use glam::DVec2;
 
     use crate::samples::Scene;
-    use crate::{World, WorldDef};
+    use crate::{BodyType, World, WorldDef};
 
     /// Steps `scene` with the paired lanes and strictly in sequence; returns both state hashes
     /// and the most pairs (one-point contacts, two-point contacts, joints) seen in a step.
@@ -509,5 +583,46 @@ mod tests {
         }
         // Every kind of pair was exercised.
         assert!(formed.iter().all(|&f| f > 0), "pairs formed: {formed:?}");
+    }
+
+    #[test]
+    fn the_joint_schedule_is_kept_while_the_joints_stay_and_redone_when_they_change() {
+        let mut scene = Scene::default();
+        let parts = scene.ragdoll_row(3, 1.5);
+        let steps = 240;
+        let mut hashes = [0; 2];
+        for (k, sequential) in [false, true].into_iter().enumerate() {
+            let mut world = World::new(WorldDef {
+                substeps: 2,
+                ..WorldDef::default()
+            })
+            .expect("world");
+            let built = scene.build(&mut world).expect("scene");
+            let ragdoll = parts[1].resolve(&built);
+            world.solver.sequential = sequential;
+            for step in 0..steps {
+                // Three changes to what the schedule depends on: a joint that can no longer be
+                // paired, a body that becomes static, a joint that goes.
+                match step {
+                    60 => world.set_servo(ragdoll.joints[3], None).expect("servo"),
+                    120 => world
+                        .set_body_type(ragdoll.bodies[5], BodyType::Static)
+                        .expect("static"),
+                    180 => world.destroy_joint(ragdoll.joints[7]).expect("destroy"),
+                    _ => {}
+                }
+                world.step(1.0 / 480.0).expect("step");
+                assert!(!world.has_non_finite(), "step {step}");
+            }
+            hashes[k] = world.state_hash();
+            if !sequential {
+                // Made in the first step and after each change; kept in every other step.
+                assert_eq!(world.solver.joint_rows.reused, steps - 4);
+            }
+        }
+        assert_eq!(
+            hashes[0], hashes[1],
+            "reused schedules differ from the sequence"
+        );
     }
 }

@@ -393,12 +393,13 @@ struct PointLanes {
 }
 
 impl PointLanes {
-    fn new(j: [&RevoluteJoint; 2], bodies: [[u32; 2]; 2]) -> PointLanes {
+    fn new(j: [&RevoluteJoint; 2], bodies: [[u32; 2]; 2], fixed: &[bool]) -> PointLanes {
         PointLanes {
-            bodies: PairBodies {
-                a: [bodies[0][0], bodies[1][0]],
-                b: [bodies[0][1], bodies[1][1]],
-            },
+            bodies: PairBodies::new(
+                [bodies[0][0], bodies[1][0]],
+                [bodies[0][1], bodies[1][1]],
+                fixed,
+            ),
             anchor_a: vec_lanes(|k| j[k].anchor_a),
             anchor_b: vec_lanes(|k| j[k].anchor_b),
             delta_center: vec_lanes(|k| j[k].delta_center),
@@ -517,16 +518,17 @@ impl RevoluteJoint {
 
 impl ServoPair {
     /// The pair of joints `joints` (slots) between bodies `bodies` (slots, A then B), both
-    /// prepared this step and [`RevoluteJoint::is_pairable`].
+    /// prepared this step and [`RevoluteJoint::is_pairable`]; `fixed` as for `Levels::sort`.
     pub(crate) fn new(
         j: [&RevoluteJoint; 2],
         joints: [u32; 2],
         bodies: [[u32; 2]; 2],
+        fixed: &[bool],
     ) -> ServoPair {
         let servo = |k: usize| j[k].servo.unwrap_or_default();
         ServoPair {
             joints,
-            point: PointLanes::new(j, bodies),
+            point: PointLanes::new(j, bodies, fixed),
             delta_angle: lanes(|k| j[k].delta_angle),
             axial_mass: lanes(|k| j[k].axial_mass),
             servo_softness: softness_lanes(|k| j[k].servo_softness),
