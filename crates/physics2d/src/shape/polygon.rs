@@ -12,12 +12,15 @@ pub const MAX_POLYGON_VERTICES: usize = 8;
 ///
 /// Build it with [`Polygon::new`], [`Polygon::make_box`] or [`Polygon::make_offset_box`]; the
 /// constructors reject degenerate input.
+///
+/// `repr(C)`: the vertex count, radius and vertices (what a bounding box reads) come first.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct Polygon {
-    pub(crate) vertices: [DVec2; MAX_POLYGON_VERTICES],
-    pub(crate) normals: [DVec2; MAX_POLYGON_VERTICES],
     pub(crate) count: usize,
     pub(crate) radius: f64,
+    pub(crate) vertices: [DVec2; MAX_POLYGON_VERTICES],
+    pub(crate) normals: [DVec2; MAX_POLYGON_VERTICES],
     pub(crate) centroid: DVec2,
 }
 

@@ -10,30 +10,34 @@ use crate::id::{BodyId, ShapeId};
 use crate::math::cross;
 use crate::world::World;
 
-/// A shape's bookkeeping.
+/// A shape's bookkeeping. `repr(C)`, in this order: what the collide stage reads of every
+/// shape every step (liveness, body, boxes, then the placed core) comes first, in the record's
+/// first cache lines; the user's geometry and settings come last. (In the compiler's own
+/// order the boxes ended up 900 bytes from the liveness flag: three cache misses per shape.)
 #[derive(Clone, Debug)]
+#[repr(C)]
 pub(crate) struct ShapeRecord {
-    pub generation: u32,
     pub alive: bool,
-    pub body: u32,
-    pub geometry: Shape,
-    /// The collision form, in the body frame.
-    pub core: Core,
-    pub friction: f64,
-    pub restitution: f64,
-    pub density: f64,
-    pub filter: Filter,
-    pub user_data: u64,
-    /// `core` placed by the body's transform, for the manifolds: static shapes when made or
-    /// moved, the others by the collide stage when a manifold first needs it (`placed`).
-    pub world: Core,
     /// Whether `world` is up to date with the body's transform.
     pub placed: bool,
+    pub body: u32,
     /// World bounding box, grown by the speculative distance (m).
     pub aabb: Aabb,
     /// The broad phase's box (m): `aabb` grown by [`crate::AABB_MARGIN`] when it was last
     /// refreshed (equal to `aabb` for static shapes); it contains `aabb`.
     pub fat_aabb: Aabb,
+    /// The collision form, in the body frame.
+    pub core: Core,
+    /// `core` placed by the body's transform, for the manifolds: static shapes when made or
+    /// moved, the others by the collide stage when a manifold first needs it (`placed`).
+    pub world: Core,
+    pub filter: Filter,
+    pub generation: u32,
+    pub friction: f64,
+    pub restitution: f64,
+    pub density: f64,
+    pub user_data: u64,
+    pub geometry: Shape,
 }
 
 impl World {
