@@ -249,7 +249,6 @@ impl ContactConstraint {
         for (mp, cp) in m.points.iter_mut().zip(&self.points[..self.count]) {
             mp.normal_impulse = cp.normal_impulse;
             mp.tangent_impulse = cp.tangent_impulse;
-            mp.max_normal_impulse = cp.max_normal_impulse;
         }
     }
 }

@@ -84,8 +84,6 @@ pub(crate) struct ManifoldPoint {
     pub normal_impulse: f64,
     /// Friction impulse applied in the last sub-step (N s).
     pub tangent_impulse: f64,
-    /// Largest normal impulse applied in any sub-step of the last step (N s).
-    pub max_normal_impulse: f64,
 }
 
 /// Up to two contact points sharing a normal that points from shape A to shape B.

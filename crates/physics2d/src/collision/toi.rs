@@ -73,6 +73,17 @@ pub(crate) fn place_into(core: &Core, out: &mut Core, p: DVec2, q: Rot) {
         (Core::Polygon(local), Core::Polygon(world)) if local.count == world.count => {
             local.transform_into(world, p, q);
         }
+        // In place, as for polygons: a whole `Core` written anew is a 300-byte copy.
+        (
+            Core::Circle { center, radius },
+            Core::Circle {
+                center: world_center,
+                radius: world_radius,
+            },
+        ) => {
+            *world_center = q.rotate(*center) + p;
+            *world_radius = *radius;
+        }
         (core, out) => *out = place(core, p, q),
     }
 }
