@@ -121,18 +121,34 @@ struct JointPlan {
     order: Vec<JointRow>,
     /// Each servo pair's two joint slots.
     pairs: Vec<[u32; 2]>,
+    /// By joint slot: `2 p + k` for lane k of pair p, [`NO_LANE`] for none.
+    lanes: Vec<u32>,
 }
 
+const NO_LANE: u32 = u32::MAX;
+
 impl JointPlan {
+    /// No plan: the next schedule makes one.
+    fn clear(&mut self) {
+        self.keys.clear();
+        self.fixed.clear();
+        self.order.clear();
+        self.pairs.clear();
+        self.lanes.clear();
+    }
+
+    /// The pair and lane of the joint in `slot`, if the plan pairs it.
+    fn lane(&self, slot: u32) -> Option<(usize, usize)> {
+        let code = *self.lanes.get(slot as usize)?;
+        (code != NO_LANE).then_some(((code / 2) as usize, (code % 2) as usize))
+    }
+
     /// Sorts the rows `keys` (in joint order) by level and pairs the pairable ones within each
     /// level; with fewer than two pairable rows, joint order is the plan.
     fn make(&mut self, keys: &[RowKey], fixed: &[bool], levels: &mut Levels) {
-        self.keys.clear();
+        self.clear();
         self.keys.extend_from_slice(keys);
-        self.fixed.clear();
         self.fixed.extend_from_slice(fixed);
-        self.order.clear();
-        self.pairs.clear();
         if keys.iter().filter(|k| k.pairable).nth(1).is_none() {
             self.order.extend(keys.iter().map(|k| k.row));
             return;
@@ -146,9 +162,15 @@ impl JointPlan {
                 match (key.row, key.pairable) {
                     (JointRow::Record(j), true) => match waiting.take() {
                         Some(first) => {
-                            self.order
-                                .push(JointRow::ServoPair(self.pairs.len() as u32));
+                            let p = self.pairs.len() as u32;
+                            self.order.push(JointRow::ServoPair(p));
                             self.pairs.push([first, j]);
+                            let top = first.max(j) as usize;
+                            if self.lanes.len() <= top {
+                                self.lanes.resize(top + 1, NO_LANE);
+                            }
+                            self.lanes[first as usize] = 2 * p;
+                            self.lanes[j as usize] = 2 * p + 1;
                         }
                         None => waiting = Some(j),
                     },
@@ -167,7 +189,6 @@ pub(crate) struct JointRows {
     points: Vec<PointRow>,
     pub(crate) servo_pairs: Vec<ServoPair>,
     levels: Levels,
-    scratch: Vec<JointRow>,
     keys: Vec<RowKey>,
     plan: JointPlan,
     /// How many steps reused the plan (for the test that checks the reuse).
@@ -176,30 +197,86 @@ pub(crate) struct JointRows {
 }
 
 impl JointRows {
-    /// Sorts the rows (built in joint order) by level and pairs, within each level, the
-    /// servoed joints [`ServoPair`] can solve (when `pairing`; otherwise leaves joint order);
-    /// `fixed` as for [`Levels::sort`]. The sort and pairing are redone only when the rows, their
-    /// bodies, their pairability or the fixed bodies changed since the last step; the pairs are
-    /// packed from this step's prepared joints every step. Plain joints are not paired: for a
-    /// grid's 20 000 the schedule and the jumps through memory it makes cost more than the
-    /// second lane saves (measured: 13 % slower).
+    /// Adds joint `slot`, just prepared, to the rows (in joint order) with its schedule key, and
+    /// refills its lane of last step's servo pair if it had one: while the joint is at hand, so
+    /// that a kept schedule needs no second pass over the joints.
+    fn push_prepared(&mut self, slot: u32, joint: &JointRecord) {
+        let bodies = [joint.body_a, joint.body_b];
+        let JointKind::Revolute(r) = &joint.kind else {
+            self.push_row(JointRow::Record(slot), bodies, false);
+            return;
+        };
+        if joint.body_a == NO_BODY {
+            self.push_row(JointRow::Record(slot), bodies, false);
+        } else if r.is_plain() {
+            let row = JointRow::Point(self.points.len() as u32);
+            self.points
+                .push(r.point_row(slot, joint.body_a, joint.body_b));
+            self.push_row(row, bodies, false);
+        } else if r.is_pairable() {
+            self.push_row(JointRow::Record(slot), bodies, true);
+            if let Some((p, k)) = self.plan.lane(slot)
+                && let Some(pair) = self.servo_pairs.get_mut(p)
+            {
+                pair.set_lane(k, r);
+            }
+        } else {
+            self.push_row(JointRow::Record(slot), bodies, false);
+        }
+    }
+
+    fn push_row(&mut self, row: JointRow, bodies: [u32; 2], pairable: bool) {
+        self.order.push(row);
+        self.keys.push(RowKey {
+            row,
+            bodies,
+            pairable,
+        });
+    }
+
+    /// Sorts the rows (built in joint order by [`JointRows::push_prepared`]) by level and pairs,
+    /// within each level, the servoed joints [`ServoPair`] can solve (when `pairing`; otherwise
+    /// leaves joint order); `fixed` as for [`Levels::sort`]. The sort and pairing are redone,
+    /// and the pairs packed anew, only when the rows, their bodies, their pairability or the
+    /// fixed bodies changed since the last step; otherwise `push_prepared` has refilled the
+    /// pairs. Plain joints are not paired: for a grid's 20 000 the schedule and the jumps
+    /// through memory it makes cost more than the second lane saves (measured: 13 % slower).
     fn schedule(&mut self, joints: &[JointRecord], fixed: &[bool], pairing: bool) {
         let JointRows {
             order,
-            points,
             servo_pairs,
             levels,
-            scratch,
             keys,
             plan,
             #[cfg(test)]
             reused,
+            ..
         } = self;
-        servo_pairs.clear();
         if !pairing {
+            servo_pairs.clear();
+            plan.clear();
             return;
         }
-        // The joint in slot `j` if a servo pair can take it.
+        if *keys == plan.keys && fixed == plan.fixed.as_slice() {
+            #[cfg(test)]
+            {
+                *reused += 1;
+            }
+        } else {
+            plan.make(keys, fixed, levels);
+            Self::pack(joints, fixed, plan, servo_pairs);
+        }
+        order.clear();
+        order.extend_from_slice(&plan.order);
+    }
+
+    /// Packs the plan's servo pairs from the prepared joints.
+    fn pack(
+        joints: &[JointRecord],
+        fixed: &[bool],
+        plan: &mut JointPlan,
+        servo_pairs: &mut Vec<ServoPair>,
+    ) {
         let servo_joint = |j: u32| match &joints[j as usize] {
             JointRecord {
                 body_a,
@@ -212,51 +289,35 @@ impl JointRows {
             let r = &joints[j as usize];
             [r.body_a, r.body_b]
         };
-        keys.clear();
-        keys.extend(order.iter().map(|&row| {
-            let (bodies, pairable) = match row {
-                JointRow::Point(k) => (points[k as usize].bodies(), false),
-                JointRow::Record(j) => (record_bodies(j), servo_joint(j).is_some()),
-                // Not yet formed: the order comes from prepare, in joint order.
-                JointRow::ServoPair(_) => ([NO_BODY, NO_BODY], false),
+        servo_pairs.clear();
+        for &[first, second] in &plan.pairs {
+            let (Some(a), Some(b)) = (servo_joint(first), servo_joint(second)) else {
+                // Not reached: the keys say both are pairable.
+                break;
             };
-            RowKey {
-                row,
-                bodies,
-                pairable,
-            }
-        }));
-        if *keys == plan.keys && fixed == plan.fixed.as_slice() {
-            #[cfg(test)]
-            {
-                *reused += 1;
-            }
-        } else {
-            plan.make(keys, fixed, levels);
+            servo_pairs.push(ServoPair::new(
+                [a, b],
+                [first, second],
+                [record_bodies(first), record_bodies(second)],
+                fixed,
+            ));
         }
-        scratch.clear();
-        for &row in &plan.order {
-            let JointRow::ServoPair(p) = row else {
-                scratch.push(row);
-                continue;
-            };
-            let [first, second] = plan.pairs[p as usize];
-            match (servo_joint(first), servo_joint(second)) {
-                (Some(a), Some(b)) => {
-                    scratch.push(JointRow::ServoPair(servo_pairs.len() as u32));
-                    servo_pairs.push(ServoPair::new(
-                        [a, b],
-                        [first, second],
-                        [record_bodies(first), record_bodies(second)],
-                        fixed,
-                    ));
-                }
-                // Not reached (the keys say both are pairable). Two joints of one level share
-                // no moving body, so solving them one after the other gives the same result.
-                _ => scratch.extend([JointRow::Record(first), JointRow::Record(second)]),
-            }
+        if servo_pairs.len() != plan.pairs.len() {
+            // Solve in joint order (always valid) and plan anew next step.
+            servo_pairs.clear();
+            let JointPlan {
+                keys,
+                order,
+                pairs,
+                lanes,
+                ..
+            } = plan;
+            order.clear();
+            order.extend(keys.iter().map(|k| k.row));
+            keys.clear();
+            pairs.clear();
+            lanes.clear();
         }
-        std::mem::swap(order, scratch);
     }
 
     fn warm_start(&self, joints: &[JointRecord], states: &mut [BodyState]) {
@@ -399,6 +460,7 @@ impl World {
         let rows = &mut solver.joint_rows;
         rows.order.clear();
         rows.points.clear();
+        rows.keys.clear();
         let frame = |i: u32| {
             let b = &bodies[i as usize];
             BodyFrame {
@@ -416,15 +478,7 @@ impl World {
             }
             let a = (j.body_a != NO_BODY).then(|| frame(j.body_a));
             j.prepare(a.as_ref(), &frame(j.body_b), &ctx);
-            if let JointKind::Revolute(r) = &j.kind
-                && r.is_plain()
-                && j.body_a != NO_BODY
-            {
-                rows.order.push(JointRow::Point(rows.points.len() as u32));
-                rows.points.push(r.point_row(i as u32, j.body_a, j.body_b));
-                continue;
-            }
-            rows.order.push(JointRow::Record(i as u32));
+            rows.push_prepared(i as u32, j);
         }
 
         // Prepare contacts.

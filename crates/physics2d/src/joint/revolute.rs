@@ -307,11 +307,6 @@ impl RevoluteJoint {
 }
 
 impl PointRow {
-    /// The joint's two body slots, A then B.
-    pub(crate) fn bodies(&self) -> [u32; 2] {
-        [self.body_a, self.body_b]
-    }
-
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
         let (sa, sb) = state_pair(states, self.body_a, self.body_b);
         let ra = sa.dq.rotate(self.anchor_a);
@@ -405,6 +400,22 @@ impl PointLanes {
             delta_center: vec_lanes(|k| j[k].delta_center),
             masses: mass_lanes(|k| [j[k].inv_mass_a, j[k].inv_i_a, j[k].inv_mass_b, j[k].inv_i_b]),
             linear: vec_lanes(|k| j[k].impulses.linear),
+        }
+    }
+
+    /// Refills lane `k` from joint `j`, prepared this step (the bodies stay).
+    fn set_lane(&mut self, k: usize, j: &RevoluteJoint) {
+        let set = |lanes: &mut [f64x2; 2], v: DVec2| {
+            lanes[0].as_mut_array()[k] = v.x;
+            lanes[1].as_mut_array()[k] = v.y;
+        };
+        set(&mut self.anchor_a, j.anchor_a);
+        set(&mut self.anchor_b, j.anchor_b);
+        set(&mut self.delta_center, j.delta_center);
+        set(&mut self.linear, j.impulses.linear);
+        let masses = [j.inv_mass_a, j.inv_i_a, j.inv_mass_b, j.inv_i_b];
+        for (lane, m) in self.masses.iter_mut().zip(masses) {
+            lane.as_mut_array()[k] = m;
         }
     }
 
@@ -541,6 +552,33 @@ impl ServoPair {
             motor: lanes(|k| j[k].impulses.motor),
             lower: lanes(|k| j[k].impulses.lower),
             upper: lanes(|k| j[k].impulses.upper),
+        }
+    }
+
+    /// Refills lane `k` from joint `j` (the pair's joint `k`), prepared this step: what
+    /// [`ServoPair::new`] packs, for a pair kept from the last step.
+    pub(crate) fn set_lane(&mut self, k: usize, j: &RevoluteJoint) {
+        self.point.set_lane(k, j);
+        let servo = j.servo.unwrap_or_default();
+        let s = j.servo_softness;
+        let [bias_rate, mass_scale, impulse_scale] = &mut self.servo_softness;
+        for (lane, v) in [
+            (&mut self.delta_angle, j.delta_angle),
+            (&mut self.axial_mass, j.axial_mass),
+            (bias_rate, s.bias_rate),
+            (mass_scale, s.mass_scale),
+            (impulse_scale, s.impulse_scale),
+            (&mut self.target_angle, servo.target_angle),
+            (&mut self.target_rate, servo.target_rate),
+            (&mut self.max_torque, servo.max_torque),
+            (&mut self.lower_angle, j.lower_angle),
+            (&mut self.upper_angle, j.upper_angle),
+            (&mut self.servo, j.impulses.servo),
+            (&mut self.motor, j.impulses.motor),
+            (&mut self.lower, j.impulses.lower),
+            (&mut self.upper, j.impulses.upper),
+        ] {
+            lane.as_mut_array()[k] = v;
         }
     }
 
