@@ -45,7 +45,7 @@ pub(crate) struct ContactPair<const N: usize> {
 }
 
 /// One entry of the contact solve order.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum ContactRow {
     /// A pair of one-point constraints (index into [`ContactRows::ones`]).
     Ones(u32),
@@ -55,6 +55,24 @@ enum ContactRow {
     Single(u32),
 }
 
+/// What the contact schedule depends on, per constraint in order: its two body slots and its
+/// point count.
+type ContactKey = [u32; 3];
+
+/// Last step's contact schedule, reused while the constraints' bodies and point counts and the
+/// fixed bodies are those it was made for (contacts at rest keep them step after step).
+#[derive(Debug, Default)]
+struct ContactPlan {
+    keys: Vec<ContactKey>,
+    fixed: Vec<bool>,
+    order: Vec<ContactRow>,
+    /// By constraint: `2 p + k` for lane k of pair p (of `ones` or `twos`, by its point count),
+    /// [`NO_LANE`] for none.
+    lanes: Vec<u32>,
+}
+
+const NO_LANE: u32 = u32::MAX;
+
 /// The contact constraints of one step in level order, paired where they can be.
 #[derive(Debug, Default)]
 pub(crate) struct ContactRows {
@@ -62,6 +80,11 @@ pub(crate) struct ContactRows {
     ones: Vec<ContactPair<1>>,
     twos: Vec<ContactPair<2>>,
     levels: Levels,
+    keys: Vec<ContactKey>,
+    plan: ContactPlan,
+    /// How many steps reused the plan (for the test that checks the reuse).
+    #[cfg(test)]
+    pub(crate) reused: usize,
 }
 
 impl<const N: usize> ContactPair<N> {
@@ -92,6 +115,35 @@ impl<const N: usize> ContactPair<N> {
             softness: softness_lanes(|k| c[k].softness),
             masses: mass_lanes(|k| [c[k].inv_mass_a, c[k].inv_i_a, c[k].inv_mass_b, c[k].inv_i_b]),
             points: std::array::from_fn(point),
+        }
+    }
+
+    /// Refills lane `k` from constraint `c`, prepared this step: what [`ContactPair::new`]
+    /// packs, for a pair kept from the last step (the bodies stay).
+    fn set_lane(&mut self, k: usize, c: &ContactConstraint) {
+        let set = |lane: &mut f64x2, v: f64| lane.as_mut_array()[k] = v;
+        for (p, q) in self.points.iter_mut().zip(&c.points) {
+            set(&mut p.anchor_a[0], q.anchor_a.x);
+            set(&mut p.anchor_a[1], q.anchor_a.y);
+            set(&mut p.anchor_b[0], q.anchor_b.x);
+            set(&mut p.anchor_b[1], q.anchor_b.y);
+            set(&mut p.base_separation, q.base_separation);
+            set(&mut p.normal_impulse, q.normal_impulse);
+            set(&mut p.tangent_impulse, q.tangent_impulse);
+            set(&mut p.max_normal_impulse, q.max_normal_impulse);
+            set(&mut p.normal_mass, q.normal_mass);
+            set(&mut p.tangent_mass, q.tangent_mass);
+        }
+        set(&mut self.normal[0], c.normal.x);
+        set(&mut self.normal[1], c.normal.y);
+        set(&mut self.friction, c.friction);
+        let [bias_rate, mass_scale, impulse_scale] = &mut self.softness;
+        set(bias_rate, c.softness.bias_rate);
+        set(mass_scale, c.softness.mass_scale);
+        set(impulse_scale, c.softness.impulse_scale);
+        let masses = [c.inv_mass_a, c.inv_i_a, c.inv_mass_b, c.inv_i_b];
+        for (lane, m) in self.masses.iter_mut().zip(masses) {
+            set(lane, m);
         }
     }
 
@@ -209,45 +261,106 @@ impl<const N: usize> ContactPair<N> {
 }
 
 impl ContactRows {
+    /// Called for each constraint as it is prepared (in order, `constraints` ending with it):
+    /// takes its schedule key and refills its lane of last step's pair, if it had one, while
+    /// the constraint is at hand.
+    pub(crate) fn push_prepared(&mut self, constraints: &[ContactConstraint]) {
+        let Some(c) = constraints.last() else {
+            return;
+        };
+        let n = constraints.len() - 1;
+        let key = [c.body_a, c.body_b, c.count as u32];
+        self.keys.push(key);
+        // Only while the plan's key here is this one (else the schedule is made anew anyway).
+        if self.plan.keys.get(n) != Some(&key) {
+            return;
+        }
+        let code = self.plan.lanes[n];
+        if code == NO_LANE {
+            return;
+        }
+        let (p, k) = ((code / 2) as usize, (code % 2) as usize);
+        match c.count {
+            1 => self.ones.get_mut(p).map(|pair| pair.set_lane(k, c)),
+            _ => self.twos.get_mut(p).map(|pair| pair.set_lane(k, c)),
+        };
+    }
+
     /// Orders `constraints` by level and pairs those of equal point count within each level (when
-    /// `pairing`; otherwise keeps them in sequence); `fixed` as for [`Levels::sort`].
+    /// `pairing`; otherwise keeps them in sequence); `fixed` as for [`Levels::sort`]. The order
+    /// and the pairs are made anew only when the constraints' keys or the fixed bodies changed
+    /// since the last step; otherwise [`ContactRows::push_prepared`] has refilled the pairs.
     pub(crate) fn schedule(
         &mut self,
         constraints: &[ContactConstraint],
         fixed: &[bool],
         pairing: bool,
     ) {
-        self.order.clear();
-        self.ones.clear();
-        self.twos.clear();
-        // Fewer than two constraints: the order as it is.
-        if !pairing || constraints.len() < 2 {
+        let keys = std::mem::take(&mut self.keys);
+        if pairing && constraints.len() >= 2 {
+            if keys == self.plan.keys && fixed == self.plan.fixed.as_slice() {
+                #[cfg(test)]
+                {
+                    self.reused += 1;
+                }
+            } else {
+                self.make(constraints, fixed);
+                self.plan.keys.clone_from(&keys);
+                self.plan.fixed.clear();
+                self.plan.fixed.extend_from_slice(fixed);
+            }
+            self.order.clear();
+            self.order.extend_from_slice(&self.plan.order);
+        } else {
+            // In sequence (fewer than two constraints: the order as it is).
+            self.ones.clear();
+            self.twos.clear();
+            self.plan.keys.clear();
+            self.order.clear();
             self.order
                 .extend((0..constraints.len() as u32).map(ContactRow::Single));
-            return;
         }
-        self.levels
-            .sort(constraints.iter().map(|c| [c.body_a, c.body_b]), fixed);
-        for members in self.levels.each() {
+        self.keys = keys;
+        self.keys.clear();
+    }
+
+    /// Sorts by level, pairs and packs: the plan (all but its keys and fixed bodies).
+    fn make(&mut self, constraints: &[ContactConstraint], fixed: &[bool]) {
+        let ContactRows {
+            ones,
+            twos,
+            levels,
+            plan,
+            ..
+        } = self;
+        ones.clear();
+        twos.clear();
+        plan.order.clear();
+        plan.lanes.clear();
+        plan.lanes.resize(constraints.len(), NO_LANE);
+        levels.sort(constraints.iter().map(|c| [c.body_a, c.body_b]), fixed);
+        for members in levels.each() {
             // The constraint waiting for a partner, by point count.
             let mut waiting: [Option<u32>; 2] = [None, None];
             for &i in members {
                 let count = constraints[i as usize].count;
-                match waiting[count - 1].take() {
-                    None => waiting[count - 1] = Some(i),
-                    Some(first) if count == 1 => {
-                        self.order.push(ContactRow::Ones(self.ones.len() as u32));
-                        self.ones
-                            .push(ContactPair::new(constraints, first, i, fixed));
-                    }
-                    Some(first) => {
-                        self.order.push(ContactRow::Twos(self.twos.len() as u32));
-                        self.twos
-                            .push(ContactPair::new(constraints, first, i, fixed));
-                    }
-                }
+                let Some(first) = waiting[count - 1].take() else {
+                    waiting[count - 1] = Some(i);
+                    continue;
+                };
+                let p = if count == 1 {
+                    plan.order.push(ContactRow::Ones(ones.len() as u32));
+                    ones.push(ContactPair::new(constraints, first, i, fixed));
+                    ones.len() - 1
+                } else {
+                    plan.order.push(ContactRow::Twos(twos.len() as u32));
+                    twos.push(ContactPair::new(constraints, first, i, fixed));
+                    twos.len() - 1
+                } as u32;
+                plan.lanes[first as usize] = 2 * p;
+                plan.lanes[i as usize] = 2 * p + 1;
             }
-            self.order
+            plan.order
                 .extend(waiting.into_iter().flatten().map(ContactRow::Single));
         }
     }

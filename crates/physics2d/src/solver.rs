@@ -502,6 +502,7 @@ impl World {
             solver
                 .constraints
                 .push(ContactConstraint::prepare(i as u32, c, &a, &b, &ctx));
+            solver.contact_rows.push_prepared(&solver.constraints);
         }
 
         // Joints and contacts in level order, paired for the two-lane rows (the same results
@@ -672,6 +673,47 @@ mod tests {
             if !sequential {
                 // Made in the first step and after each change; kept in every other step.
                 assert_eq!(world.solver.joint_rows.reused, steps - 4);
+            }
+        }
+        assert_eq!(
+            hashes[0], hashes[1],
+            "reused schedules differ from the sequence"
+        );
+    }
+
+    #[test]
+    fn the_contact_schedule_is_kept_while_contacts_rest_and_redone_when_they_change() {
+        let mut scene = Scene::default();
+        scene.box_ground(0.0, 10.0, 0.6);
+        let boxes = scene.pyramid(DVec2::ZERO, 8, 0.5, 0.0);
+        let steps = 600;
+        let mut hashes = [0; 2];
+        for (k, sequential) in [false, true].into_iter().enumerate() {
+            let mut world = World::new(WorldDef::default()).expect("world");
+            let built = scene.build(&mut world).expect("scene");
+            world.solver.sequential = sequential;
+            let mut reused_before = 0;
+            for step in 0..steps {
+                if step == 300 {
+                    // A box taken out of the resting pyramid: contacts go, others move.
+                    reused_before = world.solver.contact_rows.reused;
+                    world
+                        .destroy_body(built.bodies[boxes[20]])
+                        .expect("destroy");
+                }
+                world.step(1.0 / 60.0).expect("step");
+            }
+            hashes[k] = world.state_hash();
+            if !sequential {
+                let reused = world.solver.contact_rows.reused;
+                // Most steps of a pyramid at rest keep the schedule, before and after the
+                // change; the change and the settling after it make new ones.
+                assert!(reused_before > 200, "reused {reused_before} of 300 steps");
+                assert!(
+                    reused - reused_before > 150,
+                    "reused {reused} of {steps} steps"
+                );
+                assert!(reused < steps - 1, "never made anew: {reused}");
             }
         }
         assert_eq!(
