@@ -5,7 +5,7 @@ use glam::DVec2;
 
 use crate::body::Body;
 use crate::collision::Manifold;
-use crate::collision::manifold::collide;
+use crate::collision::manifold::collide_into;
 use crate::collision::toi::place_into;
 use crate::id::{BodyId, ShapeId};
 use crate::joint::JointRecord;
@@ -160,15 +160,20 @@ impl World {
                     shape.placed = true;
                 }
             }
-            let mut m = collide(&shapes[a].world, &shapes[b].world);
-            // Carry impulses over by feature id.
+            // The new manifold is written in place; impulses carry over by feature id.
+            let mut old = [(0, 0.0, 0.0); 2];
+            for (o, p) in old.iter_mut().zip(c.manifold.points()) {
+                *o = (p.id, p.normal_impulse, p.tangent_impulse);
+            }
+            let old = &old[..c.manifold.count];
+            collide_into(&shapes[a].world, &shapes[b].world, &mut c.manifold);
+            let m = &mut c.manifold;
             for p in &mut m.points[..m.count] {
-                if let Some(o) = c.manifold.points().iter().find(|o| o.id == p.id) {
-                    p.normal_impulse = o.normal_impulse;
-                    p.tangent_impulse = o.tangent_impulse;
+                if let Some(&(_, normal, tangent)) = old.iter().find(|o| o.0 == p.id) {
+                    p.normal_impulse = normal;
+                    p.tangent_impulse = tangent;
                 }
             }
-            c.manifold = m;
         }
     }
 

@@ -13,7 +13,18 @@ use crate::shape::{Core, Polygon};
 use crate::{LINEAR_SLOP, SPECULATIVE_DISTANCE};
 
 /// The manifold of two cores in world space, normal from A to B.
+#[cfg(test)]
 pub(crate) fn collide(a: &Core, b: &Core) -> Manifold {
+    let mut m = Manifold::default();
+    collide_into(a, b, &mut m);
+    m
+}
+
+/// [`collide`] written into `m` in place. (A manifold built on the stack and then copied into
+/// its contact was written field by field and read back in 16-byte moves, which the store
+/// buffer cannot forward: 7 % of a lying ragdoll's step.)
+pub(crate) fn collide_into(a: &Core, b: &Core, m: &mut Manifold) {
+    *m = Manifold::default();
     match (a, b) {
         (
             Core::Circle {
@@ -24,26 +35,25 @@ pub(crate) fn collide(a: &Core, b: &Core) -> Manifold {
                 center: cb,
                 radius: rb,
             },
-        ) => collide_circles(*ca, *ra, *cb, *rb),
+        ) => collide_circles(*ca, *ra, *cb, *rb, m),
         (Core::Polygon(pa), Core::Circle { center, radius }) => {
-            collide_polygon_circle(pa, *center, *radius)
+            collide_polygon_circle(pa, *center, *radius, m);
         }
         (Core::Circle { center, radius }, Core::Polygon(pb)) => {
-            let mut m = collide_polygon_circle(pb, *center, *radius);
+            collide_polygon_circle(pb, *center, *radius, m);
             m.normal = -m.normal;
-            m
         }
-        (Core::Polygon(pa), Core::Polygon(pb)) => collide_polygons(pa, pb),
+        (Core::Polygon(pa), Core::Polygon(pb)) => collide_polygons(pa, pb, m),
     }
 }
 
-fn collide_circles(ca: DVec2, ra: f64, cb: DVec2, rb: f64) -> Manifold {
-    let mut m = Manifold::default();
+/// Writes into `m`, which holds no points yet.
+fn collide_circles(ca: DVec2, ra: f64, cb: DVec2, rb: f64, m: &mut Manifold) {
     let d = cb - ca;
     let dist = d.length();
     let separation = dist - ra - rb;
     if separation > SPECULATIVE_DISTANCE {
-        return m;
+        return;
     }
     let normal = if dist > f64::EPSILON {
         d / dist
@@ -54,11 +64,10 @@ fn collide_circles(ca: DVec2, ra: f64, cb: DVec2, rb: f64) -> Manifold {
     let pb = cb - rb * normal;
     m.normal = normal;
     m.push(0.5 * (pa + pb), separation, 0);
-    m
 }
 
-fn collide_polygon_circle(poly: &Polygon, c: DVec2, radius: f64) -> Manifold {
-    let mut m = Manifold::default();
+/// Writes into `m`, which holds no points yet.
+fn collide_polygon_circle(poly: &Polygon, c: DVec2, radius: f64, m: &mut Manifold) {
     let n = poly.count;
     let mut normal_index = 0;
     let mut separation = f64::MIN;
@@ -71,7 +80,7 @@ fn collide_polygon_circle(poly: &Polygon, c: DVec2, radius: f64) -> Manifold {
     }
     let total_radius = radius + poly.radius;
     if separation - total_radius > SPECULATIVE_DISTANCE {
-        return m;
+        return;
     }
     let v1 = poly.vertices[normal_index];
     let v2 = poly.vertices[if normal_index + 1 < n {
@@ -93,9 +102,9 @@ fn collide_polygon_circle(poly: &Polygon, c: DVec2, radius: f64) -> Manifold {
         m.push(0.5 * (ca + cb), (cb - ca).dot(normal), 0);
     };
     if u1 < 0.0 && separation > f64::EPSILON {
-        vertex_region(v1, &mut m);
+        vertex_region(v1, m);
     } else if u2 < 0.0 && separation > f64::EPSILON {
-        vertex_region(v2, &mut m);
+        vertex_region(v2, m);
     } else {
         let normal = poly.normals[normal_index];
         let ca = c + (poly.radius - (c - v1).dot(normal)) * normal;
@@ -103,7 +112,6 @@ fn collide_polygon_circle(poly: &Polygon, c: DVec2, radius: f64) -> Manifold {
         m.normal = normal;
         m.push(0.5 * (ca + cb), (cb - ca).dot(normal), 0);
     }
-    m
 }
 
 /// The edge of `p1` with the largest separation from `p2`, and that separation (m, cores only).
@@ -131,7 +139,15 @@ fn next(i: usize, count: usize) -> usize {
 }
 
 /// Clips the incident edge against the reference edge's side planes (Box2D `b2ClipPolygons`).
-fn clip_polygons(a: &Polygon, b: &Polygon, edge_a: usize, edge_b: usize, flip: bool) -> Manifold {
+/// Writes into `m`, which holds no points yet.
+fn clip_polygons(
+    a: &Polygon,
+    b: &Polygon,
+    edge_a: usize,
+    edge_b: usize,
+    flip: bool,
+    m: &mut Manifold,
+) {
     let (p1, p2, i11, i21) = if flip {
         (b, a, edge_b, edge_a)
     } else {
@@ -167,7 +183,6 @@ fn clip_polygons(a: &Polygon, b: &Polygon, edge_a: usize, edge_b: usize, flip: b
     let v_lower = v_lower + 0.5 * (p1.radius - p2.radius - separation_lower) * normal;
     let v_upper = v_upper + 0.5 * (p1.radius - p2.radius - separation_upper) * normal;
     let radius = p1.radius + p2.radius;
-    let mut m = Manifold::default();
     let keep = |m: &mut Manifold, p: DVec2, s: f64, id: u16| {
         if s <= SPECULATIVE_DISTANCE {
             m.push(p, s, id);
@@ -175,43 +190,23 @@ fn clip_polygons(a: &Polygon, b: &Polygon, edge_a: usize, edge_b: usize, flip: b
     };
     if flip {
         m.normal = -normal;
-        keep(
-            &mut m,
-            v_upper,
-            separation_upper - radius,
-            make_id(i21, i12),
-        );
-        keep(
-            &mut m,
-            v_lower,
-            separation_lower - radius,
-            make_id(i22, i11),
-        );
+        keep(m, v_upper, separation_upper - radius, make_id(i21, i12));
+        keep(m, v_lower, separation_lower - radius, make_id(i22, i11));
     } else {
         m.normal = normal;
-        keep(
-            &mut m,
-            v_lower,
-            separation_lower - radius,
-            make_id(i11, i22),
-        );
-        keep(
-            &mut m,
-            v_upper,
-            separation_upper - radius,
-            make_id(i12, i21),
-        );
+        keep(m, v_lower, separation_lower - radius, make_id(i11, i22));
+        keep(m, v_upper, separation_upper - radius, make_id(i12, i21));
     }
-    m
 }
 
-fn collide_polygons(a: &Polygon, b: &Polygon) -> Manifold {
+/// Writes into `m`, which holds no points yet.
+fn collide_polygons(a: &Polygon, b: &Polygon, m: &mut Manifold) {
     let (mut edge_a, separation_a) = find_max_separation(a, b);
     let (mut edge_b, separation_b) = find_max_separation(b, a);
     let radius = a.radius + b.radius;
     if separation_a > SPECULATIVE_DISTANCE + radius || separation_b > SPECULATIVE_DISTANCE + radius
     {
-        return Manifold::default();
+        return;
     }
     let flip;
     if separation_b > separation_a + 0.1 * LINEAR_SLOP {
@@ -260,20 +255,17 @@ fn collide_polygons(a: &Polygon, b: &Polygon) -> Manifold {
             };
             let distance = r.distance_squared.sqrt();
             if distance > SPECULATIVE_DISTANCE + radius {
-                return Manifold::default();
+                return;
             }
             let normal = (vb - va).normalize_or_zero();
             let c1 = va + a.radius * normal;
             let c2 = vb - b.radius * normal;
-            let mut m = Manifold {
-                normal,
-                ..Manifold::default()
-            };
+            m.normal = normal;
             m.push(c1.lerp(c2, 0.5), distance - radius, make_id(ia, ib));
-            return m;
+            return;
         }
     }
-    clip_polygons(a, b, edge_a, edge_b, flip)
+    clip_polygons(a, b, edge_a, edge_b, flip, m);
 }
 
 #[cfg(test)]
