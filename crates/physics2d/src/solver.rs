@@ -252,7 +252,8 @@ impl JointRows {
             reused,
             ..
         } = self;
-        if !pairing {
+        // Fewer than two joints a pair could take (chains, grids): joint order, as built.
+        if !pairing || keys.iter().filter(|k| k.pairable).nth(1).is_none() {
             servo_pairs.clear();
             plan.clear();
             return;
