@@ -275,15 +275,20 @@ impl ContactRows {
         if self.plan.keys.get(n) != Some(&key) {
             return;
         }
-        let code = self.plan.lanes[n];
+        let Some(&code) = self.plan.lanes.get(n) else {
+            return;
+        };
         if code == NO_LANE {
             return;
         }
         let (p, k) = ((code / 2) as usize, (code % 2) as usize);
-        match c.count {
-            1 => self.ones.get_mut(p).map(|pair| pair.set_lane(k, c)),
-            _ => self.twos.get_mut(p).map(|pair| pair.set_lane(k, c)),
-        };
+        if c.count == 1 {
+            if let Some(pair) = self.ones.get_mut(p) {
+                pair.set_lane(k, c);
+            }
+        } else if let Some(pair) = self.twos.get_mut(p) {
+            pair.set_lane(k, c);
+        }
     }
 
     /// Orders `constraints` by level and pairs those of equal point count within each level (when

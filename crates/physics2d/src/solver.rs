@@ -110,8 +110,8 @@ struct RowKey {
 }
 
 /// Last step's joint schedule, reused while the constraint graph is unchanged (a ragdoll's
-/// joints stay the same step after step; sorting them by level cost 10 % of a 100-ragdoll
-/// step).
+/// joints stay the same step after step; sorting and packing them every step had cost a tenth
+/// of a ragdoll's step).
 #[derive(Debug, Default)]
 struct JointPlan {
     /// The rows the schedule was made for, and the fixed bodies it assumed.
@@ -144,15 +144,11 @@ impl JointPlan {
     }
 
     /// Sorts the rows `keys` (in joint order) by level and pairs the pairable ones within each
-    /// level; with fewer than two pairable rows, joint order is the plan.
+    /// level.
     fn make(&mut self, keys: &[RowKey], fixed: &[bool], levels: &mut Levels) {
         self.clear();
         self.keys.extend_from_slice(keys);
         self.fixed.extend_from_slice(fixed);
-        if keys.iter().filter(|k| k.pairable).nth(1).is_none() {
-            self.order.extend(keys.iter().map(|k| k.row));
-            return;
-        }
         levels.sort(keys.iter().map(|k| k.bodies), fixed);
         for members in levels.each() {
             // A pairable joint of this level waiting for a partner.
