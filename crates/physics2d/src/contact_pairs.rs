@@ -11,7 +11,7 @@ use wide::f64x2;
 
 use crate::contact_solver::ContactConstraint;
 use crate::lanes::{
-    PairBodies, apply_impulse, clamp, lanes, mass_lanes, softness_lanes, vec_lanes,
+    LaneSlot, PairBodies, apply_impulse, clamp, lanes, mass_lanes, softness_lanes, vec_lanes,
 };
 use crate::levels::Levels;
 use crate::solver::{BodyState, StepContext};
@@ -66,12 +66,9 @@ struct ContactPlan {
     keys: Vec<ContactKey>,
     fixed: Vec<bool>,
     order: Vec<ContactRow>,
-    /// By constraint: `2 p + k` for lane k of pair p (of `ones` or `twos`, by its point count),
-    /// [`NO_LANE`] for none.
-    lanes: Vec<u32>,
+    /// By constraint: its pair (of `ones` or `twos`, by its point count) and lane.
+    lanes: Vec<LaneSlot>,
 }
-
-const NO_LANE: u32 = u32::MAX;
 
 /// The contact constraints of one step in level order, paired where they can be.
 #[derive(Debug, Default)]
@@ -275,13 +272,9 @@ impl ContactRows {
         if self.plan.keys.get(n) != Some(&key) {
             return;
         }
-        let Some(&code) = self.plan.lanes.get(n) else {
+        let Some((p, k)) = self.plan.lanes.get(n).and_then(|slot| slot.get()) else {
             return;
         };
-        if code == NO_LANE {
-            return;
-        }
-        let (p, k) = ((code / 2) as usize, (code % 2) as usize);
         if c.count == 1 {
             if let Some(pair) = self.ones.get_mut(p) {
                 pair.set_lane(k, c);
@@ -342,7 +335,7 @@ impl ContactRows {
         twos.clear();
         plan.order.clear();
         plan.lanes.clear();
-        plan.lanes.resize(constraints.len(), NO_LANE);
+        plan.lanes.resize(constraints.len(), LaneSlot::NONE);
         levels.sort(constraints.iter().map(|c| [c.body_a, c.body_b]), fixed);
         for members in levels.each() {
             // The constraint waiting for a partner, by point count.
@@ -361,9 +354,9 @@ impl ContactRows {
                     plan.order.push(ContactRow::Twos(twos.len() as u32));
                     twos.push(ContactPair::new(constraints, first, i, fixed));
                     twos.len() - 1
-                } as u32;
-                plan.lanes[first as usize] = 2 * p;
-                plan.lanes[i as usize] = 2 * p + 1;
+                };
+                plan.lanes[first as usize] = LaneSlot::new(p, 0);
+                plan.lanes[i as usize] = LaneSlot::new(p, 1);
             }
             plan.order
                 .extend(waiting.into_iter().flatten().map(ContactRow::Single));

@@ -8,6 +8,27 @@ use wide::f64x2;
 use crate::softness::Softness;
 use crate::solver::BodyState;
 
+/// Where a kept schedule put a row: lane `k` of pair `p`, or nowhere (solved alone). The joint
+/// and contact plans keep one per row so that each row can refill its own lane as it is
+/// prepared.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct LaneSlot(u32);
+
+impl LaneSlot {
+    /// Not in a pair.
+    pub(crate) const NONE: LaneSlot = LaneSlot(u32::MAX);
+
+    /// Lane `k` (0 or 1) of pair `p`.
+    pub(crate) fn new(p: usize, k: usize) -> LaneSlot {
+        LaneSlot(2 * p as u32 + k as u32)
+    }
+
+    /// `(p, k)`, if in a pair.
+    pub(crate) fn get(self) -> Option<(usize, usize)> {
+        (self != LaneSlot::NONE).then_some(((self.0 / 2) as usize, (self.0 % 2) as usize))
+    }
+}
+
 /// The lanes `[f(0), f(1)]`.
 #[inline(always)]
 pub(crate) fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {

@@ -8,6 +8,7 @@ use crate::body::BodyType;
 use crate::contact_pairs::ContactRows;
 use crate::contact_solver::{ContactBody, ContactConstraint};
 use crate::joint::{BodyFrame, JointKind, JointRecord, NO_BODY, PointRow, ServoPair};
+use crate::lanes::LaneSlot;
 use crate::levels::Levels;
 use crate::math::Rot;
 use crate::softness::Softness;
@@ -121,11 +122,9 @@ struct JointPlan {
     order: Vec<JointRow>,
     /// Each servo pair's two joint slots.
     pairs: Vec<[u32; 2]>,
-    /// By joint slot: `2 p + k` for lane k of pair p, [`NO_LANE`] for none.
-    lanes: Vec<u32>,
+    /// By joint slot: its pair and lane.
+    lanes: Vec<LaneSlot>,
 }
-
-const NO_LANE: u32 = u32::MAX;
 
 impl JointPlan {
     /// No plan: the next schedule makes one.
@@ -139,8 +138,7 @@ impl JointPlan {
 
     /// The pair and lane of the joint in `slot`, if the plan pairs it.
     fn lane(&self, slot: u32) -> Option<(usize, usize)> {
-        let code = *self.lanes.get(slot as usize)?;
-        (code != NO_LANE).then_some(((code / 2) as usize, (code % 2) as usize))
+        self.lanes.get(slot as usize)?.get()
     }
 
     /// Sorts the rows `keys` (in joint order) by level and pairs the pairable ones within each
@@ -158,15 +156,15 @@ impl JointPlan {
                 match (key.row, key.pairable) {
                     (JointRow::Record(j), true) => match waiting.take() {
                         Some(first) => {
-                            let p = self.pairs.len() as u32;
-                            self.order.push(JointRow::ServoPair(p));
+                            let p = self.pairs.len();
+                            self.order.push(JointRow::ServoPair(p as u32));
                             self.pairs.push([first, j]);
                             let top = first.max(j) as usize;
                             if self.lanes.len() <= top {
-                                self.lanes.resize(top + 1, NO_LANE);
+                                self.lanes.resize(top + 1, LaneSlot::NONE);
                             }
-                            self.lanes[first as usize] = 2 * p;
-                            self.lanes[j as usize] = 2 * p + 1;
+                            self.lanes[first as usize] = LaneSlot::new(p, 0);
+                            self.lanes[j as usize] = LaneSlot::new(p, 1);
                         }
                         None => waiting = Some(j),
                     },
