@@ -10,9 +10,7 @@
 use wide::f64x2;
 
 use crate::contact_solver::ContactConstraint;
-use crate::lanes::{
-    LaneSlot, PairBodies, apply_impulse, clamp, lanes, mass_lanes, softness_lanes, vec_lanes,
-};
+use crate::lanes::{LaneSlot, PairBodies, apply_impulse, clamp, lanes};
 use crate::levels::Levels;
 use crate::solver::{BodyState, StepContext};
 
@@ -87,36 +85,37 @@ pub(crate) struct ContactRows {
 impl<const N: usize> ContactPair<N> {
     fn new(constraints: &[ContactConstraint], i: u32, j: u32, fixed: &[bool]) -> ContactPair<N> {
         let c = [&constraints[i as usize], &constraints[j as usize]];
-        let point = |p: usize| {
-            let q = |k: usize| &c[k].points[p];
-            PairPoint {
-                anchor_a: vec_lanes(|k| q(k).anchor_a),
-                anchor_b: vec_lanes(|k| q(k).anchor_b),
-                base_separation: lanes(|k| q(k).base_separation),
-                normal_impulse: lanes(|k| q(k).normal_impulse),
-                tangent_impulse: lanes(|k| q(k).tangent_impulse),
-                max_normal_impulse: lanes(|k| q(k).max_normal_impulse),
-                normal_mass: lanes(|k| q(k).normal_mass),
-                tangent_mass: lanes(|k| q(k).tangent_mass),
-            }
+        let zero = f64x2::ZERO;
+        let point = PairPoint {
+            anchor_a: [zero; 2],
+            anchor_b: [zero; 2],
+            base_separation: zero,
+            normal_impulse: zero,
+            tangent_impulse: zero,
+            max_normal_impulse: zero,
+            normal_mass: zero,
+            tangent_mass: zero,
         };
-        ContactPair {
+        let mut pair = ContactPair {
             constraints: [i, j],
             bodies: PairBodies::new(
                 [c[0].body_a, c[1].body_a],
                 [c[0].body_b, c[1].body_b],
                 fixed,
             ),
-            normal: vec_lanes(|k| c[k].normal),
-            friction: lanes(|k| c[k].friction),
-            softness: softness_lanes(|k| c[k].softness),
-            masses: mass_lanes(|k| [c[k].inv_mass_a, c[k].inv_i_a, c[k].inv_mass_b, c[k].inv_i_b]),
-            points: std::array::from_fn(point),
-        }
+            normal: [zero; 2],
+            friction: zero,
+            softness: [zero; 3],
+            masses: [zero; 4],
+            points: [point; N],
+        };
+        pair.set_lane(0, c[0]);
+        pair.set_lane(1, c[1]);
+        pair
     }
 
-    /// Refills lane `k` from constraint `c`, prepared this step: what [`ContactPair::new`]
-    /// packs, for a pair kept from the last step (the bodies stay).
+    /// Fills lane `k` from constraint `c`, prepared this step: for a new pair, and for a pair
+    /// kept from the last step (the bodies stay).
     fn set_lane(&mut self, k: usize, c: &ContactConstraint) {
         let set = |lane: &mut f64x2, v: f64| lane.as_mut_array()[k] = v;
         for (p, q) in self.points.iter_mut().zip(&c.points) {
@@ -294,18 +293,14 @@ impl ContactRows {
         fixed: &[bool],
         pairing: bool,
     ) {
-        let keys = std::mem::take(&mut self.keys);
         if pairing && constraints.len() >= 2 {
-            if keys == self.plan.keys && fixed == self.plan.fixed.as_slice() {
+            if self.keys == self.plan.keys && fixed == self.plan.fixed.as_slice() {
                 #[cfg(test)]
                 {
                     self.reused += 1;
                 }
             } else {
                 self.make(constraints, fixed);
-                self.plan.keys.clone_from(&keys);
-                self.plan.fixed.clear();
-                self.plan.fixed.extend_from_slice(fixed);
             }
             self.order.clear();
             self.order.extend_from_slice(&self.plan.order);
@@ -318,19 +313,22 @@ impl ContactRows {
             self.order
                 .extend((0..constraints.len() as u32).map(ContactRow::Single));
         }
-        self.keys = keys;
         self.keys.clear();
     }
 
-    /// Sorts by level, pairs and packs: the plan (all but its keys and fixed bodies).
+    /// Sorts by level, pairs and packs: a new plan, for this step's keys and `fixed`.
     fn make(&mut self, constraints: &[ContactConstraint], fixed: &[bool]) {
         let ContactRows {
             ones,
             twos,
             levels,
+            keys,
             plan,
             ..
         } = self;
+        plan.keys.clone_from(keys);
+        plan.fixed.clear();
+        plan.fixed.extend_from_slice(fixed);
         ones.clear();
         twos.clear();
         plan.order.clear();

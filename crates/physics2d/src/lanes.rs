@@ -1,11 +1,10 @@
 //! Two f64 lanes (`wide::f64x2`, x86-64's SSE2 baseline) for the paired rows of
 //! `contact_pairs.rs` and `joint/revolute.rs`: gathering two constraints' body states into
-//! lanes and scattering the velocities back. Lane k always belongs to constraint k.
+//! lanes and scattering the velocities back; where a kept schedule put a row. Lane k always
+//! belongs to constraint k (its numbers are filled by each pair type's `set_lane`).
 
-use glam::DVec2;
 use wide::f64x2;
 
-use crate::softness::Softness;
 use crate::solver::BodyState;
 
 /// Where a kept schedule put a row: lane `k` of pair `p`, or nowhere (solved alone). The joint
@@ -33,29 +32,6 @@ impl LaneSlot {
 #[inline(always)]
 pub(crate) fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {
     f64x2::new([f(0), f(1)])
-}
-
-/// A vector's lanes: `[x, y]`, each `[f(0), f(1)]`.
-#[inline(always)]
-pub(crate) fn vec_lanes(f: impl Fn(usize) -> DVec2) -> [f64x2; 2] {
-    [lanes(|k| f(k).x), lanes(|k| f(k).y)]
-}
-
-/// Inverse masses and inertias in lanes, `[ma, ia, mb, ib]` (1/kg, 1/(kg m^2)): the order
-/// [`apply_impulse`] takes them in. `f(k)` gives constraint k's, in that order.
-#[inline(always)]
-pub(crate) fn mass_lanes(f: impl Fn(usize) -> [f64; 4]) -> [f64x2; 4] {
-    std::array::from_fn(|i| lanes(|k| f(k)[i]))
-}
-
-/// A soft row's coefficients in lanes: `[bias_rate, mass_scale, impulse_scale]`.
-#[inline(always)]
-pub(crate) fn softness_lanes(f: impl Fn(usize) -> Softness) -> [f64x2; 3] {
-    [
-        lanes(|k| f(k).bias_rate),
-        lanes(|k| f(k).mass_scale),
-        lanes(|k| f(k).impulse_scale),
-    ]
 }
 
 /// Two constraints' body states, gathered: velocities, and the displacements, rotations and

@@ -269,49 +269,26 @@ impl JointRows {
     fn pack(
         joints: &[JointRecord],
         fixed: &[bool],
-        plan: &mut JointPlan,
+        plan: &JointPlan,
         servo_pairs: &mut Vec<ServoPair>,
     ) {
-        let servo_joint = |j: u32| match &joints[j as usize] {
-            JointRecord {
-                body_a,
-                kind: JointKind::Revolute(r),
-                ..
-            } if *body_a != NO_BODY && r.is_pairable() => Some(r),
-            _ => None,
-        };
-        let record_bodies = |j: u32| {
+        let bodies = |j: u32| {
             let r = &joints[j as usize];
             [r.body_a, r.body_b]
         };
         servo_pairs.clear();
-        for &[first, second] in &plan.pairs {
-            let (Some(a), Some(b)) = (servo_joint(first), servo_joint(second)) else {
-                // Not reached: the keys say both are pairable.
-                break;
-            };
-            servo_pairs.push(ServoPair::new(
-                [a, b],
-                [first, second],
-                [record_bodies(first), record_bodies(second)],
-                fixed,
-            ));
-        }
-        if servo_pairs.len() != plan.pairs.len() {
-            // Solve in joint order (always valid) and plan anew next step.
-            servo_pairs.clear();
-            let JointPlan {
-                keys,
-                order,
-                pairs,
-                lanes,
-                ..
-            } = plan;
-            order.clear();
-            order.extend(keys.iter().map(|k| k.row));
-            keys.clear();
-            pairs.clear();
-            lanes.clear();
+        servo_pairs.extend(
+            plan.pairs
+                .iter()
+                .map(|&[a, b]| ServoPair::empty([a, b], [bodies(a), bodies(b)], fixed)),
+        );
+        // Only pairable (revolute) joints have lanes.
+        for (slot, lane) in plan.lanes.iter().enumerate() {
+            if let (Some((p, k)), JointKind::Revolute(r)) = (lane.get(), &joints[slot].kind)
+                && let Some(pair) = servo_pairs.get_mut(p)
+            {
+                pair.set_lane(k, r);
+            }
         }
     }
 

@@ -23,10 +23,7 @@
 use glam::DVec2;
 use wide::f64x2;
 
-use crate::lanes::{
-    Gathered, PairBodies, apply_impulse, clamp, lanes, mass_lanes, rotate, softness_lanes,
-    vec_lanes,
-};
+use crate::lanes::{Gathered, PairBodies, apply_impulse, clamp, rotate};
 
 use crate::math::{Rot, cross, cross_sv, solve22};
 use crate::softness::Softness;
@@ -388,18 +385,21 @@ struct PointLanes {
 }
 
 impl PointLanes {
-    fn new(j: [&RevoluteJoint; 2], bodies: [[u32; 2]; 2], fixed: &[bool]) -> PointLanes {
+    /// Lanes between bodies `bodies` (slots, A then B, per lane), to be filled by
+    /// [`PointLanes::set_lane`]; `fixed` as for `Levels::sort`.
+    fn empty(bodies: [[u32; 2]; 2], fixed: &[bool]) -> PointLanes {
+        let zero = f64x2::ZERO;
         PointLanes {
             bodies: PairBodies::new(
                 [bodies[0][0], bodies[1][0]],
                 [bodies[0][1], bodies[1][1]],
                 fixed,
             ),
-            anchor_a: vec_lanes(|k| j[k].anchor_a),
-            anchor_b: vec_lanes(|k| j[k].anchor_b),
-            delta_center: vec_lanes(|k| j[k].delta_center),
-            masses: mass_lanes(|k| [j[k].inv_mass_a, j[k].inv_i_a, j[k].inv_mass_b, j[k].inv_i_b]),
-            linear: vec_lanes(|k| j[k].impulses.linear),
+            anchor_a: [zero; 2],
+            anchor_b: [zero; 2],
+            delta_center: [zero; 2],
+            masses: [zero; 4],
+            linear: [zero; 2],
         }
     }
 
@@ -528,35 +528,30 @@ impl RevoluteJoint {
 }
 
 impl ServoPair {
-    /// The pair of joints `joints` (slots) between bodies `bodies` (slots, A then B), both
-    /// prepared this step and [`RevoluteJoint::is_pairable`]; `fixed` as for `Levels::sort`.
-    pub(crate) fn new(
-        j: [&RevoluteJoint; 2],
-        joints: [u32; 2],
-        bodies: [[u32; 2]; 2],
-        fixed: &[bool],
-    ) -> ServoPair {
-        let servo = |k: usize| j[k].servo.unwrap_or_default();
+    /// The pair of joints `joints` (slots) between bodies `bodies` (slots, A then B), with its
+    /// lanes to be filled by [`ServoPair::set_lane`]; `fixed` as for `Levels::sort`.
+    pub(crate) fn empty(joints: [u32; 2], bodies: [[u32; 2]; 2], fixed: &[bool]) -> ServoPair {
+        let zero = f64x2::ZERO;
         ServoPair {
             joints,
-            point: PointLanes::new(j, bodies, fixed),
-            delta_angle: lanes(|k| j[k].delta_angle),
-            axial_mass: lanes(|k| j[k].axial_mass),
-            servo_softness: softness_lanes(|k| j[k].servo_softness),
-            target_angle: lanes(|k| servo(k).target_angle),
-            target_rate: lanes(|k| servo(k).target_rate),
-            max_torque: lanes(|k| servo(k).max_torque),
-            lower_angle: lanes(|k| j[k].lower_angle),
-            upper_angle: lanes(|k| j[k].upper_angle),
-            servo: lanes(|k| j[k].impulses.servo),
-            motor: lanes(|k| j[k].impulses.motor),
-            lower: lanes(|k| j[k].impulses.lower),
-            upper: lanes(|k| j[k].impulses.upper),
+            point: PointLanes::empty(bodies, fixed),
+            delta_angle: zero,
+            axial_mass: zero,
+            servo_softness: [zero; 3],
+            target_angle: zero,
+            target_rate: zero,
+            max_torque: zero,
+            lower_angle: zero,
+            upper_angle: zero,
+            servo: zero,
+            motor: zero,
+            lower: zero,
+            upper: zero,
         }
     }
 
-    /// Refills lane `k` from joint `j` (the pair's joint `k`), prepared this step: what
-    /// [`ServoPair::new`] packs, for a pair kept from the last step.
+    /// Fills lane `k` from joint `j` (the pair's joint `k`, [`RevoluteJoint::is_pairable`]),
+    /// prepared this step: for a new pair, and for a pair kept from the last step.
     pub(crate) fn set_lane(&mut self, k: usize, j: &RevoluteJoint) {
         self.point.set_lane(k, j);
         let servo = j.servo.unwrap_or_default();
