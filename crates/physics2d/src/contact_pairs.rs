@@ -15,7 +15,7 @@ use crate::levels::Levels;
 use crate::solver::{BodyState, StepContext};
 
 /// One point of a [`ContactPair`], lane k from constraint k.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct PairPoint {
     anchor_a: [f64x2; 2],
     anchor_b: [f64x2; 2],
@@ -86,16 +86,6 @@ impl<const N: usize> ContactPair<N> {
     fn new(constraints: &[ContactConstraint], i: u32, j: u32, fixed: &[bool]) -> ContactPair<N> {
         let c = [&constraints[i as usize], &constraints[j as usize]];
         let zero = f64x2::ZERO;
-        let point = PairPoint {
-            anchor_a: [zero; 2],
-            anchor_b: [zero; 2],
-            base_separation: zero,
-            normal_impulse: zero,
-            tangent_impulse: zero,
-            max_normal_impulse: zero,
-            normal_mass: zero,
-            tangent_mass: zero,
-        };
         let mut pair = ContactPair {
             constraints: [i, j],
             bodies: PairBodies::new(
@@ -107,7 +97,7 @@ impl<const N: usize> ContactPair<N> {
             friction: zero,
             softness: [zero; 3],
             masses: [zero; 4],
-            points: [point; N],
+            points: [PairPoint::default(); N],
         };
         pair.set_lane(0, c[0]);
         pair.set_lane(1, c[1]);
