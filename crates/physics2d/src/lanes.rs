@@ -78,6 +78,7 @@ impl PairBodies {
         }
     }
 
+    #[inline(always)]
     pub(crate) fn gather(&self, states: &[BodyState]) -> Gathered {
         let sa = [&states[self.a[0] as usize], &states[self.a[1] as usize]];
         let sb = [&states[self.b[0] as usize], &states[self.b[1] as usize]];
@@ -100,6 +101,7 @@ impl PairBodies {
     /// by lane. A fixed body's velocity is zero and the rows leave it so (its inverse mass is
     /// zero); not writing it keeps every constraint on the ground from waiting for the
     /// previous one's store.
+    #[inline(always)]
     pub(crate) fn store(&self, states: &mut [BodyState], v: [f64x2; 6]) {
         let v = v.map(f64x2::to_array);
         for k in 0..2 {

@@ -7,7 +7,7 @@ use glam::DVec2;
 use crate::body::BodyType;
 use crate::contact_pairs::ContactRows;
 use crate::contact_solver::{ContactBody, ContactConstraint};
-use crate::joint::{BodyFrame, JointKind, JointRecord, NO_BODY, PointRow, ServoPair};
+use crate::joint::{BodyFrame, JointKind, JointRecord, NO_BODY, PointPair, PointRow, ServoPair};
 use crate::lanes::LaneSlot;
 use crate::levels::Levels;
 use crate::math::Rot;
@@ -91,39 +91,63 @@ pub(crate) struct StepContext {
 
 /// One joint's place in the solve order: a plain revolute joint's index in the compact
 /// point-row array, the slot of a joint solved from its record (servos, motors, limits and
-/// drag joints: their rows need the joint's settings anyway), or two servoed joints solved
-/// side by side (an index into the servo pairs).
+/// drag joints: their rows need the joint's settings anyway), or two joints solved side by
+/// side (an index into the servo pairs or the point pairs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum JointRow {
     Point(u32),
     Record(u32),
     ServoPair(u32),
+    PointPair(u32),
 }
 
-/// What the joint schedule depends on, per row in joint order: the row, its two body slots and
-/// whether a servo pair could take it. With the same keys and the same fixed bodies, last
-/// step's schedule is this step's.
+/// How a joint's rows are solved: alone from its record, or as a servoed joint
+/// ([`ServoPair`]) or a plain one ([`PointPair`], alone a [`PointRow`]) that may share a pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum RowKind {
+    Record,
+    Servo,
+    Plain,
+}
+
+/// What the joint schedule depends on, per joint in joint order: its slot, its two body slots
+/// and how its rows are solved. With the same keys and the same fixed bodies, last step's
+/// schedule is this step's.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct RowKey {
-    row: JointRow,
+    slot: u32,
     bodies: [u32; 2],
-    pairable: bool,
+    kind: RowKind,
+}
+
+/// Where a kept schedule put a joint, by slot: a lane of a servo pair or of a point pair, the
+/// point-row array (index), or nowhere it must refill (solved from its record, or gone).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Place {
+    None,
+    Servo(LaneSlot),
+    Point(LaneSlot),
+    Single(u32),
 }
 
 /// Last step's joint schedule, reused while the constraint graph is unchanged (a ragdoll's
 /// joints stay the same step after step; sorting and packing them every step had cost a tenth
-/// of a ragdoll's step).
+/// of a ragdoll's step, and a grid's 20 000 a tenth of its step).
 #[derive(Debug, Default)]
 struct JointPlan {
-    /// The rows the schedule was made for, and the fixed bodies it assumed.
+    /// The joints the schedule was made for, and the fixed bodies it assumed.
     keys: Vec<RowKey>,
     fixed: Vec<bool>,
-    /// The scheduled order (`ServoPair(p)` for the p-th entry of `pairs`).
+    /// The scheduled order (`ServoPair(p)` for the p-th entry of `servo_pairs`, `PointPair(p)`
+    /// of `point_pairs`, `Point(k)` for the k-th of `singles`).
     order: Vec<JointRow>,
-    /// Each servo pair's two joint slots.
-    pairs: Vec<[u32; 2]>,
-    /// By joint slot: its pair and lane.
-    lanes: Vec<LaneSlot>,
+    /// Each servo pair's and each point pair's two joint slots.
+    servo_pairs: Vec<[u32; 2]>,
+    point_pairs: Vec<[u32; 2]>,
+    /// The plain joints solved alone, in the order of their point rows.
+    singles: Vec<u32>,
+    /// By joint slot: where it went.
+    places: Vec<Place>,
 }
 
 impl JointPlan {
@@ -132,46 +156,66 @@ impl JointPlan {
         self.keys.clear();
         self.fixed.clear();
         self.order.clear();
-        self.pairs.clear();
-        self.lanes.clear();
+        self.servo_pairs.clear();
+        self.point_pairs.clear();
+        self.singles.clear();
+        self.places.clear();
     }
 
-    /// The pair and lane of the joint in `slot`, if the plan pairs it.
-    fn lane(&self, slot: u32) -> Option<(usize, usize)> {
-        self.lanes.get(slot as usize)?.get()
+    /// Where the plan put the joint in `slot`.
+    fn place(&self, slot: u32) -> Place {
+        self.places
+            .get(slot as usize)
+            .copied()
+            .unwrap_or(Place::None)
     }
 
-    /// Sorts the rows `keys` (in joint order) by level and pairs the pairable ones within each
-    /// level.
+    /// Sorts the joints `keys` (in joint order) by level and pairs the servoed ones, and the
+    /// plain ones, within each level.
     fn make(&mut self, keys: &[RowKey], fixed: &[bool], levels: &mut Levels) {
         self.clear();
         self.keys.extend_from_slice(keys);
         self.fixed.extend_from_slice(fixed);
+        let top = keys.iter().map(|k| k.slot + 1).max().unwrap_or(0);
+        self.places.resize(top as usize, Place::None);
         levels.sort(keys.iter().map(|k| k.bodies), fixed);
         for members in levels.each() {
-            // A pairable joint of this level waiting for a partner.
-            let mut waiting: Option<u32> = None;
+            // A servoed and a plain joint of this level waiting for a partner.
+            let mut waiting: [Option<u32>; 2] = [None, None];
             for &i in members {
-                let key = keys[i as usize];
-                match (key.row, key.pairable) {
-                    (JointRow::Record(j), true) => match waiting.take() {
-                        Some(first) => {
-                            let p = self.pairs.len();
-                            self.order.push(JointRow::ServoPair(p as u32));
-                            self.pairs.push([first, j]);
-                            let top = first.max(j) as usize;
-                            if self.lanes.len() <= top {
-                                self.lanes.resize(top + 1, LaneSlot::NONE);
-                            }
-                            self.lanes[first as usize] = LaneSlot::new(p, 0);
-                            self.lanes[j as usize] = LaneSlot::new(p, 1);
-                        }
-                        None => waiting = Some(j),
-                    },
-                    (row, _) => self.order.push(row),
-                }
+                let RowKey { slot, kind, .. } = keys[i as usize];
+                let (w, pairs) = match kind {
+                    RowKind::Record => {
+                        self.order.push(JointRow::Record(slot));
+                        continue;
+                    }
+                    RowKind::Servo => (0, &mut self.servo_pairs),
+                    RowKind::Plain => (1, &mut self.point_pairs),
+                };
+                let Some(first) = waiting[w].take() else {
+                    waiting[w] = Some(slot);
+                    continue;
+                };
+                let p = pairs.len();
+                pairs.push([first, slot]);
+                let (row, place): (_, fn(LaneSlot) -> Place) = if w == 0 {
+                    (JointRow::ServoPair(p as u32), Place::Servo)
+                } else {
+                    (JointRow::PointPair(p as u32), Place::Point)
+                };
+                self.order.push(row);
+                self.places[first as usize] = place(LaneSlot::new(p, 0));
+                self.places[slot as usize] = place(LaneSlot::new(p, 1));
             }
-            self.order.extend(waiting.map(JointRow::Record));
+            if let Some(j) = waiting[0] {
+                self.order.push(JointRow::Record(j));
+            }
+            if let Some(j) = waiting[1] {
+                let k = self.singles.len() as u32;
+                self.singles.push(j);
+                self.order.push(JointRow::Point(k));
+                self.places[j as usize] = Place::Single(k);
+            }
         }
     }
 }
@@ -179,9 +223,13 @@ impl JointPlan {
 /// The joints' rows for one step, in dependency-level order (see [`Levels`]).
 #[derive(Debug, Default)]
 pub(crate) struct JointRows {
+    /// Whether the rows are scheduled by level and paired (else solved in joint order).
+    pairing: bool,
+    /// The order when not pairing (the plan's order otherwise).
     order: Vec<JointRow>,
     points: Vec<PointRow>,
     pub(crate) servo_pairs: Vec<ServoPair>,
+    pub(crate) point_pairs: Vec<PointPair>,
     levels: Levels,
     keys: Vec<RowKey>,
     plan: JointPlan,
@@ -191,113 +239,172 @@ pub(crate) struct JointRows {
 }
 
 impl JointRows {
-    /// Adds joint `slot`, just prepared, to the rows (in joint order) with its schedule key, and
-    /// refills its lane of last step's servo pair if it had one: while the joint is at hand, so
-    /// that a kept schedule needs no second pass over the joints.
+    /// Starts a step's rows: scheduled by level and paired when `pairing`, else in joint order.
+    fn begin(&mut self, pairing: bool) {
+        self.pairing = pairing;
+        self.order.clear();
+        self.keys.clear();
+        if !pairing {
+            self.points.clear();
+            self.servo_pairs.clear();
+            self.point_pairs.clear();
+            self.plan.clear();
+        }
+    }
+
+    /// Adds joint `slot`, just prepared, to the rows (in joint order) with its schedule key.
+    /// While pairing, it refills its place in last step's schedule (a lane of a pair, or its
+    /// point row) if it had one: while the joint is at hand, so that a kept schedule needs no
+    /// second pass over the joints. Otherwise plain joints get their point rows in joint order.
     fn push_prepared(&mut self, slot: u32, joint: &JointRecord) {
         let bodies = [joint.body_a, joint.body_b];
+        let kind = match &joint.kind {
+            JointKind::Revolute(r) if joint.body_a != NO_BODY => {
+                if r.is_plain() {
+                    RowKind::Plain
+                } else if r.is_pairable() {
+                    RowKind::Servo
+                } else {
+                    RowKind::Record
+                }
+            }
+            _ => RowKind::Record,
+        };
+        self.keys.push(RowKey { slot, bodies, kind });
         let JointKind::Revolute(r) = &joint.kind else {
-            self.push_row(JointRow::Record(slot), bodies, false);
+            self.order.push(JointRow::Record(slot));
             return;
         };
-        if joint.body_a == NO_BODY {
-            self.push_row(JointRow::Record(slot), bodies, false);
-        } else if r.is_plain() {
-            let row = JointRow::Point(self.points.len() as u32);
-            self.points
-                .push(r.point_row(slot, joint.body_a, joint.body_b));
-            self.push_row(row, bodies, false);
-        } else if r.is_pairable() {
-            self.push_row(JointRow::Record(slot), bodies, true);
-            if let Some((p, k)) = self.plan.lane(slot)
-                && let Some(pair) = self.servo_pairs.get_mut(p)
-            {
-                pair.set_lane(k, r);
-            }
-        } else {
-            self.push_row(JointRow::Record(slot), bodies, false);
-        }
-    }
-
-    fn push_row(&mut self, row: JointRow, bodies: [u32; 2], pairable: bool) {
-        self.order.push(row);
-        self.keys.push(RowKey {
-            row,
-            bodies,
-            pairable,
-        });
-    }
-
-    /// Sorts the rows (built in joint order by [`JointRows::push_prepared`]) by level and pairs,
-    /// within each level, the servoed joints [`ServoPair`] can solve (when `pairing`; otherwise
-    /// leaves joint order); `fixed` as for [`Levels::sort`]. The sort and pairing are redone,
-    /// and the pairs packed anew, only when the rows, their bodies, their pairability or the
-    /// fixed bodies changed since the last step; otherwise `push_prepared` has refilled the
-    /// pairs. Plain joints are not paired: for a grid's 20 000 the schedule and the jumps
-    /// through memory it makes cost more than the second lane saves (measured: 13 % slower).
-    fn schedule(&mut self, joints: &[JointRecord], fixed: &[bool], pairing: bool) {
-        let JointRows {
-            order,
-            servo_pairs,
-            levels,
-            keys,
-            plan,
-            #[cfg(test)]
-            reused,
-            ..
-        } = self;
-        // Fewer than two joints a pair could take (chains, grids): joint order, as built.
-        if !pairing || keys.iter().filter(|k| k.pairable).nth(1).is_none() {
-            servo_pairs.clear();
-            plan.clear();
+        if !self.pairing {
+            self.order.push(if kind == RowKind::Plain {
+                self.points.push(r.point_row(slot, bodies[0], bodies[1]));
+                JointRow::Point(self.points.len() as u32 - 1)
+            } else {
+                JointRow::Record(slot)
+            });
             return;
         }
-        if *keys == plan.keys && fixed == plan.fixed.as_slice() {
-            #[cfg(test)]
-            {
-                *reused += 1;
+        // (If the plan turns out stale, `schedule` makes and packs a new one over this.)
+        match self.plan.place(slot) {
+            Place::Servo(lane) => {
+                if let Some((p, k)) = lane.get()
+                    && let Some(pair) = self.servo_pairs.get_mut(p)
+                {
+                    pair.set_lane(k, r);
+                }
             }
-        } else {
-            plan.make(keys, fixed, levels);
-            Self::pack(joints, fixed, plan, servo_pairs);
+            Place::Point(lane) => {
+                if let Some((p, k)) = lane.get()
+                    && let Some(pair) = self.point_pairs.get_mut(p)
+                {
+                    pair.set_lane(k, r);
+                }
+            }
+            Place::Single(k) => {
+                if let Some(row) = self.points.get_mut(k as usize) {
+                    *row = r.point_row(slot, bodies[0], bodies[1]);
+                }
+            }
+            Place::None => {}
         }
-        order.clear();
-        order.extend_from_slice(&plan.order);
     }
 
-    /// Packs the plan's servo pairs from the prepared joints.
-    fn pack(
-        joints: &[JointRecord],
-        fixed: &[bool],
-        plan: &JointPlan,
-        servo_pairs: &mut Vec<ServoPair>,
-    ) {
+    /// While pairing, sorts the joints (keyed in joint order by [`JointRows::push_prepared`])
+    /// by level and pairs, within each level, the servoed joints [`ServoPair`] can solve and
+    /// the plain ones ([`PointPair`]); `fixed` as for [`Levels::sort`]. The sort and pairing are
+    /// redone, and the pairs and point rows packed anew, only when the joints, their bodies,
+    /// their kinds or the fixed bodies changed since the last step; otherwise `push_prepared`
+    /// has refilled them.
+    fn schedule(&mut self, joints: &[JointRecord], fixed: &[bool]) {
+        if !self.pairing {
+            return;
+        }
+        if self.keys == self.plan.keys && fixed == self.plan.fixed.as_slice() {
+            #[cfg(test)]
+            {
+                self.reused += 1;
+            }
+            return;
+        }
+        self.plan.make(&self.keys, fixed, &mut self.levels);
+        self.pack(joints, fixed);
+    }
+
+    /// Packs the plan's pairs and point rows from the prepared joints.
+    fn pack(&mut self, joints: &[JointRecord], fixed: &[bool]) {
+        let JointRows {
+            points,
+            servo_pairs,
+            point_pairs,
+            plan,
+            ..
+        } = self;
         let bodies = |j: u32| {
             let r = &joints[j as usize];
             [r.body_a, r.body_b]
         };
         servo_pairs.clear();
         servo_pairs.extend(
-            plan.pairs
+            plan.servo_pairs
                 .iter()
                 .map(|&[a, b]| ServoPair::empty([a, b], [bodies(a), bodies(b)], fixed)),
         );
-        // Only pairable (revolute) joints have lanes.
-        for (slot, lane) in plan.lanes.iter().enumerate() {
-            if let (Some((p, k)), JointKind::Revolute(r)) = (lane.get(), &joints[slot].kind)
-                && let Some(pair) = servo_pairs.get_mut(p)
-            {
-                pair.set_lane(k, r);
+        point_pairs.clear();
+        point_pairs.extend(
+            plan.point_pairs
+                .iter()
+                .map(|&[a, b]| PointPair::empty([a, b], [bodies(a), bodies(b)], fixed)),
+        );
+        points.clear();
+        // Only revolute joints have places.
+        for (slot, place) in plan.places.iter().enumerate() {
+            let JointKind::Revolute(r) = &joints[slot].kind else {
+                continue;
+            };
+            match *place {
+                Place::Servo(lane) => {
+                    if let Some((p, k)) = lane.get()
+                        && let Some(pair) = servo_pairs.get_mut(p)
+                    {
+                        pair.set_lane(k, r);
+                    }
+                }
+                Place::Point(lane) => {
+                    if let Some((p, k)) = lane.get()
+                        && let Some(pair) = point_pairs.get_mut(p)
+                    {
+                        pair.set_lane(k, r);
+                    }
+                }
+                Place::Single(_) | Place::None => {}
             }
+        }
+        points.extend(plan.singles.iter().map(|&j| {
+            let [a, b] = bodies(j);
+            match &joints[j as usize].kind {
+                JointKind::Revolute(r) => r.point_row(j, a, b),
+                // Singles are plain revolute joints.
+                _ => PointRow::default(),
+            }
+        }));
+    }
+
+    /// The solve order: the plan's while pairing, else joint order.
+    fn order(&self) -> &[JointRow] {
+        if self.pairing {
+            &self.plan.order
+        } else {
+            &self.order
         }
     }
 
     fn warm_start(&self, joints: &[JointRecord], states: &mut [BodyState]) {
-        for row in &self.order {
+        for row in self.order() {
             match *row {
                 JointRow::Point(k) => self.points[k as usize].warm_start(states),
                 JointRow::Record(j) => joints[j as usize].warm_start(states),
                 JointRow::ServoPair(p) => self.servo_pairs[p as usize].warm_start(states),
+                JointRow::PointPair(p) => self.point_pairs[p as usize].warm_start(states),
             }
         }
     }
@@ -309,20 +416,29 @@ impl JointRows {
         ctx: &StepContext,
         use_bias: bool,
     ) {
+        let JointRows {
+            pairing,
+            order,
+            points,
+            servo_pairs,
+            point_pairs,
+            plan,
+            ..
+        } = self;
+        let order = if *pairing { &plan.order } else { &*order };
         // All plain and unpaired (a chain): the compact array in order, without the dispatch.
-        if self.servo_pairs.is_empty() && self.points.len() == self.order.len() {
-            for p in &mut self.points {
+        if servo_pairs.is_empty() && point_pairs.is_empty() && points.len() == order.len() {
+            for p in points.iter_mut() {
                 p.solve(states, ctx, use_bias);
             }
             return;
         }
-        for row in &self.order {
+        for row in order {
             match *row {
-                JointRow::Point(k) => self.points[k as usize].solve(states, ctx, use_bias),
+                JointRow::Point(k) => points[k as usize].solve(states, ctx, use_bias),
                 JointRow::Record(j) => joints[j as usize].solve(states, ctx, use_bias),
-                JointRow::ServoPair(p) => {
-                    self.servo_pairs[p as usize].solve(states, ctx, use_bias);
-                }
+                JointRow::ServoPair(p) => servo_pairs[p as usize].solve(states, ctx, use_bias),
+                JointRow::PointPair(p) => point_pairs[p as usize].solve(states, ctx, use_bias),
             }
         }
     }
@@ -333,6 +449,13 @@ impl JointRows {
         for p in &self.points {
             if let JointKind::Revolute(r) = &mut joints[p.joint as usize].kind {
                 r.impulses.linear = p.linear;
+            }
+        }
+        for pair in &self.point_pairs {
+            for (k, &j) in pair.joints.iter().enumerate() {
+                if let JointKind::Revolute(r) = &mut joints[j as usize].kind {
+                    r.impulses.linear = pair.linear(k);
+                }
             }
         }
         for pair in &self.servo_pairs {
@@ -428,11 +551,14 @@ impl World {
             });
         }
 
-        // Prepare joints: compact rows, in joint order.
+        #[cfg(test)]
+        let pairing = !solver.sequential;
+        #[cfg(not(test))]
+        let pairing = true;
+
+        // Prepare joints, in joint order.
         let rows = &mut solver.joint_rows;
-        rows.order.clear();
-        rows.points.clear();
-        rows.keys.clear();
+        rows.begin(pairing);
         let frame = |i: u32| {
             let b = &bodies[i as usize];
             BodyFrame {
@@ -483,11 +609,7 @@ impl World {
         solver
             .fixed
             .extend(solver.motions.iter().map(|m| m.kind == 0));
-        #[cfg(test)]
-        let pairing = !solver.sequential;
-        #[cfg(not(test))]
-        let pairing = true;
-        solver.joint_rows.schedule(joints, &solver.fixed, pairing);
+        solver.joint_rows.schedule(joints, &solver.fixed);
         solver
             .contact_rows
             .schedule(&solver.constraints, &solver.fixed, pairing);
@@ -554,14 +676,15 @@ impl World {
 mod tests {
     use glam::DVec2;
 
-    use crate::samples::Scene;
+    use crate::samples::{Scene, SceneBody, SceneShape};
     use crate::{BodyType, World, WorldDef};
 
     /// Steps `scene` with the paired lanes and strictly in sequence; returns both state hashes
-    /// and the most pairs (one-point contacts, two-point contacts, joints) seen in a step.
-    fn both_ways(scene: &Scene, hz: f64, substeps: u32, steps: usize) -> (u64, u64, [usize; 3]) {
+    /// and the most pairs (one-point contacts, two-point contacts, servoed joints, plain joints)
+    /// seen in a step.
+    fn both_ways(scene: &Scene, hz: f64, substeps: u32, steps: usize) -> (u64, u64, [usize; 4]) {
         let mut hashes = [0; 2];
-        let mut most = [0; 3];
+        let mut most = [0; 4];
         for (k, sequential) in [false, true].into_iter().enumerate() {
             let mut world = World::new(WorldDef {
                 substeps,
@@ -573,8 +696,9 @@ mod tests {
             for _ in 0..steps {
                 world.step(1.0 / hz).expect("step");
                 let (ones, twos) = world.solver.contact_rows.pair_counts();
-                let joints = world.solver.joint_rows.servo_pairs.len();
-                for (m, n) in most.iter_mut().zip([ones, twos, joints]) {
+                let servos = world.solver.joint_rows.servo_pairs.len();
+                let plain = world.solver.joint_rows.point_pairs.len();
+                for (m, n) in most.iter_mut().zip([ones, twos, servos, plain]) {
                     *m = (*m).max(n);
                 }
             }
@@ -586,7 +710,8 @@ mod tests {
     #[test]
     fn paired_lanes_equal_the_sequential_solve_bit_for_bit() {
         // Boxes on boxes (two-point contacts in pairs), ragdolls (servoed joints in pairs,
-        // their feet's contacts), and a pile where everything touches everything.
+        // their feet's contacts), a pile where everything touches everything, and a grid of
+        // plain joints (in point pairs) with a thrown ball hitting it.
         let mut stack = Scene::default();
         stack.box_ground(0.0, 20.0, 0.6);
         stack.pyramid(DVec2::ZERO, 12, 0.5, 0.0);
@@ -594,16 +719,32 @@ mod tests {
         ragdolls.ragdoll_row(3, 1.5);
         let mut pile = Scene::default();
         pile.ragdoll_pile(4);
-        // (The pile's ragdolls are limp: no servos to pair.)
-        let mut formed = [0; 3];
-        for (name, scene, hz, substeps, servos) in [
-            ("pyramid", &stack, 60.0, 4, false),
-            ("ragdolls", &ragdolls, 480.0, 2, true),
-            ("pile", &pile, 60.0, 4, false),
+        let mut grid = Scene::default();
+        grid.joint_grid(DVec2::ZERO, 12);
+        grid.add_body(SceneBody {
+            velocity: DVec2::new(12.0, 0.0),
+            ..SceneBody::new(
+                BodyType::Dynamic,
+                DVec2::new(-3.0, -5.0),
+                SceneShape::Circle {
+                    center: DVec2::ZERO,
+                    radius: 0.6,
+                },
+            )
+        });
+        // (The pile's ragdolls are limp: no servos to pair; the ragdolls' and the pile's joints
+        // all have limits: none is plain.)
+        let mut formed = [0; 4];
+        for (name, scene, hz, substeps, servos, plain) in [
+            ("pyramid", &stack, 60.0, 4, false, false),
+            ("ragdolls", &ragdolls, 480.0, 2, true, false),
+            ("pile", &pile, 60.0, 4, false, false),
+            ("grid", &grid, 60.0, 4, false, true),
         ] {
             let (paired, sequential, most) = both_ways(scene, hz, substeps, 240);
             assert_eq!(paired, sequential, "{name}: lanes differ from the sequence");
-            assert_eq!(most[2] > 0, servos, "{name}: joint pairs {}", most[2]);
+            assert_eq!(most[2] > 0, servos, "{name}: servo pairs {}", most[2]);
+            assert_eq!(most[3] > 0, plain, "{name}: point pairs {}", most[3]);
             for (f, m) in formed.iter_mut().zip(most) {
                 *f += m;
             }
@@ -651,6 +792,37 @@ mod tests {
             hashes[0], hashes[1],
             "reused schedules differ from the sequence"
         );
+    }
+
+    #[test]
+    fn a_grid_keeps_its_point_pairs_until_a_joint_goes() {
+        let mut scene = Scene::default();
+        scene.joint_grid(DVec2::ZERO, 8);
+        let steps = 120;
+        let mut hashes = [0; 2];
+        for (k, sequential) in [false, true].into_iter().enumerate() {
+            let mut world = World::new(WorldDef::default()).expect("world");
+            let built = scene.build(&mut world).expect("scene");
+            world.solver.sequential = sequential;
+            for step in 0..steps {
+                if step == 60 {
+                    world.destroy_joint(built.joints[30]).expect("destroy");
+                }
+                world.step(1.0 / 60.0).expect("step");
+            }
+            hashes[k] = world.state_hash();
+            if !sequential {
+                let rows = &world.solver.joint_rows;
+                // Made in the first step and after the joint went; kept in every other step.
+                assert_eq!(rows.reused, steps - 2);
+                assert!(
+                    rows.point_pairs.len() > 40,
+                    "{} pairs",
+                    rows.point_pairs.len()
+                );
+            }
+        }
+        assert_eq!(hashes[0], hashes[1], "point pairs differ from the sequence");
     }
 
     #[test]

@@ -16,8 +16,9 @@
 //! Row order, as Box2D: servo, motor, limits, point.
 //!
 //! [`ServoPair`] runs the warm start and the servo, limit and point rows of two joints at a
-//! time, one per SIMD lane, operation for operation: a change to the arithmetic of
-//! [`RevoluteJoint::solve`] or `point_constraint` must be made there too
+//! time, one per SIMD lane, and [`PointPair`] the point rows of two plain joints, operation for
+//! operation: a change to the arithmetic of [`RevoluteJoint::solve`] or `point_constraint`
+//! must be made there too
 //! (`solver::tests::paired_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
 
 use glam::DVec2;
@@ -94,7 +95,7 @@ pub(crate) struct RevoluteJoint {
 /// The rows of a revolute joint with no servo, motor or limit, for one step: the point
 /// constraint alone (the joints of chains and grids). The solver iterates a compact array of
 /// these (120 bytes; a joint record is 312) and stores the impulse back after the sub-steps.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct PointRow {
     /// The joint's slot, for storing the impulse back.
     pub joint: u32,
@@ -424,6 +425,7 @@ impl PointLanes {
     }
 
     /// The warm start with angular impulse `axial` (N m s) from the joint's other rows.
+    #[inline(always)]
     fn warm_start(&self, states: &mut [BodyState], axial: f64x2) {
         let g = self.bodies.gather(states);
         let (rax, ray) = rotate(g.qa, self.anchor_a);
@@ -443,6 +445,7 @@ impl PointLanes {
 
     /// The point rows on the gathered states, with angular velocities `(wa, wb)` after the
     /// joint's earlier rows; writes the new velocities back.
+    #[inline(always)]
     fn solve(
         &mut self,
         states: &mut [BodyState],
@@ -491,6 +494,52 @@ impl PointLanes {
         let (ra, rb) = ([rax, ray], [rbx, rby]);
         apply_impulse(&mut v, self.masses, ra, rb, [px, py]);
         self.bodies.store(states, v);
+    }
+}
+
+/// Two plain revolute joints ([`RevoluteJoint::is_plain`]: the point rows alone) side by side:
+/// [`PointRow`]'s warm start and solve in one lane each, operation for operation (the grid's
+/// and the chains' joints).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PointPair {
+    /// The two joints' slots.
+    pub joints: [u32; 2],
+    point: PointLanes,
+    /// The warm start's angular impulse (N m s), as [`PointRow`]'s.
+    axial: f64x2,
+}
+
+impl PointPair {
+    /// The pair of joints `joints` (slots) between bodies `bodies` (slots, A then B), with its
+    /// lanes to be filled by [`PointPair::set_lane`]; `fixed` as for `Levels::sort`.
+    pub(crate) fn empty(joints: [u32; 2], bodies: [[u32; 2]; 2], fixed: &[bool]) -> PointPair {
+        PointPair {
+            joints,
+            point: PointLanes::empty(bodies, fixed),
+            axial: f64x2::ZERO,
+        }
+    }
+
+    /// Fills lane `k` from joint `j` (the pair's joint `k`, plain), prepared this step: for a
+    /// new pair, and for a pair kept from the last step.
+    pub(crate) fn set_lane(&mut self, k: usize, j: &RevoluteJoint) {
+        self.point.set_lane(k, j);
+        let i = &j.impulses;
+        self.axial.as_mut_array()[k] = i.servo + i.motor + i.lower - i.upper;
+    }
+
+    /// Lane `k`'s accumulated linear impulse (N s).
+    pub(crate) fn linear(&self, k: usize) -> DVec2 {
+        self.point.linear(k)
+    }
+
+    pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
+        self.point.warm_start(states, self.axial);
+    }
+
+    pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
+        let g = self.point.bodies.gather(states);
+        self.point.solve(states, &g, (g.wa, g.wb), ctx, use_bias);
     }
 }
 
