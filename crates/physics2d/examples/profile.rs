@@ -1,7 +1,8 @@
 //! A fixed workload for profilers:
 //! `valgrind --tool=callgrind target/release/examples/profile SCENE [hz] [substeps] [steps]`
 //! with SCENE one of `ragdoll` (1 ragdoll, the default), `ragdolls` (100), `pyramid` (base
-//! 100), `grid` (100 x 100); defaults 2000 Hz x 1 for ragdolls, 60 Hz x 4 otherwise.
+//! 100), `grid` (100 x 100), `pile` (20 ragdolls in a box), `chain` (ball and chain, 40 links):
+//! the scenes of `cargo bench`; defaults 2000 Hz x 1 for ragdolls, 60 Hz x 4 otherwise.
 //! Instruction counts are repeatable on a noisy machine, unlike wall time.
 
 use glam::DVec2;
@@ -25,6 +26,14 @@ fn main() -> Result<(), physics2d::PhysicsError> {
         "grid" => {
             scene.joint_grid(DVec2::ZERO, 100);
             (60.0, 4.0, 30.0)
+        }
+        "pile" => {
+            scene.ragdoll_pile(20);
+            (60.0, 4.0, 600.0)
+        }
+        "chain" => {
+            scene.ball_and_chain(DVec2::new(0.0, 50.0), 40);
+            (60.0, 4.0, 6000.0)
         }
         _ => {
             scene.ragdoll_row(1, 1.5);
