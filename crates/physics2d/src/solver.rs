@@ -516,7 +516,10 @@ impl World {
         // Body states and integration constants.
         solver.states.clear();
         solver.motions.clear();
-        for b in bodies.iter() {
+        for b in bodies.iter_mut() {
+            // The start pose, for the sweeps after the step.
+            b.center0 = b.center;
+            b.rot0 = b.rot;
             let moving = b.alive && b.body_type != BodyType::Static;
             solver.states.push(if moving {
                 BodyState {

@@ -79,6 +79,8 @@ pub struct World {
     pub(crate) pair_buffer: Vec<u64>,
     pub(crate) solver: Solver,
     pub(crate) query_buffer: Vec<u32>,
+    /// Slots of the bodies that moved far enough in the last step to be swept.
+    fast_bodies: Vec<u32>,
     /// 1 / sub-step of the last step (1/s), to turn impulses into forces.
     pub(crate) last_inv_h: f64,
     pub(crate) time: f64,
@@ -120,6 +122,7 @@ impl World {
             pair_buffer: Vec::new(),
             solver: Solver::default(),
             query_buffer: Vec::new(),
+            fast_bodies: Vec::new(),
             last_inv_h: 0.0,
             time: 0.0,
         })
@@ -180,22 +183,22 @@ impl World {
                 reason: format!("must be > 0 s, got {dt}"),
             });
         }
-        for b in &mut self.bodies {
-            b.center0 = b.center;
-            b.rot0 = b.rot;
-        }
         self.update_contacts();
+        // (The solve keeps each body's start pose for the sweeps, `center0` and `rot0`.)
         self.solve(dt);
-        self.finalize_bodies();
+        self.finalize_bodies(dt);
         if self.def.enable_continuous {
-            self.solve_continuous(dt);
+            self.solve_continuous();
         }
         self.time += dt;
         Ok(())
     }
 
-    fn finalize_bodies(&mut self) {
-        for (b, s) in self.bodies.iter_mut().zip(&self.solver.states) {
+    /// Moves the bodies by the solve's displacements, and lists the fast ones for the sweeps.
+    fn finalize_bodies(&mut self, dt: f64) {
+        self.fast_bodies.clear();
+        let continuous = self.def.enable_continuous;
+        for (index, (b, s)) in self.bodies.iter_mut().zip(&self.solver.states).enumerate() {
             if !b.alive || b.body_type == BodyType::Static {
                 continue;
             }
@@ -209,21 +212,22 @@ impl World {
             b.origin = b.center - b.rot.rotate(b.local_center);
             b.force = DVec2::ZERO;
             b.torque = 0.0;
+            if continuous && b.is_dynamic() && !b.shapes.is_empty() {
+                let max_motion =
+                    b.linear_velocity.length() * dt + b.angular_velocity.abs() * dt * b.max_extent;
+                if max_motion > 0.5 * b.min_extent {
+                    self.fast_bodies.push(index as u32);
+                }
+            }
         }
     }
 
-    /// Moves fast dynamic bodies back to their first time of impact with static shapes.
-    fn solve_continuous(&mut self, dt: f64) {
-        for index in 0..self.bodies.len() {
+    /// Moves the fast dynamic bodies (listed by [`World::finalize_bodies`]) back to their first
+    /// time of impact with static shapes.
+    fn solve_continuous(&mut self) {
+        for k in 0..self.fast_bodies.len() {
+            let index = self.fast_bodies[k] as usize;
             let b = &self.bodies[index];
-            if !b.alive || !b.is_dynamic() || b.shapes.is_empty() {
-                continue;
-            }
-            let max_motion =
-                b.linear_velocity.length() * dt + b.angular_velocity.abs() * dt * b.max_extent;
-            if max_motion <= 0.5 * b.min_extent {
-                continue;
-            }
             let sweep = Sweep {
                 local_center: b.local_center,
                 c1: b.center0,
