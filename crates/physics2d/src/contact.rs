@@ -7,9 +7,11 @@ use crate::body::Body;
 use crate::collision::Manifold;
 use crate::collision::manifold::collide_into;
 use crate::collision::toi::place_into;
+use crate::contact_solver::{ContactBody, ContactConstraint};
 use crate::id::{BodyId, ShapeId};
 use crate::joint::JointRecord;
 use crate::shape::store::ShapeRecord;
+use crate::solver::StepContext;
 use crate::world::World;
 
 /// A pair of shapes whose boxes overlap, with the manifold of the last collide stage.
@@ -100,8 +102,10 @@ fn should_collide(
 
 impl World {
     /// The collide stage: refresh boxes, find overlapping pairs, keep the contacts that persist
-    /// (with their impulses, for warm starting) and compute every manifold.
-    pub(crate) fn update_contacts(&mut self) {
+    /// (with their impulses, for warm starting), compute every manifold and prepare the
+    /// constraint of each touching one for the solve with `ctx` (while the contact is at hand;
+    /// nothing the solve does before its constraints changes what they read).
+    pub(crate) fn update_contacts(&mut self, ctx: &StepContext) {
         let World {
             bodies,
             shapes,
@@ -110,6 +114,7 @@ impl World {
             contacts,
             contacts_scratch,
             pair_buffer,
+            solver,
             ..
         } = self;
         for (index, shape) in shapes.iter_mut().enumerate() {
@@ -142,7 +147,19 @@ impl World {
             );
         }
 
-        for c in contacts.iter_mut() {
+        solver.constraints.clear();
+        let contact_body = |i: u32| {
+            let b = &bodies[i as usize];
+            ContactBody {
+                center: b.center,
+                v: b.linear_velocity,
+                w: b.angular_velocity,
+                inv_mass: b.inv_mass,
+                inv_inertia: b.inv_inertia,
+                is_static: b.body_type == crate::BodyType::Static,
+            }
+        };
+        for (i, c) in contacts.iter_mut().enumerate() {
             let (a, b) = (c.shape_a as usize, c.shape_b as usize);
             if !shapes[a].aabb.overlaps(&shapes[b].aabb) {
                 // Farther apart than twice the speculative distance: no manifold points. (Most
@@ -173,6 +190,13 @@ impl World {
                     p.normal_impulse = normal;
                     p.tangent_impulse = tangent;
                 }
+            }
+            if m.count > 0 {
+                let (a, b) = (contact_body(c.body_a), contact_body(c.body_b));
+                solver
+                    .constraints
+                    .push(ContactConstraint::prepare(i as u32, c, &a, &b, ctx));
+                solver.contact_rows.push_prepared(&solver.constraints);
             }
         }
     }

@@ -6,7 +6,7 @@ use glam::DVec2;
 
 use crate::body::BodyType;
 use crate::contact_pairs::ContactRows;
-use crate::contact_solver::{ContactBody, ContactConstraint};
+use crate::contact_solver::ContactConstraint;
 use crate::joint::{BodyFrame, JointKind, JointRecord, NO_BODY, PointPair, PointRow, ServoPair};
 use crate::lanes::LaneSlot;
 use crate::levels::Levels;
@@ -473,7 +473,7 @@ impl JointRows {
 pub(crate) struct Solver {
     pub states: Vec<BodyState>,
     motions: Vec<BodyMotion>,
-    constraints: Vec<ContactConstraint>,
+    pub(crate) constraints: Vec<ContactConstraint>,
     pub(crate) contact_rows: ContactRows,
     fixed: Vec<bool>,
     pub(crate) joint_rows: JointRows,
@@ -483,20 +483,14 @@ pub(crate) struct Solver {
 }
 
 impl World {
-    pub(crate) fn solve(&mut self, dt: f64) {
-        let World {
-            def,
-            bodies,
-            joints,
-            contacts,
-            solver,
-            ..
-        } = self;
+    /// The numbers shared by the constraints of a step of `dt` (s).
+    pub(crate) fn step_context(&self, dt: f64) -> StepContext {
+        let def = &self.def;
         let substeps = def.substeps.max(1);
         let h = dt / f64::from(substeps);
         let inv_h = 1.0 / h;
         let contact_hertz = def.contact_hertz.min(0.125 * inv_h);
-        let ctx = StepContext {
+        StepContext {
             h,
             inv_h,
             joint_softness: Softness::new(
@@ -509,7 +503,23 @@ impl World {
             restitution_threshold: def.restitution_threshold,
             max_push_speed: def.max_contact_push_speed,
             warm_starting: def.enable_warm_starting,
-        };
+        }
+    }
+
+    /// The solver stage of a step with `ctx` (from [`World::step_context`]); the collide stage
+    /// has prepared the contact constraints.
+    pub(crate) fn solve(&mut self, ctx: &StepContext) {
+        let World {
+            def,
+            bodies,
+            joints,
+            contacts,
+            solver,
+            ..
+        } = self;
+        let ctx = *ctx;
+        let substeps = def.substeps.max(1);
+        let (h, inv_h) = (ctx.h, ctx.inv_h);
         let max_linear_speed = def.max_linear_speed;
         let max_angular_speed = 0.25 * std::f64::consts::PI * inv_h;
 
@@ -582,29 +592,7 @@ impl World {
             rows.push_prepared(i as u32, j);
         }
 
-        // Prepare contacts.
-        solver.constraints.clear();
-        let contact_body = |i: u32| {
-            let b = &bodies[i as usize];
-            ContactBody {
-                center: b.center,
-                v: b.linear_velocity,
-                w: b.angular_velocity,
-                inv_mass: b.inv_mass,
-                inv_inertia: b.inv_inertia,
-                is_static: b.body_type == BodyType::Static,
-            }
-        };
-        for (i, c) in contacts.iter().enumerate() {
-            if c.manifold.count == 0 {
-                continue;
-            }
-            let (a, b) = (contact_body(c.body_a), contact_body(c.body_b));
-            solver
-                .constraints
-                .push(ContactConstraint::prepare(i as u32, c, &a, &b, &ctx));
-            solver.contact_rows.push_prepared(&solver.constraints);
-        }
+        // (The contacts were prepared with their manifolds, in the collide stage.)
 
         // Joints and contacts in level order, paired for the two-lane rows (the same results
         // as in sequence).

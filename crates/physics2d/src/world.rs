@@ -183,9 +183,10 @@ impl World {
                 reason: format!("must be > 0 s, got {dt}"),
             });
         }
-        self.update_contacts();
+        let ctx = self.step_context(dt);
+        self.update_contacts(&ctx);
         // (The solve keeps each body's start pose for the sweeps, `center0` and `rot0`.)
-        self.solve(dt);
+        self.solve(&ctx);
         self.finalize_bodies(dt);
         if self.def.enable_continuous {
             self.solve_continuous();
