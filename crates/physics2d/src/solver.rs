@@ -652,10 +652,9 @@ impl World {
             contact_rows.solve(constraints, states, &ctx, false);
         }
         contact_rows.unpack(constraints);
+        // Restitution in constraint order; each constraint's impulses are final after its own.
         for c in constraints.iter_mut() {
             c.apply_restitution(states, &ctx);
-        }
-        for c in constraints.iter() {
             c.store(contacts);
         }
         joint_rows.store(joints);
