@@ -7,7 +7,9 @@ use glam::DVec2;
 use crate::body::BodyType;
 use crate::contact_pairs::ContactRows;
 use crate::contact_solver::ContactConstraint;
-use crate::joint::{BodyFrame, JointKind, JointRecord, NO_BODY, PointPair, PointRow, ServoPair};
+use crate::joint::{
+    BodyFrame, JointKind, JointRecord, NO_BODY, PointPair, PointRow, RevoluteJoint, ServoPair,
+};
 use crate::lanes::LaneSlot;
 use crate::levels::Levels;
 use crate::math::Rot;
@@ -132,7 +134,7 @@ enum Place {
 
 /// Last step's joint schedule, reused while the constraint graph is unchanged (a ragdoll's
 /// joints stay the same step after step; sorting and packing them every step had cost a tenth
-/// of a ragdoll's step, and a grid's 20 000 a tenth of its step).
+/// of a ragdoll's step, and a grid's 19 701 are now sorted once, not every step).
 #[derive(Debug, Default)]
 struct JointPlan {
     /// The joints the schedule was made for, and the fixed bodies it assumed.
@@ -271,21 +273,29 @@ impl JointRows {
             _ => RowKind::Record,
         };
         self.keys.push(RowKey { slot, bodies, kind });
-        let JointKind::Revolute(r) = &joint.kind else {
-            self.order.push(JointRow::Record(slot));
-            return;
-        };
         if !self.pairing {
-            self.order.push(if kind == RowKind::Plain {
-                self.points.push(r.point_row(slot, bodies[0], bodies[1]));
-                JointRow::Point(self.points.len() as u32 - 1)
-            } else {
-                JointRow::Record(slot)
-            });
+            let row = match &joint.kind {
+                JointKind::Revolute(r) if kind == RowKind::Plain => {
+                    self.points.push(r.point_row(slot, bodies[0], bodies[1]));
+                    JointRow::Point(self.points.len() as u32 - 1)
+                }
+                _ => JointRow::Record(slot),
+            };
+            self.order.push(row);
             return;
         }
+        let JointKind::Revolute(r) = &joint.kind else {
+            return;
+        };
         // (If the plan turns out stale, `schedule` makes and packs a new one over this.)
-        match self.plan.place(slot) {
+        let place = self.plan.place(slot);
+        self.fill(place, slot, bodies, r);
+    }
+
+    /// Fills joint `slot`'s place in the schedule (between `bodies`) from `r`, prepared this
+    /// step: its lane of a pair, or its point row.
+    fn fill(&mut self, place: Place, slot: u32, bodies: [u32; 2], r: &RevoluteJoint) {
+        match place {
             Place::Servo(lane) => {
                 if let Some((p, k)) = lane.get()
                     && let Some(pair) = self.servo_pairs.get_mut(p)
@@ -332,61 +342,32 @@ impl JointRows {
 
     /// Packs the plan's pairs and point rows from the prepared joints.
     fn pack(&mut self, joints: &[JointRecord], fixed: &[bool]) {
-        let JointRows {
-            points,
-            servo_pairs,
-            point_pairs,
-            plan,
-            ..
-        } = self;
         let bodies = |j: u32| {
             let r = &joints[j as usize];
             [r.body_a, r.body_b]
         };
-        servo_pairs.clear();
-        servo_pairs.extend(
+        let plan = &self.plan;
+        self.servo_pairs.clear();
+        self.servo_pairs.extend(
             plan.servo_pairs
                 .iter()
                 .map(|&[a, b]| ServoPair::empty([a, b], [bodies(a), bodies(b)], fixed)),
         );
-        point_pairs.clear();
-        point_pairs.extend(
+        self.point_pairs.clear();
+        self.point_pairs.extend(
             plan.point_pairs
                 .iter()
                 .map(|&[a, b]| PointPair::empty([a, b], [bodies(a), bodies(b)], fixed)),
         );
-        points.clear();
+        self.points.clear();
+        self.points.resize(plan.singles.len(), PointRow::default());
         // Only revolute joints have places.
-        for (slot, place) in plan.places.iter().enumerate() {
-            let JointKind::Revolute(r) = &joints[slot].kind else {
-                continue;
-            };
-            match *place {
-                Place::Servo(lane) => {
-                    if let Some((p, k)) = lane.get()
-                        && let Some(pair) = servo_pairs.get_mut(p)
-                    {
-                        pair.set_lane(k, r);
-                    }
-                }
-                Place::Point(lane) => {
-                    if let Some((p, k)) = lane.get()
-                        && let Some(pair) = point_pairs.get_mut(p)
-                    {
-                        pair.set_lane(k, r);
-                    }
-                }
-                Place::Single(_) | Place::None => {}
+        for (slot, joint) in joints.iter().enumerate().take(self.plan.places.len()) {
+            let place = self.plan.places[slot];
+            if let JointKind::Revolute(r) = &joint.kind {
+                self.fill(place, slot as u32, [joint.body_a, joint.body_b], r);
             }
         }
-        points.extend(plan.singles.iter().map(|&j| {
-            let [a, b] = bodies(j);
-            match &joints[j as usize].kind {
-                JointKind::Revolute(r) => r.point_row(j, a, b),
-                // Singles are plain revolute joints.
-                _ => PointRow::default(),
-            }
-        }));
     }
 
     /// The solve order: the plan's while pairing, else joint order.
