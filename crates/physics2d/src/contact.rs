@@ -148,17 +148,7 @@ impl World {
         }
 
         solver.constraints.clear();
-        let contact_body = |i: u32| {
-            let b = &bodies[i as usize];
-            ContactBody {
-                center: b.center,
-                v: b.linear_velocity,
-                w: b.angular_velocity,
-                inv_mass: b.inv_mass,
-                inv_inertia: b.inv_inertia,
-                is_static: b.body_type == crate::BodyType::Static,
-            }
-        };
+        let contact_body = |i: u32| ContactBody::of(&bodies[i as usize]);
         for (i, c) in contacts.iter_mut().enumerate() {
             let (a, b) = (c.shape_a as usize, c.shape_b as usize);
             if !shapes[a].aabb.overlaps(&shapes[b].aabb) {

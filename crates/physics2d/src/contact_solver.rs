@@ -14,6 +14,7 @@
 
 use glam::DVec2;
 
+use crate::body::{Body, BodyType};
 use crate::contact::Contact;
 use crate::math::{cross, cross_sv, right_perp};
 use crate::softness::Softness;
@@ -60,6 +61,19 @@ pub(crate) struct ContactBody {
     pub inv_mass: f64,
     pub inv_inertia: f64,
     pub is_static: bool,
+}
+
+impl ContactBody {
+    pub(crate) fn of(b: &Body) -> ContactBody {
+        ContactBody {
+            center: b.center,
+            v: b.linear_velocity,
+            w: b.angular_velocity,
+            inv_mass: b.inv_mass,
+            inv_inertia: b.inv_inertia,
+            is_static: b.body_type == BodyType::Static,
+        }
+    }
 }
 
 impl ContactConstraint {

@@ -553,17 +553,7 @@ impl World {
         // Prepare joints, in joint order.
         let rows = &mut solver.joint_rows;
         rows.begin(pairing);
-        let frame = |i: u32| {
-            let b = &bodies[i as usize];
-            BodyFrame {
-                center: b.center,
-                local_center: b.local_center,
-                rot: b.rot,
-                angle: b.angle,
-                inv_mass: b.inv_mass,
-                inv_inertia: b.inv_inertia,
-            }
-        };
+        let frame = |i: u32| BodyFrame::of(&bodies[i as usize]);
         for (i, j) in joints.iter_mut().enumerate() {
             if !j.alive {
                 continue;

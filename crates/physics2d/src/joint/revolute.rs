@@ -24,6 +24,7 @@
 use glam::DVec2;
 use wide::f64x2;
 
+use crate::body::Body;
 use crate::lanes::{Gathered, PairBodies, apply_impulse, clamp, rotate};
 
 use crate::math::{Rot, cross, cross_sv, solve22};
@@ -125,6 +126,19 @@ pub(crate) struct BodyFrame {
     pub angle: f64,
     pub inv_mass: f64,
     pub inv_inertia: f64,
+}
+
+impl BodyFrame {
+    pub(crate) fn of(b: &Body) -> BodyFrame {
+        BodyFrame {
+            center: b.center,
+            local_center: b.local_center,
+            rot: b.rot,
+            angle: b.angle,
+            inv_mass: b.inv_mass,
+            inv_inertia: b.inv_inertia,
+        }
+    }
 }
 
 impl RevoluteJoint {
