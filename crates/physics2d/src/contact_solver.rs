@@ -64,6 +64,7 @@ pub(crate) struct ContactBody {
 }
 
 impl ContactBody {
+    /// What `prepare` needs of body `b`.
     pub(crate) fn of(b: &Body) -> ContactBody {
         ContactBody {
             center: b.center,

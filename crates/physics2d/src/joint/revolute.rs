@@ -67,6 +67,13 @@ pub(crate) struct Impulses {
     pub upper: f64,
 }
 
+impl Impulses {
+    /// The angular impulse of the axial rows together (N m s), as the warm start applies it.
+    pub(crate) fn axial(&self) -> f64 {
+        self.servo + self.motor + self.lower - self.upper
+    }
+}
+
 #[derive(Clone, Debug)]
 pub(crate) struct RevoluteJoint {
     pub local_anchor_a: DVec2,
@@ -129,6 +136,7 @@ pub(crate) struct BodyFrame {
 }
 
 impl BodyFrame {
+    /// What `prepare` needs of body `b`.
     pub(crate) fn of(b: &Body) -> BodyFrame {
         BodyFrame {
             center: b.center,
@@ -200,7 +208,7 @@ impl RevoluteJoint {
             inv_mass_b: self.inv_mass_b,
             inv_i_a: self.inv_i_a,
             inv_i_b: self.inv_i_b,
-            axial: i.servo + i.motor + i.lower - i.upper,
+            axial: i.axial(),
             linear: i.linear,
         }
     }
@@ -229,7 +237,7 @@ impl RevoluteJoint {
         let ra = sa.dq.rotate(self.anchor_a);
         let rb = sb.dq.rotate(self.anchor_b);
         let i = &self.impulses;
-        let axial = i.servo + i.motor + i.lower - i.upper;
+        let axial = i.axial();
         sa.v -= self.inv_mass_a * i.linear;
         sa.w -= self.inv_i_a * (cross(ra, i.linear) + axial);
         sb.v += self.inv_mass_b * i.linear;
@@ -538,8 +546,7 @@ impl PointPair {
     /// new pair, and for a pair kept from the last step.
     pub(crate) fn set_lane(&mut self, k: usize, j: &RevoluteJoint) {
         self.point.set_lane(k, j);
-        let i = &j.impulses;
-        self.axial.as_mut_array()[k] = i.servo + i.motor + i.lower - i.upper;
+        self.axial.as_mut_array()[k] = j.impulses.axial();
     }
 
     /// Lane `k`'s accumulated linear impulse (N s).
