@@ -63,6 +63,7 @@ type ContactKey = [u32; 3];
 struct ContactPlan {
     keys: Vec<ContactKey>,
     fixed: Vec<bool>,
+    /// The solve order (without keys, when not pairing: the constraints in sequence).
     order: Vec<ContactRow>,
     /// By constraint: its pair (of `ones` or `twos`, by its point count) and lane.
     lanes: Vec<LaneSlot>,
@@ -71,7 +72,6 @@ struct ContactPlan {
 /// The contact constraints of one step in level order, paired where they can be.
 #[derive(Debug, Default)]
 pub(crate) struct ContactRows {
-    order: Vec<ContactRow>,
     ones: Vec<ContactPair<1>>,
     twos: Vec<ContactPair<2>>,
     levels: Levels,
@@ -292,15 +292,15 @@ impl ContactRows {
             } else {
                 self.make(constraints, fixed);
             }
-            self.order.clear();
-            self.order.extend_from_slice(&self.plan.order);
         } else {
-            // In sequence (fewer than two constraints: the order as it is).
+            // In sequence (fewer than two constraints: the order as it is), and no plan to
+            // keep: no keys.
             self.ones.clear();
             self.twos.clear();
             self.plan.keys.clear();
-            self.order.clear();
-            self.order
+            self.plan.order.clear();
+            self.plan
+                .order
                 .extend((0..constraints.len() as u32).map(ContactRow::Single));
         }
         self.keys.clear();
@@ -352,7 +352,7 @@ impl ContactRows {
     }
 
     pub(crate) fn warm_start(&self, constraints: &[ContactConstraint], states: &mut [BodyState]) {
-        for row in &self.order {
+        for row in &self.plan.order {
             match *row {
                 ContactRow::Ones(p) => self.ones[p as usize].warm_start(states),
                 ContactRow::Twos(p) => self.twos[p as usize].warm_start(states),
@@ -368,7 +368,7 @@ impl ContactRows {
         ctx: &StepContext,
         use_bias: bool,
     ) {
-        for row in &self.order {
+        for row in &self.plan.order {
             match *row {
                 ContactRow::Ones(p) => self.ones[p as usize].solve(states, ctx, use_bias),
                 ContactRow::Twos(p) => self.twos[p as usize].solve(states, ctx, use_bias),

@@ -141,7 +141,8 @@ struct JointPlan {
     keys: Vec<RowKey>,
     fixed: Vec<bool>,
     /// The scheduled order (`ServoPair(p)` for the p-th entry of `servo_pairs`, `PointPair(p)`
-    /// of `point_pairs`, `Point(k)` for the k-th of `singles`).
+    /// of `point_pairs`, `Point(k)` for the k-th of `singles`); when not pairing, joint order
+    /// (`Point(k)` for the k-th plain joint).
     order: Vec<JointRow>,
     /// Each servo pair's and each point pair's two joint slots.
     servo_pairs: Vec<[u32; 2]>,
@@ -225,10 +226,9 @@ impl JointPlan {
 /// The joints' rows for one step, in dependency-level order (see [`Levels`]).
 #[derive(Debug, Default)]
 pub(crate) struct JointRows {
-    /// Whether the rows are scheduled by level and paired (else solved in joint order).
+    /// Whether the rows are scheduled by level and paired (else solved in joint order, the
+    /// plan holding that order and no keys).
     pairing: bool,
-    /// The order when not pairing (the plan's order otherwise).
-    order: Vec<JointRow>,
     points: Vec<PointRow>,
     pub(crate) servo_pairs: Vec<ServoPair>,
     pub(crate) point_pairs: Vec<PointPair>,
@@ -244,7 +244,6 @@ impl JointRows {
     /// Starts a step's rows: scheduled by level and paired when `pairing`, else in joint order.
     fn begin(&mut self, pairing: bool) {
         self.pairing = pairing;
-        self.order.clear();
         self.keys.clear();
         if !pairing {
             self.points.clear();
@@ -281,7 +280,7 @@ impl JointRows {
                 }
                 _ => JointRow::Record(slot),
             };
-            self.order.push(row);
+            self.plan.order.push(row);
             return;
         }
         let JointKind::Revolute(r) = &joint.kind else {
@@ -370,17 +369,8 @@ impl JointRows {
         }
     }
 
-    /// The solve order: the plan's while pairing, else joint order.
-    fn order(&self) -> &[JointRow] {
-        if self.pairing {
-            &self.plan.order
-        } else {
-            &self.order
-        }
-    }
-
     fn warm_start(&self, joints: &[JointRecord], states: &mut [BodyState]) {
-        for row in self.order() {
+        for row in &self.plan.order {
             match *row {
                 JointRow::Point(k) => self.points[k as usize].warm_start(states),
                 JointRow::Record(j) => joints[j as usize].warm_start(states),
@@ -398,15 +388,13 @@ impl JointRows {
         use_bias: bool,
     ) {
         let JointRows {
-            pairing,
-            order,
             points,
             servo_pairs,
             point_pairs,
             plan,
             ..
         } = self;
-        let order = if *pairing { &plan.order } else { &*order };
+        let order = &plan.order;
         // All plain and unpaired (a chain): the compact array in order, without the dispatch.
         if servo_pairs.is_empty() && point_pairs.is_empty() && points.len() == order.len() {
             for p in points.iter_mut() {
