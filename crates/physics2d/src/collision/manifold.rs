@@ -5,6 +5,7 @@
 //! points from A to B; a point is kept while its separation is under the speculative distance.
 
 use glam::DVec2;
+use wide::f64x2;
 
 use super::distance::segment_distance;
 use super::{Manifold, make_id};
@@ -115,20 +116,39 @@ fn collide_polygon_circle(poly: &Polygon, c: DVec2, radius: f64, m: &mut Manifol
 }
 
 /// The edge of `p1` with the largest separation from `p2`, and that separation (m, cores only).
+///
+/// Two edges of `p1` at a time, one per lane of `f64x2`: each lane computes the scalar
+/// `min_j n_i . (v_j - v_i)` operation for operation, and the edges are compared in order, the
+/// first of equal separations winning. (One edge at a time this was an eighth of a pyramid's
+/// step.) An odd count's last pair reads the zero padding past the last edge, and its second
+/// lane is not compared.
 fn find_max_separation(p1: &Polygon, p2: &Polygon) -> (usize, f64) {
     let mut best_index = 0;
     let mut max_separation = f64::MIN;
-    for i in 0..p1.count {
-        let n = p1.normals[i];
-        let v1 = p1.vertices[i];
-        let mut si = f64::MAX;
-        for j in 0..p2.count {
-            si = si.min(n.dot(p2.vertices[j] - v1));
+    let vertices = &p2.vertices[..p2.count];
+    let mut i = 0;
+    while i < p1.count {
+        let (n0, n1) = (p1.normals[i], p1.normals[i + 1]);
+        let (v0, v1) = (p1.vertices[i], p1.vertices[i + 1]);
+        let (nx, ny) = (f64x2::new([n0.x, n1.x]), f64x2::new([n0.y, n1.y]));
+        let (vx, vy) = (f64x2::new([v0.x, v1.x]), f64x2::new([v0.y, v1.y]));
+        let mut si = f64x2::splat(f64::MAX);
+        for v in vertices {
+            let d = nx * (f64x2::splat(v.x) - vx) + ny * (f64x2::splat(v.y) - vy);
+            // The scalar `min` (`minpd`: `d < si ? d : si`; the inputs are finite, and the sign
+            // of a zero does not matter: the result is only compared).
+            si = d.fast_min(si);
         }
-        if si > max_separation {
-            max_separation = si;
+        let [s0, s1] = si.to_array();
+        if s0 > max_separation {
+            max_separation = s0;
             best_index = i;
         }
+        if s1 > max_separation && i + 1 < p1.count {
+            max_separation = s1;
+            best_index = i + 1;
+        }
+        i += 2;
     }
     (best_index, max_separation)
 }
