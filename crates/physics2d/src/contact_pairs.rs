@@ -6,6 +6,8 @@
 //! [`ContactConstraint`] rows' arithmetic, operation for operation (no fused multiply-add, the
 //! same expression trees, selects where the scalar code branches), so a pair's results are
 //! those of its two constraints solved alone, and the whole solve's those of the sequence.
+//! Maxima are `fast_max` (`maxpd` alone: wide's `max` adds a NaN test and a select, and no NaN
+//! reaches the solver: the world rejects non-finite input).
 
 use wide::f64x2;
 
@@ -207,7 +209,7 @@ impl<const N: usize> ContactPair<N> {
             let s = (dx * nx + dy * ny) + cp.base_separation;
             let speculative = s.simd_gt(zero);
             let (soft_bias, mass_scale, impulse_scale) = if use_bias {
-                ((bias_rate * s).max(min_bias), soft_mass, soft_impulse)
+                ((bias_rate * s).fast_max(min_bias), soft_mass, soft_impulse)
             } else {
                 (zero, one, zero)
             };
@@ -220,10 +222,10 @@ impl<const N: usize> ContactPair<N> {
             let vn = dvx * nx + dvy * ny;
             let impulse =
                 -cp.normal_mass * mass_scale * (vn + bias) - impulse_scale * cp.normal_impulse;
-            let new = (cp.normal_impulse + impulse).max(zero);
+            let new = (cp.normal_impulse + impulse).fast_max(zero);
             let impulse = new - cp.normal_impulse;
             cp.normal_impulse = new;
-            cp.max_normal_impulse = cp.max_normal_impulse.max(impulse);
+            cp.max_normal_impulse = cp.max_normal_impulse.fast_max(impulse);
             let p = [impulse * nx, impulse * ny];
             apply_impulse(&mut v, masses, cp.anchor_a, cp.anchor_b, p);
         }

@@ -123,11 +123,11 @@ pub(crate) fn rotate([c, s]: [f64x2; 2], [x, y]: [f64x2; 2]) -> (f64x2, f64x2) {
     (c * x - s * y, s * x + c * y)
 }
 
-/// `f64::clamp` in both lanes: below the minimum, then above the maximum.
+/// `f64::clamp` in both lanes: below the minimum, then above the maximum (`maxpd(min, x)` is
+/// `min > x ? min : x`, and `minpd(max, x)` is `max < x ? max : x`, the scalar tests exactly).
 #[inline(always)]
 pub(crate) fn clamp(x: f64x2, min: f64x2, max: f64x2) -> f64x2 {
-    let x = x.simd_lt(min).select(min, x);
-    x.simd_gt(max).select(max, x)
+    max.fast_min(min.fast_max(x))
 }
 
 /// Applies the impulse `p` (N s, world axes) at anchors `ra` and `rb` (m) to the velocities

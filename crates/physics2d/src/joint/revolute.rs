@@ -702,7 +702,7 @@ impl ServoPair {
             let mass_scale = inactive.select(one, soft_mass);
             let impulse_scale = inactive.select(zero, soft_impulse);
             let impulse = -axial_mass * mass_scale * (cdot + bias) - impulse_scale * *accumulated;
-            let new = (*accumulated + impulse).max(zero);
+            let new = (*accumulated + impulse).fast_max(zero);
             let applied = new - *accumulated;
             *accumulated = new;
             applied
