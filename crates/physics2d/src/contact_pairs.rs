@@ -11,6 +11,7 @@
 
 use wide::f64x2;
 
+use crate::contact::Contact;
 use crate::contact_solver::ContactConstraint;
 use crate::lanes::{LaneSlot, PairBodies, apply_impulse, clamp, lanes};
 use crate::levels::Levels;
@@ -35,6 +36,11 @@ struct PairPoint {
 pub(crate) struct ContactPair<const N: usize> {
     /// The two constraints' slots in the solver's constraint array.
     constraints: [u32; 2],
+    /// Their contacts' indices in the world's contact array.
+    contacts: [u32; 2],
+    /// Whether each constraint bounces (has restitution): its impulses go back to the
+    /// constraint for the restitution pass, the others' straight to their contacts.
+    bounces: [bool; 2],
     bodies: PairBodies,
     normal: [f64x2; 2],
     friction: f64x2,
@@ -79,6 +85,8 @@ pub(crate) struct ContactRows {
     levels: Levels,
     keys: Vec<ContactKey>,
     plan: ContactPlan,
+    /// By constraint: whether [`ContactRows::unpack`] stored its impulses in its contact.
+    stored: Vec<bool>,
     /// How many steps reused the plan (for the test that checks the reuse).
     #[cfg(test)]
     pub(crate) reused: usize,
@@ -90,6 +98,8 @@ impl<const N: usize> ContactPair<N> {
         let zero = f64x2::ZERO;
         let mut pair = ContactPair {
             constraints: [i, j],
+            contacts: [0; 2],
+            bounces: [false; 2],
             bodies: PairBodies::new(
                 [c[0].body_a, c[1].body_a],
                 [c[0].body_b, c[1].body_b],
@@ -133,16 +143,36 @@ impl<const N: usize> ContactPair<N> {
         for (lane, m) in self.masses.iter_mut().zip(masses) {
             set(lane, m);
         }
+        self.contacts[k] = c.contact;
+        self.bounces[k] = c.restitution != 0.0;
     }
 
-    /// Writes the accumulated impulses back into the two constraints.
-    fn unpack(&self, constraints: &mut [ContactConstraint]) {
-        for (k, &slot) in self.constraints.iter().enumerate() {
-            let c = &mut constraints[slot as usize];
-            for (cp, pp) in c.points.iter_mut().zip(&self.points) {
-                cp.normal_impulse = pp.normal_impulse.to_array()[k];
-                cp.tangent_impulse = pp.tangent_impulse.to_array()[k];
-                cp.max_normal_impulse = pp.max_normal_impulse.to_array()[k];
+    /// Writes the accumulated impulses of each lane back: into the constraint when it bounces
+    /// (restitution reads and changes them), otherwise straight into its contact's manifold for
+    /// the next step's warm start (what `ContactConstraint::store` would write), marking the
+    /// constraint `stored`.
+    fn unpack(
+        &self,
+        constraints: &mut [ContactConstraint],
+        contacts: &mut [Contact],
+        stored: &mut [bool],
+    ) {
+        for k in 0..2 {
+            let slot = self.constraints[k] as usize;
+            if self.bounces[k] {
+                let c = &mut constraints[slot];
+                for (cp, pp) in c.points.iter_mut().zip(&self.points) {
+                    cp.normal_impulse = pp.normal_impulse.to_array()[k];
+                    cp.tangent_impulse = pp.tangent_impulse.to_array()[k];
+                    cp.max_normal_impulse = pp.max_normal_impulse.to_array()[k];
+                }
+            } else {
+                let m = &mut contacts[self.contacts[k] as usize].manifold;
+                for (mp, pp) in m.points.iter_mut().zip(&self.points) {
+                    mp.normal_impulse = pp.normal_impulse.to_array()[k];
+                    mp.tangent_impulse = pp.tangent_impulse.to_array()[k];
+                }
+                stored[slot] = true;
             }
         }
     }
@@ -379,19 +409,46 @@ impl ContactRows {
         }
     }
 
+    /// How many lanes of this step's pairs hold a constraint that bounces, and how many one
+    /// that does not.
+    #[cfg(test)]
+    pub(crate) fn bouncing_lanes(&self) -> (usize, usize) {
+        let bounces = self.ones.iter().flat_map(|p| p.bounces);
+        let all: Vec<bool> = bounces
+            .chain(self.twos.iter().flat_map(|p| p.bounces))
+            .collect();
+        let n = all.iter().filter(|&&b| b).count();
+        (n, all.len() - n)
+    }
+
     /// How many pairs of one-point and of two-point constraints this step's schedule formed.
     #[cfg(test)]
     pub(crate) fn pair_counts(&self) -> (usize, usize) {
         (self.ones.len(), self.twos.len())
     }
 
-    /// Writes the pairs' impulses back into their constraints (for restitution and storing).
-    pub(crate) fn unpack(&self, constraints: &mut [ContactConstraint]) {
+    /// Writes the pairs' impulses back: into the constraints that bounce, for restitution, and
+    /// into the contacts of the others, whose constraints need nothing more this step
+    /// ([`ContactRows::stored`]). (Unpacking every pair into its constraint, then storing every
+    /// constraint, wrote and read the pyramid's 4.5 MB of constraints once more.)
+    pub(crate) fn unpack(
+        &mut self,
+        constraints: &mut [ContactConstraint],
+        contacts: &mut [Contact],
+    ) {
+        self.stored.clear();
+        self.stored.resize(constraints.len(), false);
         for p in &self.ones {
-            p.unpack(constraints);
+            p.unpack(constraints, contacts, &mut self.stored);
         }
         for p in &self.twos {
-            p.unpack(constraints);
+            p.unpack(constraints, contacts, &mut self.stored);
         }
+    }
+
+    /// Whether constraint `i`'s impulses are already in its contact (since
+    /// [`ContactRows::unpack`]).
+    pub(crate) fn stored(&self, i: usize) -> bool {
+        self.stored[i]
     }
 }

@@ -35,12 +35,13 @@ pub(crate) struct ConstraintPoint {
 
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ContactConstraint {
-    contact: u32,
+    /// Its contact's index in the world's contact array.
+    pub contact: u32,
     pub body_a: u32,
     pub body_b: u32,
     pub normal: DVec2,
     pub friction: f64,
-    restitution: f64,
+    pub restitution: f64,
     pub softness: Softness,
     pub inv_mass_a: f64,
     pub inv_i_a: f64,

@@ -610,9 +610,13 @@ impl World {
             joint_rows.solve(joints, states, &ctx, false);
             contact_rows.solve(constraints, states, &ctx, false);
         }
-        contact_rows.unpack(constraints);
+        contact_rows.unpack(constraints, contacts);
         // Restitution in constraint order; each constraint's impulses are final after its own.
-        for c in constraints.iter_mut() {
+        // (A paired constraint without restitution is stored already.)
+        for (i, c) in constraints.iter_mut().enumerate() {
+            if contact_rows.stored(i) {
+                continue;
+            }
             c.apply_restitution(states, &ctx);
             c.store(contacts);
         }
@@ -700,6 +704,65 @@ mod tests {
         }
         // Every kind of pair was exercised.
         assert!(formed.iter().all(|&f| f > 0), "pairs formed: {formed:?}");
+    }
+
+    #[test]
+    fn bouncing_and_resting_contacts_in_pairs_equal_the_sequence_bit_for_bit() {
+        // Boxes and balls dropped onto the ground side by side, every other one bouncy: pairs
+        // whose lanes bounce (their impulses go back to the constraints for restitution) and
+        // pairs whose lanes do not (stored straight into the contacts).
+        let mut scene = Scene::default();
+        scene.box_ground(0.0, 20.0, 0.6);
+        for i in 0..16 {
+            let x = -9.0 + 1.2 * i as f64;
+            let shape = if i % 4 < 2 {
+                SceneShape::Box {
+                    center: DVec2::ZERO,
+                    half: DVec2::splat(0.4),
+                }
+            } else {
+                SceneShape::Circle {
+                    center: DVec2::ZERO,
+                    radius: 0.4,
+                }
+            };
+            scene.add_body(SceneBody::new(
+                BodyType::Dynamic,
+                DVec2::new(x, 1.5 + 0.05 * i as f64),
+                shape,
+            ));
+        }
+        let mut hashes = [0; 2];
+        let mut lanes = (0, 0);
+        for (k, sequential) in [false, true].into_iter().enumerate() {
+            let mut world = World::new(WorldDef::default()).expect("world");
+            scene.build(&mut world).expect("scene");
+            world.solver.sequential = sequential;
+            // The ground is shape 0; every other falling shape bounces.
+            for shape in world.shapes.iter_mut().skip(1).step_by(2) {
+                shape.restitution = 0.8;
+            }
+            let mut top = 0.0_f64;
+            for step in 0..240 {
+                world.step(1.0 / 60.0).expect("step");
+                let (bouncing, resting) = world.solver.contact_rows.bouncing_lanes();
+                lanes = (lanes.0.max(bouncing), lanes.1.max(resting));
+                if step > 60 {
+                    top = top.max(world.bodies.iter().map(|b| b.center.y).fold(0.0, f64::max));
+                }
+            }
+            // The bouncy ones still bounce a second after landing.
+            assert!(top > 0.6, "highest centre after the first second: {top} m");
+            hashes[k] = world.state_hash();
+        }
+        assert!(
+            lanes.0 > 0 && lanes.1 > 0,
+            "lanes bouncing and not: {lanes:?}"
+        );
+        assert_eq!(
+            hashes[0], hashes[1],
+            "the paired solve differs from the sequence"
+        );
     }
 
     #[test]
