@@ -95,6 +95,13 @@ pub(crate) struct Manifold {
 }
 
 impl Manifold {
+    /// Empties the manifold: no points, a zero normal. (The points past the count are never
+    /// read; `push` writes each point whole.)
+    pub(crate) fn clear(&mut self) {
+        self.count = 0;
+        self.normal = DVec2::ZERO;
+    }
+
     pub(crate) fn push(&mut self, point: DVec2, separation: f64, id: u16) {
         if self.count < 2 {
             self.points[self.count] = ManifoldPoint {
