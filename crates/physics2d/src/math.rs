@@ -3,6 +3,7 @@
 //! All angles are in radians, counter-clockwise positive; +y is up.
 
 use glam::DVec2;
+use wide::f64x2;
 
 /// A rotation stored as cosine and sine of its angle.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,20 +62,20 @@ impl Rot {
     #[must_use]
     #[inline]
     pub fn integrate(self, delta: f64) -> Rot {
+        // s = delta (1 - x2/6 (1 - x2/20 (1 - x2/42 (1 - x2/72 (1 - x2/110))))) and
+        // c = 1 - x2/2 (1 - x2/12 (1 - x2/30 (1 - x2/56 (1 - x2/90 (1 - x2/132))))), evaluated
+        // from the inside out with the two series side by side in the lanes of one `f64x2`:
+        // the same operations as one after the other (the sine's innermost term is multiplied
+        // by an exact 1), in six divisions instead of eleven.
         let x2 = delta * delta;
-        let s = delta
-            * (1.0
-                - x2 / 6.0
-                    * (1.0
-                        - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0)))));
-        let c = 1.0
-            - x2 / 2.0
-                * (1.0
-                    - x2 / 12.0
-                        * (1.0
-                            - x2 / 30.0
-                                * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0 * (1.0 - x2 / 132.0)))));
-        self.then(Rot { c, s })
+        let x2s = f64x2::splat(x2);
+        let one = f64x2::ONE;
+        let mut t = f64x2::new([1.0, 1.0 - x2 / 132.0]);
+        for d in [[110.0, 90.0], [72.0, 56.0], [42.0, 30.0], [20.0, 12.0], [6.0, 2.0]] {
+            t = one - x2s / f64x2::new(d) * t;
+        }
+        let [s, c] = t.to_array();
+        self.then(Rot { c, s: delta * s })
     }
 
     /// The rotation `self` followed by `other` (angles add).
