@@ -178,6 +178,7 @@ impl<const N: usize> ContactPair<N> {
     }
 
     /// The two lanes' bodies' states, A then B.
+    #[inline(always)]
     fn states<'a>(&self, states: &'a [BodyState]) -> ([&'a BodyState; 2], [&'a BodyState; 2]) {
         let (a, b) = (self.bodies.a, self.bodies.b);
         (
@@ -187,6 +188,7 @@ impl<const N: usize> ContactPair<N> {
     }
 
     /// The two lanes' body velocities: `(v.x, v.y, w)` of A, then of B.
+    #[inline(always)]
     fn velocities(&self, states: &[BodyState]) -> [f64x2; 6] {
         let (a, b) = self.states(states);
         [
@@ -213,9 +215,10 @@ impl<const N: usize> ContactPair<N> {
         self.bodies.store(states, v);
     }
 
-    /// [`ContactConstraint::solve`] in both lanes. (Its own loads, not `PairBodies::gather`,
-    /// which also loads the angles: that version measured 9 % slower on the pyramid.)
-    fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
+    /// [`ContactConstraint::solve`] in both lanes, with bias (`USE_BIAS`) or in the relax pass.
+    /// (Its own loads, not `PairBodies::gather`, which also loads the angles: that version
+    /// measured 9 % slower on the pyramid.)
+    fn solve<const USE_BIAS: bool>(&mut self, states: &mut [BodyState], ctx: &StepContext) {
         let (sa, sb) = self.states(states);
         let dpx = lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x);
         let dpy = lanes(|k| sb[k].dp.y) - lanes(|k| sa[k].dp.y);
@@ -238,20 +241,23 @@ impl<const N: usize> ContactPair<N> {
             let dy = dpy + ((qbs * rbx + qbc * rby) - (qas * rax + qac * ray));
             let s = (dx * nx + dy * ny) + cp.base_separation;
             let speculative = s.simd_gt(zero);
-            let (soft_bias, mass_scale, impulse_scale) = if use_bias {
-                ((bias_rate * s).fast_max(min_bias), soft_mass, soft_impulse)
-            } else {
-                (zero, one, zero)
-            };
-            let bias = speculative.select(s * inv_h, soft_bias);
-            let mass_scale = speculative.select(one, mass_scale);
-            let impulse_scale = speculative.select(zero, impulse_scale);
             let [vax, vay, wa, vbx, vby, wb] = v;
             let dvx = (vbx + -wb * rby) - (vax + -wa * ray);
             let dvy = (vby + wb * rbx) - (vay + wa * rax);
             let vn = dvx * nx + dvy * ny;
-            let impulse =
-                -cp.normal_mass * mass_scale * (vn + bias) - impulse_scale * cp.normal_impulse;
+            let impulse = if USE_BIAS {
+                let soft_bias = (bias_rate * s).fast_max(min_bias);
+                let bias = speculative.select(s * inv_h, soft_bias);
+                let mass_scale = speculative.select(one, soft_mass);
+                let impulse_scale = speculative.select(zero, soft_impulse);
+                -cp.normal_mass * mass_scale * (vn + bias) - impulse_scale * cp.normal_impulse
+            } else {
+                // Mass scale 1 and impulse scale 0 either way: the scalar
+                // `-m * 1 * (vn + bias) - 0 * impulse` is exactly `-m * (vn + bias)` (the
+                // accumulated impulse is finite and not negative).
+                let bias = speculative.select(s * inv_h, zero);
+                -cp.normal_mass * (vn + bias)
+            };
             let new = (cp.normal_impulse + impulse).fast_max(zero);
             let impulse = new - cp.normal_impulse;
             cp.normal_impulse = new;
@@ -400,11 +406,24 @@ impl ContactRows {
         ctx: &StepContext,
         use_bias: bool,
     ) {
+        if use_bias {
+            self.solve_rows::<true>(constraints, states, ctx);
+        } else {
+            self.solve_rows::<false>(constraints, states, ctx);
+        }
+    }
+
+    fn solve_rows<const USE_BIAS: bool>(
+        &mut self,
+        constraints: &mut [ContactConstraint],
+        states: &mut [BodyState],
+        ctx: &StepContext,
+    ) {
         for row in &self.plan.order {
             match *row {
-                ContactRow::Ones(p) => self.ones[p as usize].solve(states, ctx, use_bias),
-                ContactRow::Twos(p) => self.twos[p as usize].solve(states, ctx, use_bias),
-                ContactRow::Single(i) => constraints[i as usize].solve(states, ctx, use_bias),
+                ContactRow::Ones(p) => self.ones[p as usize].solve::<USE_BIAS>(states, ctx),
+                ContactRow::Twos(p) => self.twos[p as usize].solve::<USE_BIAS>(states, ctx),
+                ContactRow::Single(i) => constraints[i as usize].solve(states, ctx, USE_BIAS),
             }
         }
     }
