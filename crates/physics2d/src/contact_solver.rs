@@ -208,11 +208,16 @@ impl ContactConstraint {
             let impulse = new - cp.normal_impulse;
             cp.normal_impulse = new;
             cp.max_normal_impulse = cp.max_normal_impulse.max(impulse);
-            let p = impulse * normal;
-            va -= ma * p;
-            wa -= ia * cross(ra, p);
-            vb += mb * p;
-            wb += ib * cross(rb, p);
+            // No impulse (a speculative point that stays apart) leaves the velocities as they
+            // are: the same as adding `m * 0` (but for a velocity of exactly -0), and the
+            // branch lets the processor run on to the next row without waiting for this one.
+            if impulse != 0.0 {
+                let p = impulse * normal;
+                va -= ma * p;
+                wa -= ia * cross(ra, p);
+                vb += mb * p;
+                wb += ib * cross(rb, p);
+            }
         }
         for cp in &mut self.points[..self.count] {
             let (ra, rb) = (cp.anchor_a, cp.anchor_b);

@@ -25,7 +25,7 @@ use glam::DVec2;
 use wide::f64x2;
 
 use crate::body::Body;
-use crate::lanes::{Gathered, PairBodies, apply_impulse, clamp, rotate};
+use crate::lanes::{Gathered, PairBodies, apply_impulse, apply_where_nonzero, clamp, rotate};
 
 use crate::math::{Rot, cross, cross_sv, solve22};
 use crate::softness::Softness;
@@ -306,12 +306,20 @@ impl RevoluteJoint {
                 *accumulated = new;
                 applied
             };
+            // A limit away from its stop applies nothing, and then the velocities are left as
+            // they are: the same as `w -= i * 0` (but for a velocity of exactly -0, which
+            // `w += i * 0` makes +0), and the branch, rarely taken, lets the processor go on to
+            // the next row without waiting for this one.
             let lower = row(angle - self.lower_angle, &mut self.impulses.lower, wb - wa);
-            wa -= ia * lower;
-            wb += ib * lower;
+            if lower != 0.0 {
+                wa -= ia * lower;
+                wb += ib * lower;
+            }
             let upper = row(self.upper_angle - angle, &mut self.impulses.upper, wa - wb);
-            wa += ia * upper;
-            wb -= ib * upper;
+            if upper != 0.0 {
+                wa += ia * upper;
+                wb -= ib * upper;
+            }
         }
 
         point_constraint(
@@ -707,12 +715,12 @@ impl ServoPair {
             *accumulated = new;
             applied
         };
+        // As in the scalar rows, a lane's velocities change only where its limit applied an
+        // impulse.
         let lower = row(angle - self.lower_angle, &mut self.lower, wb - wa);
-        wa -= ia * lower;
-        wb += ib * lower;
+        apply_where_nonzero(lower, [&mut wa, &mut wb], [-ia, ib]);
         let upper = row(self.upper_angle - angle, &mut self.upper, wa - wb);
-        wa += ia * upper;
-        wb -= ib * upper;
+        apply_where_nonzero(upper, [&mut wa, &mut wb], [ia, -ib]);
 
         self.point.solve(states, &g, (wa, wb), ctx, use_bias);
     }
