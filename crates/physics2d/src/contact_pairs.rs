@@ -451,7 +451,7 @@ impl ContactRows {
     /// Writes the pairs' impulses back: into the constraints that bounce, for restitution, and
     /// into the contacts of the others, whose constraints need nothing more this step
     /// ([`ContactRows::stored`]). (Unpacking every pair into its constraint, then storing every
-    /// constraint, wrote and read the pyramid's 4.5 MB of constraints once more.)
+    /// constraint, wrote and read the pyramid's 4.3 MB of constraints once more.)
     pub(crate) fn unpack(
         &mut self,
         constraints: &mut [ContactConstraint],
