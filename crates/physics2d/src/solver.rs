@@ -751,7 +751,7 @@ mod tests {
                     top = top.max(world.bodies.iter().map(|b| b.center.y).fold(0.0, f64::max));
                 }
             }
-            // The bouncy ones still bounce a second after landing.
+            // The bouncy ones are still bouncing after the first second (they land at 0.5 s).
             assert!(top > 0.6, "highest centre after the first second: {top} m");
             hashes[k] = world.state_hash();
         }

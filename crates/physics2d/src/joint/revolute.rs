@@ -308,8 +308,8 @@ impl RevoluteJoint {
             };
             // A limit away from its stop applies nothing, and then the velocities are left as
             // they are: the same as `w -= i * 0` (but for a velocity of exactly -0, which
-            // `w += i * 0` makes +0), and the branch, rarely taken, lets the processor go on to
-            // the next row without waiting for this one.
+            // `w += i * 0` makes +0), and skipping the update, the common case, lets the
+            // processor go on to the next row without waiting for this one.
             let lower = row(angle - self.lower_angle, &mut self.impulses.lower, wb - wa);
             if lower != 0.0 {
                 wa -= ia * lower;
