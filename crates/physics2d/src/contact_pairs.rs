@@ -13,9 +13,7 @@ use wide::f64x2;
 
 use crate::contact::Contact;
 use crate::contact_solver::ContactConstraint;
-use crate::lanes::{
-    LaneSlot, PairBodies, apply_impulse, apply_impulse_where_nonzero, clamp, lanes,
-};
+use crate::lanes::{LaneSlot, PairBodies, apply_impulse, clamp, lanes, where_nonzero};
 use crate::levels::Levels;
 use crate::solver::{BodyState, StepContext};
 
@@ -265,7 +263,9 @@ impl<const N: usize> ContactPair<N> {
             cp.normal_impulse = new;
             cp.max_normal_impulse = cp.max_normal_impulse.fast_max(impulse);
             let p = [impulse * nx, impulse * ny];
-            apply_impulse_where_nonzero(&mut v, masses, cp.anchor_a, cp.anchor_b, p, impulse);
+            where_nonzero(impulse, &mut v, |v| {
+                apply_impulse(v, masses, cp.anchor_a, cp.anchor_b, p);
+            });
         }
         for cp in &mut self.points {
             let [rax, ray] = cp.anchor_a;

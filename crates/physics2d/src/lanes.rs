@@ -130,28 +130,6 @@ pub(crate) fn clamp(x: f64x2, min: f64x2, max: f64x2) -> f64x2 {
     max.fast_min(min.fast_max(x))
 }
 
-/// `w[i] += k[i] * impulse` in each lane where `impulse` is not zero, leaving the other lanes'
-/// velocities as they are (as the scalar rows' `if impulse != 0.0`): `k` holds the signed
-/// inverse inertias (`-ia` to subtract). Both lanes zero, the common case for a limit away
-/// from its stop, is a branch the processor predicts and runs past.
-#[inline(always)]
-pub(crate) fn apply_where_nonzero(impulse: f64x2, w: [&mut f64x2; 2], k: [f64x2; 2]) {
-    let acts = impulse.simd_ne(f64x2::ZERO);
-    match acts.to_bitmask() {
-        0 => {}
-        3 => {
-            for (w, k) in w.into_iter().zip(k) {
-                *w += k * impulse;
-            }
-        }
-        _ => {
-            for (w, k) in w.into_iter().zip(k) {
-                *w = acts.select(*w + k * impulse, *w);
-            }
-        }
-    }
-}
-
 /// Applies the impulse `p` (N s, world axes) at anchors `ra` and `rb` (m) to the velocities
 /// `v = [va.x, va.y, wa, vb.x, vb.y, wb]`, with inverse masses and inertias
 /// `[ma, ia, mb, ib]`: A gets `-p`, B gets `+p` (the scalar rows' `va -= ma * p`,
@@ -172,27 +150,25 @@ pub(crate) fn apply_impulse(
     v[5] += ib * (rbx * py - rby * px);
 }
 
-/// [`apply_impulse`] in each lane where `impulse` (the row's, `p` its direction times it) is
-/// not zero, leaving the other lanes' velocities as they are (as the scalar rows'
-/// `if impulse != 0.0`). Both lanes zero (a speculative point that stays apart) is a branch
-/// the processor predicts and runs past. (Friction rows apply always: skipping their zero
-/// impulses too gained 1 % on one ragdoll and cost the pyramid 4 %.)
+/// Runs `apply` (a row's velocity update) on `v` in the lanes where the row's `impulse` is not
+/// zero, leaving the other lanes' velocities as they are, as the scalar rows'
+/// `if impulse != 0.0` does. Both lanes zero (a joint limit away from its stop, a speculative
+/// point that stays apart) is a branch the processor predicts and runs past; both non-zero
+/// applies directly; one of each applies to a copy and selects. (Friction rows apply always:
+/// skipping their zero impulses too gained 1 % on one ragdoll and cost the pyramid 4 %.)
 #[inline(always)]
-pub(crate) fn apply_impulse_where_nonzero(
-    v: &mut [f64x2; 6],
-    masses: [f64x2; 4],
-    ra: [f64x2; 2],
-    rb: [f64x2; 2],
-    p: [f64x2; 2],
+pub(crate) fn where_nonzero<const N: usize>(
     impulse: f64x2,
+    v: &mut [f64x2; N],
+    apply: impl FnOnce(&mut [f64x2; N]),
 ) {
     let acts = impulse.simd_ne(f64x2::ZERO);
     match acts.to_bitmask() {
         0 => {}
-        3 => apply_impulse(v, masses, ra, rb, p),
+        3 => apply(v),
         _ => {
             let mut moved = *v;
-            apply_impulse(&mut moved, masses, ra, rb, p);
+            apply(&mut moved);
             for (v, moved) in v.iter_mut().zip(moved) {
                 *v = acts.select(moved, *v);
             }

@@ -25,7 +25,7 @@ use glam::DVec2;
 use wide::f64x2;
 
 use crate::body::Body;
-use crate::lanes::{Gathered, PairBodies, apply_impulse, apply_where_nonzero, clamp, rotate};
+use crate::lanes::{Gathered, PairBodies, apply_impulse, clamp, rotate, where_nonzero};
 
 use crate::math::{Rot, cross, cross_sv, solve22};
 use crate::softness::Softness;
@@ -717,11 +717,18 @@ impl ServoPair {
         };
         // As in the scalar rows, a lane's velocities change only where its limit applied an
         // impulse.
-        let lower = row(angle - self.lower_angle, &mut self.lower, wb - wa);
-        apply_where_nonzero(lower, [&mut wa, &mut wb], [-ia, ib]);
-        let upper = row(self.upper_angle - angle, &mut self.upper, wa - wb);
-        apply_where_nonzero(upper, [&mut wa, &mut wb], [ia, -ib]);
+        let mut w = [wa, wb];
+        let lower = row(angle - self.lower_angle, &mut self.lower, w[1] - w[0]);
+        where_nonzero(lower, &mut w, |[wa, wb]| {
+            *wa -= ia * lower;
+            *wb += ib * lower;
+        });
+        let upper = row(self.upper_angle - angle, &mut self.upper, w[0] - w[1]);
+        where_nonzero(upper, &mut w, |[wa, wb]| {
+            *wa += ia * upper;
+            *wb -= ib * upper;
+        });
 
-        self.point.solve(states, &g, (wa, wb), ctx, use_bias);
+        self.point.solve(states, &g, (w[0], w[1]), ctx, use_bias);
     }
 }
