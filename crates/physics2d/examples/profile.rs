@@ -1,13 +1,26 @@
 //! A fixed workload for profilers:
-//! `valgrind --tool=callgrind target/release/examples/profile SCENE [hz] [substeps] [steps]`
-//! with SCENE one of `ragdoll` (1 ragdoll, the default), `ragdolls` (100), `pyramid` (base
-//! 100), `grid` (100 x 100), `pile` (20 ragdolls in a box), `chain` (ball and chain, 40 links):
-//! the scenes of `cargo bench`; defaults 2000 Hz x 1 for ragdolls, 60 Hz x 4 otherwise.
+//! `valgrind --tool=callgrind target/release/examples/profile SCENE [hz] [substeps] [steps]
+//! [warmup]` with SCENE one of `ragdoll` (1 ragdoll, the default), `ragdolls` (100), `pyramid`
+//! (base 100), `grid` (100 x 100), `pile` (20 ragdolls in a box), `chain` (ball and chain, 40
+//! links): the scenes of `cargo bench`; defaults 2000 Hz x 1 for ragdolls, 60 Hz x 4 otherwise.
 //! Instruction counts are repeatable on a noisy machine, unlike wall time.
+//!
+//! `warmup` steps (default 0) run first: `--collect-atstart=no --toggle-collect=profile::measured`
+//! counts only the `steps` after them, the settled scene that `cargo bench` times. Prints the
+//! state hash, and the wall time per measured step on stderr.
 
 use glam::DVec2;
 use physics2d::samples::Scene;
 use physics2d::{World, WorldDef};
+
+/// The steps a profiler looks at (`--toggle-collect=profile::measured` leaves the warm-up out).
+#[inline(never)]
+fn measured(world: &mut World, dt: f64, steps: usize) -> Result<(), physics2d::PhysicsError> {
+    for _ in 0..steps {
+        world.step(dt)?;
+    }
+    Ok(())
+}
 
 fn main() -> Result<(), physics2d::PhysicsError> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -52,9 +65,14 @@ fn main() -> Result<(), physics2d::PhysicsError> {
     })?;
     scene.build(&mut world)?;
     let dt = 1.0 / hz;
-    for _ in 0..steps as usize {
+    let warmup = number(4, 0.0);
+    for _ in 0..warmup as usize {
         world.step(dt)?;
     }
+    let start = std::time::Instant::now();
+    measured(&mut world, dt, steps as usize)?;
+    let elapsed = start.elapsed().as_secs_f64();
+    eprintln!("{:.3} us per measured step", 1e6 * elapsed / steps.max(1.0));
     println!("{:016x}", world.state_hash());
     Ok(())
 }

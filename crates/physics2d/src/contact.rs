@@ -212,6 +212,10 @@ impl World {
             }
         });
         pair_buffer.sort_unstable();
+        if Self::pairs_unchanged(contacts, pair_buffer, broad_phase) {
+            broad_phase.finish_update();
+            return;
+        }
 
         // Merge the sorted new pairs with the sorted old contacts.
         contacts_scratch.clear();
@@ -231,6 +235,30 @@ impl World {
         }
         std::mem::swap(contacts, contacts_scratch);
         broad_phase.finish_update();
+    }
+
+    /// Whether merging `pairs` (sorted) would leave `contacts` as they are: no new pair, and
+    /// every contact of a moved shape among the pairs. Most updates are such: a shape left its
+    /// enlarged box and found the neighbours it had. This pass only reads the contacts' keys;
+    /// the merge copies every contact (a settled base-100 pyramid updates its pairs almost
+    /// every step, and its 10 000 contacts are 1.6 MB).
+    fn pairs_unchanged(
+        contacts: &[Contact],
+        pairs: &[u64],
+        broad_phase: &crate::collision::broad_phase::BroadPhase,
+    ) -> bool {
+        let mut new = pairs.iter().copied().peekable();
+        for c in contacts {
+            if new.next_if(|&k| k < c.key).is_some() {
+                return false;
+            }
+            if new.next_if_eq(&c.key).is_none()
+                && (broad_phase.moved(c.shape_a) || broad_phase.moved(c.shape_b))
+            {
+                return false;
+            }
+        }
+        new.next().is_none()
     }
 
     fn new_contact(shapes: &[ShapeRecord], key: u64) -> Contact {
