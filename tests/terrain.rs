@@ -2,7 +2,8 @@
 //! and random ground, each feature starting 2 m ahead of a character that knows nothing of it.
 //! The figures are the issue's: slopes of 10 degrees up and 15 down for 20 m, a step of 0.10 m
 //! up and one of 0.40 m down, 10 stairs up and down (0.10 and 0.15 m rise, 0.30 m run), and
-//! random ground (`max_height` 0.06 m) for 40 s on 8 seeds.
+//! random ground (`max_height` 0.06 m) for 40 s on 8 seeds. And the walk of both characters
+//! down 10 degrees, the slope met at six places.
 
 use std::path::Path;
 
@@ -113,5 +114,34 @@ fn walks_flat_ground_at_a_walking_pace() {
             "{character}: {} m/s",
             r.mean_speed
         );
+    }
+}
+
+/// The walk (not the rough gait) down 10 degrees, the slope met at six places 0.07 m apart, so
+/// at six moments of the step: the walk must not survive it by the luck of one start (the
+/// earlier human16 table descended from 4 of 12 such starts).
+#[test]
+fn the_walk_descends_10_degrees_wherever_the_slope_begins() {
+    for character in CHARACTERS {
+        for k in 0..6 {
+            let start = 2.0 + 0.0731 * f64::from(k);
+            let text = format!(
+                "duration = 40.0\ncharacter = \"{character}\"\ngait = \"walk\"\n\
+                 [terrain]\nkind = \"slope\"\nstart = {start}\nangle_deg = -10.0\n"
+            );
+            let s = Scenario::from_toml("walk_down.toml", &text, Path::new(".")).expect("scenario");
+            let r = run(&s, RunOptions::default()).expect("runs");
+            let past = start + 20.0 * 10f64.to_radians().cos();
+            eprintln!(
+                "{character} walking down from {start:.4} m: fell {:?}, {:.2} m",
+                r.fall_time, r.distance
+            );
+            assert!(
+                !r.fell && r.distance > past,
+                "{character}'s walk down 10 degrees from {start:.4} m: fell at {:?} s, {:.2} m",
+                r.fall_time,
+                r.distance
+            );
+        }
     }
 }

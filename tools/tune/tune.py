@@ -200,7 +200,8 @@ def score_rough(character, gait_path):
     return total
 
 
-def score_walk(character, gait_path, duration0, switches, in_place, stands, slopes=False):
+def score_walk(character, gait_path, duration0, switches, in_place, stands, slopes=False,
+               slope_starts=1):
     """Flat-ground speed near 1.05 m/s, cost of transport below 0.44, pushes of 1.05 and 0.7
     times 1.5 times the authors' demo (per kilogram) survived at 6 moments of the step both
     ways, gait switches to in_place, crouch_walk, run and rough (and back from rough) survived
@@ -212,13 +213,18 @@ def score_walk(character, gait_path, duration0, switches, in_place, stands, slop
     total = -3 * max(0.0, abs(r["mean_speed"] - 1.05) - 0.15)
     total -= 10 * max(0.0, r["cost_of_transport"] - 0.44)
     if slopes:
-        # 20 m along slopes of 3 and 5 degrees up and 10 down (from x = 2 m), 40 s each.
+        # 20 m along slopes of 3 and 5 degrees up and 10 down, 40 s each, from x = 2 m and
+        # (with `slope_starts` > 1) from further on, so each is met at other moments of the
+        # step: one start rewards a table that survives the descent by chance.
         for angle in (3.0, 5.0, -10.0):
-            rr = simulate(scenario(character, gait_path, 40, terrain("slope", angle_deg=angle)))
-            if rr is not None:
-                need = 2.0 + 20.0 * np.cos(np.radians(angle))
-                part = min(max(rr["distance"], 0.0) / need, 1.0)
-                total += 3 * (min(part, 0.9) if rr["fell"] else part)
+            for k in range(slope_starts):
+                start = round(2.0 + 0.067 * k, 3)
+                rr = simulate(scenario(character, gait_path, 40,
+                                       terrain("slope", start, angle_deg=angle)))
+                if rr is not None:
+                    need = start + 20.0 * np.cos(np.radians(angle))
+                    part = min(max(rr["distance"], 0.0) / need, 1.0)
+                    total += 3 * (min(part, 0.9) if rr["fell"] else part) / slope_starts
     scale = MASS[character] / 90.0
     passed = runs = 0
     for duration, force in ((0.1, 1271), (0.2, 665), (0.4, 333)):
@@ -335,7 +341,7 @@ def evaluate(job):
             return score_in_place(character, path, a["walk"], a["in_place"], a["stands"])
         duration0 = round(min(max(x[0], PARAMS[0][3]), PARAMS[0][4]), 3)
         return score_walk(character, path, duration0, a["switches"], a["in_place"], a["stands"],
-                          a["slopes"])
+                          a["slopes"], a["slope_starts"])
 
 
 def main():
@@ -354,6 +360,8 @@ def main():
     ap.add_argument("--walk", default="walk", help="in_place: the walk it is switched from")
     ap.add_argument("--slopes", action="store_true",
                     help="walk: also 20 m up 3 and 5 degrees and down 10")
+    ap.add_argument("--slope-starts", type=int, default=1,
+                    help="walk: with --slopes, start each slope at this many places")
     ap.add_argument("--seed", type=int, default=1)
     a = ap.parse_args()
     x0, rest, gains, header = read_start(a.start)
@@ -371,7 +379,7 @@ def main():
     else:
         header = None
     counts = {"walk": a.walk, "switches": a.switches, "in_place": a.in_place, "stands": a.stands,
-              "slopes": a.slopes}
+              "slopes": a.slopes, "slope_starts": a.slope_starts}
     x0, scales = np.array(x0), np.array(scales)
     es = cma.CMAEvolutionStrategy([0.0] * len(x0), a.sigma,
                                   {"popsize": 12, "seed": a.seed, "verb_disp": 0})
