@@ -6,6 +6,7 @@ use glam::DVec2;
 use crate::body::Body;
 use crate::collision::Manifold;
 use crate::collision::manifold::collide_into;
+use crate::collision::reuse::{PairCache, relative};
 use crate::collision::toi::place_into;
 use crate::contact_solver::{ContactBody, ContactConstraint};
 use crate::id::{BodyId, ShapeId};
@@ -27,6 +28,8 @@ pub(crate) struct Contact {
     pub friction: f64,
     pub restitution: f64,
     pub manifold: Manifold,
+    /// The manifold's geometry for reuse while the bodies hardly move relative to each other.
+    pub cache: PairCache,
 }
 
 /// One point of a contact report.
@@ -115,6 +118,7 @@ impl World {
             contacts_scratch,
             pair_buffer,
             solver,
+            def,
             ..
         } = self;
         for (index, shape) in shapes.iter_mut().enumerate() {
@@ -148,6 +152,9 @@ impl World {
         }
 
         solver.constraints.clear();
+        let reuse_distance = def.contact_reuse_distance;
+        #[cfg(test)]
+        let reused = &mut solver.reused_manifolds;
         let contact_body = |i: u32| ContactBody::of(&bodies[i as usize]);
         for (i, c) in contacts.iter_mut().enumerate() {
             let (a, b) = (c.shape_a as usize, c.shape_b as usize);
@@ -157,31 +164,48 @@ impl World {
                 if c.manifold.count != 0 {
                     c.manifold = Manifold::default();
                 }
+                c.cache.forget();
                 continue;
             }
-            for (s, body) in [(a, c.body_a), (b, c.body_b)] {
-                let shape = &mut shapes[s];
-                if !shape.placed {
-                    let xf = bodies[body as usize].transform();
-                    place_into(&shape.core, &mut shape.world, xf.p, xf.q);
-                    shape.placed = true;
+            let (xa, xb) = (
+                bodies[c.body_a as usize].transform(),
+                bodies[c.body_b as usize].transform(),
+            );
+            let pose = relative(xa, xb);
+            let (reach_a, reach_b) = (shapes[a].reach, shapes[b].reach);
+            if c.cache.holds(pose, reach_a, reach_b, reuse_distance) {
+                // The bodies hardly moved relative to each other since the narrow phase last
+                // ran on them: its points move with them (see `collision::reuse`).
+                c.cache.refresh(&mut c.manifold, xa, xb);
+                #[cfg(test)]
+                {
+                    *reused += 1;
                 }
-            }
-            // The new manifold is written in place; impulses carry over by feature id.
-            let mut old = [(0, 0.0, 0.0); 2];
-            for (o, p) in old.iter_mut().zip(c.manifold.points()) {
-                *o = (p.id, p.normal_impulse, p.tangent_impulse);
-            }
-            let old = &old[..c.manifold.count];
-            collide_into(&shapes[a].world, &shapes[b].world, &mut c.manifold);
-            let m = &mut c.manifold;
-            for p in &mut m.points[..m.count] {
-                if let Some(&(_, normal, tangent)) = old.iter().find(|o| o.0 == p.id) {
-                    p.normal_impulse = normal;
-                    p.tangent_impulse = tangent;
+            } else {
+                for (s, xf) in [(a, xa), (b, xb)] {
+                    let shape = &mut shapes[s];
+                    if !shape.placed {
+                        place_into(&shape.core, &mut shape.world, xf.p, xf.q);
+                        shape.placed = true;
+                    }
                 }
+                // The new manifold is written in place; impulses carry over by feature id.
+                let mut old = [(0, 0.0, 0.0); 2];
+                for (o, p) in old.iter_mut().zip(c.manifold.points()) {
+                    *o = (p.id, p.normal_impulse, p.tangent_impulse);
+                }
+                let old = &old[..c.manifold.count];
+                collide_into(&shapes[a].world, &shapes[b].world, &mut c.manifold);
+                let m = &mut c.manifold;
+                for p in &mut m.points[..m.count] {
+                    if let Some(&(_, normal, tangent)) = old.iter().find(|o| o.0 == p.id) {
+                        p.normal_impulse = normal;
+                        p.tangent_impulse = tangent;
+                    }
+                }
+                c.cache.record(m, xa, xb, pose);
             }
-            if m.count > 0 {
+            if c.manifold.count > 0 {
                 let (a, b) = (contact_body(c.body_a), contact_body(c.body_b));
                 solver
                     .constraints
@@ -273,6 +297,7 @@ impl World {
             friction: (sa.friction * sb.friction).sqrt(),
             restitution: sa.restitution.max(sb.restitution),
             manifold: Manifold::default(),
+            cache: PairCache::default(),
         }
     }
 
@@ -328,5 +353,100 @@ impl World {
             .iter()
             .flat_map(|c| c.manifold.points().iter().map(|p| -p.separation))
             .fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec2;
+
+    use crate::samples::{Scene, SceneBody, SceneShape};
+    use crate::{BodyType, World, WorldDef};
+
+    /// A world with `scene` and manifold reuse within `distance` (m).
+    fn world(scene: &Scene, distance: f64) -> World {
+        let mut world = World::new(WorldDef {
+            contact_reuse_distance: distance,
+            ..WorldDef::default()
+        })
+        .expect("world");
+        scene.build(&mut world).expect("scene");
+        world
+    }
+
+    /// A base-4 pyramid on the ground, and a lone box 8 m away moving at `velocity` (m/s), if
+    /// given.
+    fn boxes(velocity: Option<DVec2>) -> Scene {
+        let mut scene = Scene::default();
+        scene.box_ground(0.0, 20.0, 0.6);
+        scene.pyramid(DVec2::ZERO, 4, 0.5, 0.0);
+        let Some(velocity) = velocity else {
+            return scene;
+        };
+        scene.add_body(SceneBody {
+            velocity,
+            ..SceneBody::new(
+                BodyType::Dynamic,
+                DVec2::new(-8.0, 0.25),
+                SceneShape::Box {
+                    center: DVec2::ZERO,
+                    half: DVec2::splat(0.25),
+                },
+            )
+        });
+        scene
+    }
+
+    #[test]
+    fn resting_contacts_reuse_their_manifolds_and_end_where_fresh_ones_do() {
+        let scene = boxes(Some(DVec2::ZERO));
+        let (mut kept, mut fresh) = (world(&scene, 0.001), world(&scene, 0.0));
+        for _ in 0..240 {
+            kept.step(1.0 / 60.0).expect("step");
+            fresh.step(1.0 / 60.0).expect("step");
+        }
+        let manifolds = kept.solver.reused_manifolds;
+        // 10 boxes at rest on each other and the ground for 4 s: most manifolds are kept.
+        assert!(manifolds > 240 * 10, "reused {manifolds}");
+        assert_eq!(fresh.solver.reused_manifolds, 0);
+        for (a, b) in kept.bodies.iter().zip(&fresh.bodies) {
+            assert!(
+                (a.center - b.center).length() < 1e-4,
+                "{:?} {:?}",
+                a.center,
+                b.center
+            );
+            assert!((a.angle - b.angle).abs() < 1e-4);
+        }
+    }
+
+    #[test]
+    fn a_sliding_box_is_collided_every_step() {
+        // The lone box slides along the ground from 6 m/s, 5-10 cm a step: its contact is never
+        // reused, and every kept manifold is one of the pyramid's, which stands apart from it
+        // and moves as it does without the slider (its rows share no body with the slider's).
+        let scene = boxes(Some(DVec2::new(6.0, 0.0)));
+        let mut kept = world(&scene, 0.001);
+        let mut alone = world(&boxes(None), 0.001);
+        for step in 0..30 {
+            kept.step(1.0 / 60.0).expect("step");
+            alone.step(1.0 / 60.0).expect("step");
+            let (slider, resting) = (kept.solver.reused_manifolds, alone.solver.reused_manifolds);
+            assert_eq!(slider, resting, "step {step}");
+        }
+        let slider = kept.bodies.last().expect("box");
+        assert!(slider.linear_velocity.x > 1.0, "still sliding");
+    }
+
+    #[test]
+    fn a_negative_or_non_finite_reuse_distance_is_rejected() {
+        for distance in [-0.001, f64::NAN, f64::INFINITY] {
+            let def = WorldDef {
+                contact_reuse_distance: distance,
+                ..WorldDef::default()
+            };
+            let err = World::new(def).expect_err("bad distance");
+            assert!(err.to_string().contains("contact reuse distance"), "{err}");
+        }
     }
 }

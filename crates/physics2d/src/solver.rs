@@ -449,6 +449,9 @@ pub(crate) struct Solver {
     /// Off: every constraint alone, in sequence (the reference the lanes must equal).
     #[cfg(test)]
     pub sequential: bool,
+    /// How many manifolds the collide stage reused rather than recomputed, so far.
+    #[cfg(test)]
+    pub reused_manifolds: usize,
 }
 
 impl World {

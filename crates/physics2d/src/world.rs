@@ -43,6 +43,12 @@ pub struct WorldDef {
     pub enable_warm_starting: bool,
     /// Sweep fast dynamic bodies against static shapes so they cannot tunnel.
     pub enable_continuous: bool,
+    /// Manifold reuse (m, >= 0): a contact's manifold is kept, its points moving with the
+    /// bodies, until some point of one shape has moved by this much relative to the other
+    /// since the narrow phase last ran on the pair (see `collision::reuse`; Jolt's body pair
+    /// cache). 0 runs the narrow phase on every pair every step. The default, 0.001 m, is a
+    /// fifth of the linear slop.
+    pub contact_reuse_distance: f64,
 }
 
 impl Default for WorldDef {
@@ -59,6 +65,7 @@ impl Default for WorldDef {
             max_linear_speed: 400.0,
             enable_warm_starting: true,
             enable_continuous: true,
+            contact_reuse_distance: 0.2 * crate::LINEAR_SLOP,
         }
     }
 }
@@ -105,6 +112,7 @@ impl World {
             ("max contact push speed", def.max_contact_push_speed),
             ("restitution threshold", def.restitution_threshold),
             ("max linear speed", def.max_linear_speed),
+            ("contact reuse distance", def.contact_reuse_distance),
         ] {
             crate::error::check_non_negative(what, v)?;
         }

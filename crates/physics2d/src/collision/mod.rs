@@ -5,6 +5,7 @@ pub(crate) mod broad_phase;
 pub(crate) mod distance;
 pub(crate) mod manifold;
 pub(crate) mod ray;
+pub(crate) mod reuse;
 pub(crate) mod toi;
 pub(crate) mod tree;
 

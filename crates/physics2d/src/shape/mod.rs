@@ -141,6 +141,21 @@ pub(crate) enum Core {
 }
 
 impl Core {
+    /// The largest distance from the frame's origin to a point of the shape (m), rounding
+    /// radius included.
+    pub(crate) fn reach(&self) -> f64 {
+        match self {
+            Core::Circle { center, radius } => center.length() + radius,
+            Core::Polygon(p) => {
+                let far = p.vertices[..p.count]
+                    .iter()
+                    .map(|v| v.length())
+                    .fold(0.0, f64::max);
+                far + p.radius
+            }
+        }
+    }
+
     /// The bounding box of the core placed by `xf`, rounding radius included.
     #[inline]
     pub(crate) fn aabb(&self, xf: Transform) -> Aabb {

@@ -26,6 +26,8 @@ pub(crate) struct ShapeRecord {
     /// The broad phase's box (m): `aabb` grown by [`crate::AABB_MARGIN`] when it was last
     /// refreshed (equal to `aabb` for static shapes); it contains `aabb`.
     pub fat_aabb: Aabb,
+    /// How far the shape reaches from its body's origin (m), for manifold reuse.
+    pub reach: f64,
     /// The collision form, in the body frame.
     pub core: Core,
     /// `core` placed by the body's transform, for the manifolds: static shapes when made or
@@ -69,6 +71,7 @@ impl World {
             body: body_index as u32,
             geometry: shape,
             core: shape.core(),
+            reach: shape.core().reach(),
             friction: def.friction,
             restitution: def.restitution,
             density: def.density,
