@@ -105,9 +105,10 @@ fn should_collide(
 
 impl World {
     /// The collide stage: refresh boxes, find overlapping pairs, keep the contacts that persist
-    /// (with their impulses, for warm starting), compute every manifold and prepare the
-    /// constraint of each touching one for the solve with `ctx` (while the contact is at hand;
-    /// nothing the solve does before its constraints changes what they read).
+    /// (with their impulses, for warm starting), compute every manifold (or keep it, moved with
+    /// its bodies, while they hardly moved relative to each other: `collision::reuse`) and
+    /// prepare the constraint of each touching one for the solve with `ctx` (while the contact
+    /// is at hand; nothing the solve does before its constraints changes what they read).
     pub(crate) fn update_contacts(&mut self, ctx: &StepContext) {
         let World {
             bodies,
@@ -265,7 +266,7 @@ impl World {
     /// every contact of a moved shape among the pairs. Most updates are such: a shape left its
     /// enlarged box and found the neighbours it had. This pass only reads the contacts' keys;
     /// the merge copies every contact (a settled base-100 pyramid updates its pairs almost
-    /// every step, and its 10 000 contacts are 1.6 MB).
+    /// every step, and its 15 000 contacts are 4 MB).
     fn pairs_unchanged(
         contacts: &[Contact],
         pairs: &[u64],
