@@ -58,7 +58,8 @@ impl World {
         let b = &self.bodies[body_index];
         let is_static = b.body_type == BodyType::Static;
         let xf = b.transform();
-        let world = crate::collision::toi::place(&shape.core(), xf.p, xf.q);
+        let core = shape.core();
+        let world = crate::collision::toi::place(&core, xf.p, xf.q);
         let aabb = shape.aabb(xf).expanded(crate::SPECULATIVE_DISTANCE);
         let fat_aabb = if is_static {
             aabb
@@ -70,8 +71,8 @@ impl World {
             alive: true,
             body: body_index as u32,
             geometry: shape,
-            core: shape.core(),
-            reach: shape.core().reach(),
+            core,
+            reach: core.reach(),
             friction: def.friction,
             restitution: def.restitution,
             density: def.density,
