@@ -73,10 +73,13 @@ pub struct Gauge {
 }
 
 impl Gauge {
-    /// A still copy of `scene` (no gravity) to place poses into.
+    /// A still copy of `scene` (no gravity) to place poses into. It runs the narrow phase on
+    /// every pair at every measurement (no kept manifolds), so what it finds is the geometry of
+    /// the poses it is given.
     pub fn new(scene: &Scene) -> Gauge {
         let mut world = World::new(WorldDef {
             gravity: DVec2::ZERO,
+            contact_reuse_distance: 0.0,
             ..WorldDef::default()
         })
         .expect("world");
