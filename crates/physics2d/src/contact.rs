@@ -6,7 +6,7 @@ use glam::DVec2;
 use crate::body::Body;
 use crate::collision::Manifold;
 use crate::collision::manifold::collide_into;
-use crate::collision::reuse::{PairCache, relative};
+use crate::collision::reuse::PairCache;
 use crate::collision::toi::place_into;
 use crate::contact_solver::{ContactBody, ContactConstraint};
 use crate::id::{BodyId, ShapeId};
@@ -172,7 +172,7 @@ impl World {
                 bodies[c.body_a as usize].transform(),
                 bodies[c.body_b as usize].transform(),
             );
-            let pose = relative(xa, xb);
+            let pose = xa.inv_mul(xb);
             let (reach_a, reach_b) = (shapes[a].reach, shapes[b].reach);
             if c.cache.holds(pose, reach_a, reach_b, reuse_distance) {
                 // The bodies hardly moved relative to each other since the narrow phase last
@@ -237,53 +237,44 @@ impl World {
             }
         });
         pair_buffer.sort_unstable();
-        if Self::pairs_unchanged(contacts, pair_buffer, broad_phase) {
-            broad_phase.finish_update();
-            return;
-        }
 
-        // Merge the sorted new pairs with the sorted old contacts.
+        // Merge the sorted new pairs with the sorted old contacts. The merge writes nothing
+        // until it first changes the list: most updates find only the pairs there were (a shape
+        // left its enlarged box and met its old neighbours), and then the contacts stay where
+        // they are instead of being copied (a settled base-100 pyramid updates its pairs almost
+        // every step, and its 15 000 contacts are 4 MB).
         contacts_scratch.clear();
+        let mut changed = false;
+        // From the first change on, at contact `i`, the merge writes into the scratch list,
+        // starting with the contacts before it.
+        fn change_at(i: usize, changed: &mut bool, scratch: &mut Vec<Contact>, old: &[Contact]) {
+            if !*changed {
+                scratch.extend_from_slice(&old[..i]);
+                *changed = true;
+            }
+        }
         let mut new = pair_buffer.iter().copied().peekable();
-        for c in contacts.iter() {
+        for (i, c) in contacts.iter().enumerate() {
             while let Some(key) = new.next_if(|&k| k < c.key) {
+                change_at(i, &mut changed, contacts_scratch, contacts);
                 contacts_scratch.push(Self::new_contact(shapes, key));
             }
-            if new.next_if_eq(&c.key).is_some()
-                || !(broad_phase.moved(c.shape_a) || broad_phase.moved(c.shape_b))
-            {
+            let keep = new.next_if_eq(&c.key).is_some()
+                || !(broad_phase.moved(c.shape_a) || broad_phase.moved(c.shape_b));
+            if !keep {
+                change_at(i, &mut changed, contacts_scratch, contacts);
+            } else if changed {
                 contacts_scratch.push(*c);
             }
         }
         for key in new {
+            change_at(contacts.len(), &mut changed, contacts_scratch, contacts);
             contacts_scratch.push(Self::new_contact(shapes, key));
         }
-        std::mem::swap(contacts, contacts_scratch);
-        broad_phase.finish_update();
-    }
-
-    /// Whether merging `pairs` (sorted) would leave `contacts` as they are: no new pair, and
-    /// every contact of a moved shape among the pairs. Most updates are such: a shape left its
-    /// enlarged box and found the neighbours it had. This pass only reads the contacts' keys;
-    /// the merge copies every contact (a settled base-100 pyramid updates its pairs almost
-    /// every step, and its 15 000 contacts are 4 MB).
-    fn pairs_unchanged(
-        contacts: &[Contact],
-        pairs: &[u64],
-        broad_phase: &crate::collision::broad_phase::BroadPhase,
-    ) -> bool {
-        let mut new = pairs.iter().copied().peekable();
-        for c in contacts {
-            if new.next_if(|&k| k < c.key).is_some() {
-                return false;
-            }
-            if new.next_if_eq(&c.key).is_none()
-                && (broad_phase.moved(c.shape_a) || broad_phase.moved(c.shape_b))
-            {
-                return false;
-            }
+        if changed {
+            std::mem::swap(contacts, contacts_scratch);
         }
-        new.next().is_none()
+        broad_phase.finish_update();
     }
 
     fn new_contact(shapes: &[ShapeRecord], key: u64) -> Contact {

@@ -164,6 +164,20 @@ impl Transform {
     pub fn inv_apply(self, v: DVec2) -> DVec2 {
         self.q.inv_rotate(v - self.p)
     }
+    /// `other` seen from `self`'s frame, `self^-1 other`: maps `other`'s local coordinates to
+    /// `self`'s.
+    #[must_use]
+    #[inline]
+    pub fn inv_mul(self, other: Transform) -> Transform {
+        let (a, b) = (self.q, other.q);
+        Transform {
+            p: self.inv_apply(other.p),
+            q: Rot {
+                c: a.c * b.c + a.s * b.s,
+                s: a.c * b.s - a.s * b.c,
+            },
+        }
+    }
 }
 
 /// 2D cross product of two vectors (a scalar).
@@ -222,6 +236,16 @@ mod tests {
                 "{delta}"
             );
         }
+    }
+
+    #[test]
+    fn inv_mul_maps_the_other_frame_into_this_one() {
+        let a = Transform::new(DVec2::new(1.0, -2.0), 0.7);
+        let b = Transform::new(DVec2::new(-0.5, 3.0), -1.1);
+        let v = DVec2::new(0.3, 0.4);
+        let ab = a.inv_mul(b);
+        assert!((a.apply(ab.apply(v)) - b.apply(v)).length() < 1e-12);
+        assert!((ab.q.relative_angle(Rot::IDENTITY) - (-1.8)).abs() < 1e-12);
     }
 
     #[test]

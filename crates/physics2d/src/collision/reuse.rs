@@ -20,7 +20,7 @@
 use glam::DVec2;
 
 use super::Manifold;
-use crate::math::{Rot, Transform};
+use crate::math::Transform;
 
 /// The geometry of a contact's manifold, fixed to its two bodies, and the relative pose it was
 /// computed at.
@@ -34,18 +34,6 @@ pub(crate) struct PairCache {
     normal: DVec2,
     /// Per point: its surface point on shape A in A's frame, and on shape B in B's frame (m).
     points: [[DVec2; 2]; 2],
-}
-
-/// Body B's frame seen from body A's: `xa^-1 xb`.
-#[inline]
-pub(crate) fn relative(xa: Transform, xb: Transform) -> Transform {
-    Transform {
-        p: xa.q.inv_rotate(xb.p - xa.p),
-        q: Rot {
-            c: xa.q.c * xb.q.c + xa.q.s * xb.q.s,
-            s: xa.q.c * xb.q.s - xa.q.s * xb.q.c,
-        },
-    }
 }
 
 impl Default for PairCache {
@@ -66,7 +54,7 @@ impl PairCache {
     }
 
     /// Keeps `m`, just computed with body A at `xa` and B at `xb` (`relative` is
-    /// [`relative`]`(xa, xb)`).
+    /// `xa.inv_mul(xb)`, B's frame seen from A's).
     pub(crate) fn record(
         &mut self,
         m: &Manifold,
@@ -83,7 +71,8 @@ impl PairCache {
         }
     }
 
-    /// Whether the kept manifold still holds at the relative pose `relative`: every point of
+    /// Whether the kept manifold still holds at the relative pose `relative` (B's frame seen
+    /// from A's, `xa.inv_mul(xb)`): every point of
     /// the shape of smaller reach moved by less than `distance` (m), seen from the other body,
     /// since it was computed. `reach_a` and `reach_b` (m) bound how far each shape extends
     /// from its body's origin. Never, for a `distance` of 0.
@@ -155,12 +144,12 @@ mod tests {
         let m0 = manifold(&ground, xa, &block, start);
         assert_eq!(m0.count, 2);
         let mut cache = PairCache::default();
-        cache.record(&m0, xa, start, relative(xa, start));
+        cache.record(&m0, xa, start, xa.inv_mul(start));
         // Sink by 0.3 mm and slide by 0.2 mm, turning by 0.5 mrad: the kept manifold holds
         // (well under 1 mm for every point) and its separations are the recomputed ones.
         let moved = Transform::new(DVec2::new(0.1002, 0.1977), 0.0005);
         let reach = 0.37;
-        assert!(cache.holds(relative(xa, moved), 7.1, reach, 1e-3));
+        assert!(cache.holds(xa.inv_mul(moved), 7.1, reach, 1e-3));
         let mut kept = m0;
         cache.refresh(&mut kept, xa, moved);
         let fresh = manifold(&ground, xa, &block, moved);
@@ -185,34 +174,34 @@ mod tests {
         let m0 = manifold(&ground, xa, &ball, start);
         let mut cache = PairCache::default();
         assert!(
-            !cache.holds(relative(xa, start), 7.1, 0.1, 1e-3),
+            !cache.holds(xa.inv_mul(start), 7.1, 0.1, 1e-3),
             "empty cache"
         );
-        cache.record(&m0, xa, start, relative(xa, start));
-        assert!(cache.holds(relative(xa, start), 7.1, 0.1, 1e-3));
+        cache.record(&m0, xa, start, xa.inv_mul(start));
+        assert!(cache.holds(xa.inv_mul(start), 7.1, 0.1, 1e-3));
         assert!(
-            !cache.holds(relative(xa, start), 7.1, 0.1, 0.0),
+            !cache.holds(xa.inv_mul(start), 7.1, 0.1, 0.0),
             "distance 0: never"
         );
         // 0.6 mm sideways is held, 0.8 mm is not: the test is conservative by up to a factor
         // of the square root of 2.
         let slid = Transform::new(DVec2::new(0.0006, 0.6), 0.0);
-        assert!(cache.holds(relative(xa, slid), 7.1, 0.1, 1e-3));
+        assert!(cache.holds(xa.inv_mul(slid), 7.1, 0.1, 1e-3));
         let slid = Transform::new(DVec2::new(0.0008, 0.6), 0.0);
-        assert!(!cache.holds(relative(xa, slid), 7.1, 0.1, 1e-3));
+        assert!(!cache.holds(xa.inv_mul(slid), 7.1, 0.1, 1e-3));
         // Turning the ball by 5 mrad moves its rim by 0.5 mm: still held; 15 mrad does not.
         let turned = |angle| Transform::new(DVec2::new(0.0, 0.6), angle);
-        assert!(cache.holds(relative(xa, turned(0.005)), 7.1, 0.1, 1e-3));
-        assert!(!cache.holds(relative(xa, turned(0.015)), 7.1, 0.1, 1e-3));
+        assert!(cache.holds(xa.inv_mul(turned(0.005)), 7.1, 0.1, 1e-3));
+        assert!(!cache.holds(xa.inv_mul(turned(0.015)), 7.1, 0.1, 1e-3));
         // The ground turning about its origin under the ball: seen from the ground, the ball
         // moves by 0.6 m x the turn plus its own reach x the turn, 0.35 mm for 0.5 mrad (held)
         // and 1.4 mm for 2 mrad (not held).
         let tilted = |angle| Transform::new(DVec2::ZERO, angle);
-        assert!(cache.holds(relative(tilted(0.0005), start), 7.1, 0.1, 1e-3));
-        assert!(!cache.holds(relative(tilted(0.002), start), 7.1, 0.1, 1e-3));
+        assert!(cache.holds(tilted(0.0005).inv_mul(start), 7.1, 0.1, 1e-3));
+        assert!(!cache.holds(tilted(0.002).inv_mul(start), 7.1, 0.1, 1e-3));
         // Seen from the ball when the ground is the smaller: the ground's reach counts.
-        assert!(!cache.holds(relative(xa, turned(0.005)), 0.05, 0.1, 1e-3));
+        assert!(!cache.holds(xa.inv_mul(turned(0.005)), 0.05, 0.1, 1e-3));
         cache.forget();
-        assert!(!cache.holds(relative(xa, start), 7.1, 0.1, 1e-3));
+        assert!(!cache.holds(xa.inv_mul(start), 7.1, 0.1, 1e-3));
     }
 }
