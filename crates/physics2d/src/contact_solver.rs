@@ -8,9 +8,9 @@
 //! `friction * normal impulse`. The relax pass repeats the rows without bias; restitution
 //! runs once after the sub-steps for points that approached faster than the threshold.
 //!
-//! `contact_pairs.rs` runs the same warm start and rows for two constraints at a time, one per
-//! SIMD lane, operation for operation: a change to the arithmetic here must be made there too
-//! (`solver::tests::paired_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
+//! `contact_batches.rs` runs the same warm start and rows for several constraints at a time,
+//! one per SIMD lane, operation for operation: a change to the arithmetic here must be made
+//! there too (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
 
 use glam::DVec2;
 
@@ -157,7 +157,7 @@ impl ContactConstraint {
         self.write_back(sa, sb, (va, wa), (vb, wb));
     }
 
-    /// Writes the velocities of the bodies that move back (see `PairBodies::store`: a static
+    /// Writes the velocities of the bodies that move back (see `BatchBodies::store`: a static
     /// body's stay zero, and not writing them keeps the next ground contact from waiting).
     #[inline(always)]
     fn write_back(

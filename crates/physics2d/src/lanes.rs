@@ -1,87 +1,153 @@
-//! Two f64 lanes (`wide::f64x2`, x86-64's SSE2 baseline) for the paired rows of
-//! `contact_pairs.rs` and `joint/revolute.rs`: gathering two constraints' body states into
-//! lanes and scattering the velocities back; where a kept schedule put a row. Lane k always
-//! belongs to constraint k (its numbers are filled by each pair type's `set_lane`).
-
-use wide::f64x2;
+//! SIMD lanes of f64 for the batched rows of `contact_batches.rs` and `joint/revolute.rs`:
+//! gathering the body states of up to [`WIDTH`] constraints into lanes and scattering the
+//! velocities back; where a kept schedule put a row. Lane k always belongs to constraint k (its
+//! numbers are filled by each batch type's `set_lane`).
+//!
+//! The width is the compile target's: four lanes (`wide::f64x4`, one AVX register) where the
+//! target has AVX, two (`wide::f64x2`, x86-64's SSE2 baseline) where it does not. Results do
+//! not depend on it: a batch's constraints share no moving body, and each lane does the scalar
+//! row's arithmetic operation for operation.
 
 use crate::solver::BodyState;
 
-/// Where a kept schedule put a row: lane `k` of pair `p`, or nowhere (solved alone). The joint
+/// The lanes: [`WIDTH`] f64 in one register.
+#[cfg(target_feature = "avx")]
+pub(crate) type Wide = wide::f64x4;
+/// The lanes: [`WIDTH`] f64 in one register.
+#[cfg(not(target_feature = "avx"))]
+pub(crate) type Wide = wide::f64x2;
+
+/// How many constraints a batch holds: the lanes of [`Wide`].
+pub(crate) const WIDTH: usize = size_of::<Wide>() / size_of::<f64>();
+
+/// One bit per lane (lane k: bit k), as `to_bitmask` gives them.
+const ALL_LANES: u32 = (1 << WIDTH) - 1;
+
+/// Where a kept schedule put a row: lane `k` of batch `p`, or nowhere (solved alone). The joint
 /// and contact plans keep one per row so that each row can refill its own lane as it is
 /// prepared.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct LaneSlot(u32);
 
 impl LaneSlot {
-    /// Not in a pair.
+    /// Not in a batch.
     pub(crate) const NONE: LaneSlot = LaneSlot(u32::MAX);
 
-    /// Lane `k` (0 or 1) of pair `p`.
+    /// Lane `k` (below [`WIDTH`]) of batch `p`.
     pub(crate) fn new(p: usize, k: usize) -> LaneSlot {
-        LaneSlot(2 * p as u32 + k as u32)
+        LaneSlot((WIDTH * p + k) as u32)
     }
 
-    /// `(p, k)`, if in a pair.
+    /// `(p, k)`, if in a batch.
     pub(crate) fn get(self) -> Option<(usize, usize)> {
-        (self != LaneSlot::NONE).then_some(((self.0 / 2) as usize, (self.0 % 2) as usize))
+        (self != LaneSlot::NONE).then_some(((self.0 as usize / WIDTH), (self.0 as usize % WIDTH)))
     }
 }
 
-/// The lanes `[f(0), f(1)]`.
+/// The lanes `[f(0), f(1), ...]`.
 #[inline(always)]
-pub(crate) fn lanes(f: impl Fn(usize) -> f64) -> f64x2 {
-    f64x2::new([f(0), f(1)])
+pub(crate) fn lanes(f: impl Fn(usize) -> f64) -> Wide {
+    Wide::new(std::array::from_fn(f))
 }
 
-/// Two constraints' body states, gathered: velocities, and the displacements, rotations and
-/// angles since the step began.
+/// A batch's constraints' body states, gathered: velocities, and the displacements, rotations
+/// and angles since the step began.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Gathered {
     /// Velocities of the A bodies (m/s).
-    pub va: [f64x2; 2],
+    pub va: [Wide; 2],
     /// Angular velocities of the A bodies (rad/s).
-    pub wa: f64x2,
+    pub wa: Wide,
     /// Velocities of the B bodies (m/s).
-    pub vb: [f64x2; 2],
+    pub vb: [Wide; 2],
     /// Angular velocities of the B bodies (rad/s).
-    pub wb: f64x2,
+    pub wb: Wide,
     /// `dp_b - dp_a` (m).
-    pub dp: [f64x2; 2],
+    pub dp: [Wide; 2],
     /// `(c, s)` of the A bodies' rotations since the step began.
-    pub qa: [f64x2; 2],
+    pub qa: [Wide; 2],
     /// `(c, s)` of the B bodies' rotations since the step began.
-    pub qb: [f64x2; 2],
+    pub qb: [Wide; 2],
     /// `da_b - da_a` (rad).
-    pub dda: f64x2,
+    pub dda: Wide,
 }
 
-/// The body slots of a pair of constraints: A and B of lane 0, A and B of lane 1.
+/// The body slots of a batch of constraints: A and B of each lane. Lanes past the batch's
+/// constraints (a level's last, short batch) repeat lane 0's bodies and write nothing back.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct PairBodies {
+pub(crate) struct BatchBodies {
     /// Body A's slot of each lane.
-    pub a: [u32; 2],
+    pub a: [u32; WIDTH],
     /// Body B's slot of each lane.
-    pub b: [u32; 2],
+    pub b: [u32; WIDTH],
     /// Whether each lane's A and B move (are not fixed): only those are written back.
-    moves: [[bool; 2]; 2],
+    moves: [[bool; WIDTH]; 2],
+    /// The lanes without a constraint, one bit each (lane k: bit k).
+    idle: u32,
 }
 
-impl PairBodies {
-    /// Lane k joins bodies `a[k]` and `b[k]` (slots); `fixed` as for `Levels::sort`.
-    pub(crate) fn new(a: [u32; 2], b: [u32; 2], fixed: &[bool]) -> PairBodies {
-        let moves = |i: u32| !fixed[i as usize];
-        PairBodies {
-            a,
-            b,
-            moves: [a.map(moves), b.map(moves)],
+impl BatchBodies {
+    /// Lane k joins bodies `bodies[k]` (slots, A then B) for each of the `bodies` (1 to
+    /// [`WIDTH`]); `fixed` as for `Levels::sort`.
+    pub(crate) fn new(bodies: &[[u32; 2]], fixed: &[bool]) -> BatchBodies {
+        debug_assert!((1..=WIDTH).contains(&bodies.len()));
+        let slot = |k: usize, i: usize| bodies.get(k).unwrap_or(&bodies[0])[i];
+        let moves = |k: usize, i: usize| k < bodies.len() && !fixed[slot(k, i) as usize];
+        BatchBodies {
+            a: std::array::from_fn(|k| slot(k, 0)),
+            b: std::array::from_fn(|k| slot(k, 1)),
+            moves: [
+                std::array::from_fn(|k| moves(k, 0)),
+                std::array::from_fn(|k| moves(k, 1)),
+            ],
+            idle: ALL_LANES & !((1 << bodies.len()) - 1),
         }
+    }
+
+    /// Runs `apply` (a row's velocity update) on `v` in the lanes where the row's `impulse` is
+    /// not zero, leaving the other lanes' velocities as they are, as the scalar rows'
+    /// `if impulse != 0.0` does. No lane (of those with a constraint) non-zero (a joint limit
+    /// away from its stop, a speculative point that stays apart) is a branch the processor
+    /// predicts and runs past; all non-zero applies directly; a mix applies to a copy and
+    /// selects. (Friction rows apply always: skipping their zero impulses too gained 1 % on one
+    /// ragdoll and cost the pyramid 4 %.) An idle lane's impulse is zero, and it is never
+    /// stored, so what `apply` does to it does not matter.
+    #[inline(always)]
+    pub(crate) fn where_nonzero<const N: usize>(
+        &self,
+        impulse: Wide,
+        v: &mut [Wide; N],
+        apply: impl FnOnce(&mut [Wide; N]),
+    ) {
+        let acts = impulse.simd_ne(Wide::ZERO);
+        match acts.to_bitmask() | self.idle {
+            ALL_LANES => apply(v),
+            bits if bits == self.idle => {}
+            _ => {
+                let mut moved = *v;
+                apply(&mut moved);
+                for (v, moved) in v.iter_mut().zip(moved) {
+                    *v = acts.select(moved, *v);
+                }
+            }
+        }
+    }
+
+    /// The lanes' bodies' states, A then B.
+    #[inline(always)]
+    pub(crate) fn states<'a>(
+        &self,
+        states: &'a [BodyState],
+    ) -> ([&'a BodyState; WIDTH], [&'a BodyState; WIDTH]) {
+        (
+            self.a.map(|i| &states[i as usize]),
+            self.b.map(|i| &states[i as usize]),
+        )
     }
 
     #[inline(always)]
     pub(crate) fn gather(&self, states: &[BodyState]) -> Gathered {
-        let sa = [&states[self.a[0] as usize], &states[self.a[1] as usize]];
-        let sb = [&states[self.b[0] as usize], &states[self.b[1] as usize]];
+        let (sa, sb) = self.states(states);
         Gathered {
             va: [lanes(|k| sa[k].v.x), lanes(|k| sa[k].v.y)],
             wa: lanes(|k| sa[k].w),
@@ -102,9 +168,9 @@ impl PairBodies {
     /// zero); not writing it keeps every constraint on the ground from waiting for the
     /// previous one's store.
     #[inline(always)]
-    pub(crate) fn store(&self, states: &mut [BodyState], v: [f64x2; 6]) {
-        let v = v.map(f64x2::to_array);
-        for k in 0..2 {
+    pub(crate) fn store(&self, states: &mut [BodyState], v: [Wide; 6]) {
+        let v = v.map(Wide::to_array);
+        for k in 0..WIDTH {
             if self.moves[0][k] {
                 let a = &mut states[self.a[k] as usize];
                 (a.v.x, a.v.y, a.w) = (v[0][k], v[1][k], v[2][k]);
@@ -117,16 +183,16 @@ impl PairBodies {
     }
 }
 
-/// `Rot::rotate` in both lanes: `(c x - s y, s x + c y)`.
+/// `Rot::rotate` in each lane: `(c x - s y, s x + c y)`.
 #[inline(always)]
-pub(crate) fn rotate([c, s]: [f64x2; 2], [x, y]: [f64x2; 2]) -> (f64x2, f64x2) {
+pub(crate) fn rotate([c, s]: [Wide; 2], [x, y]: [Wide; 2]) -> (Wide, Wide) {
     (c * x - s * y, s * x + c * y)
 }
 
-/// `f64::clamp` in both lanes: below the minimum, then above the maximum (`maxpd(min, x)` is
+/// `f64::clamp` in each lane: below the minimum, then above the maximum (`maxpd(min, x)` is
 /// `min > x ? min : x`, and `minpd(max, x)` is `max < x ? max : x`, the scalar tests exactly).
 #[inline(always)]
-pub(crate) fn clamp(x: f64x2, min: f64x2, max: f64x2) -> f64x2 {
+pub(crate) fn clamp(x: Wide, min: Wide, max: Wide) -> Wide {
     max.fast_min(min.fast_max(x))
 }
 
@@ -136,11 +202,11 @@ pub(crate) fn clamp(x: f64x2, min: f64x2, max: f64x2) -> f64x2 {
 /// `wa -= ia * cross(ra, p)`, ...).
 #[inline(always)]
 pub(crate) fn apply_impulse(
-    v: &mut [f64x2; 6],
-    [ma, ia, mb, ib]: [f64x2; 4],
-    [rax, ray]: [f64x2; 2],
-    [rbx, rby]: [f64x2; 2],
-    [px, py]: [f64x2; 2],
+    v: &mut [Wide; 6],
+    [ma, ia, mb, ib]: [Wide; 4],
+    [rax, ray]: [Wide; 2],
+    [rbx, rby]: [Wide; 2],
+    [px, py]: [Wide; 2],
 ) {
     v[0] -= ma * px;
     v[1] -= ma * py;
@@ -148,30 +214,4 @@ pub(crate) fn apply_impulse(
     v[3] += mb * px;
     v[4] += mb * py;
     v[5] += ib * (rbx * py - rby * px);
-}
-
-/// Runs `apply` (a row's velocity update) on `v` in the lanes where the row's `impulse` is not
-/// zero, leaving the other lanes' velocities as they are, as the scalar rows'
-/// `if impulse != 0.0` does. Both lanes zero (a joint limit away from its stop, a speculative
-/// point that stays apart) is a branch the processor predicts and runs past; both non-zero
-/// applies directly; one of each applies to a copy and selects. (Friction rows apply always:
-/// skipping their zero impulses too gained 1 % on one ragdoll and cost the pyramid 4 %.)
-#[inline(always)]
-pub(crate) fn where_nonzero<const N: usize>(
-    impulse: f64x2,
-    v: &mut [f64x2; N],
-    apply: impl FnOnce(&mut [f64x2; N]),
-) {
-    let acts = impulse.simd_ne(f64x2::ZERO);
-    match acts.to_bitmask() {
-        0 => {}
-        3 => apply(v),
-        _ => {
-            let mut moved = *v;
-            apply(&mut moved);
-            for (v, moved) in v.iter_mut().zip(moved) {
-                *v = acts.select(moved, *v);
-            }
-        }
-    }
 }

@@ -51,7 +51,7 @@
 mod body;
 mod collision;
 mod contact;
-mod contact_pairs;
+mod contact_batches;
 mod contact_solver;
 mod error;
 mod id;

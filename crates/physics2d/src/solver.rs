@@ -5,12 +5,12 @@
 use glam::DVec2;
 
 use crate::body::BodyType;
-use crate::contact_pairs::ContactRows;
+use crate::contact_batches::ContactRows;
 use crate::contact_solver::ContactConstraint;
 use crate::joint::{
-    BodyFrame, JointKind, JointRecord, NO_BODY, PointPair, PointRow, RevoluteJoint, ServoPair,
+    BodyFrame, JointKind, JointRecord, NO_BODY, PointBatch, PointRow, RevoluteJoint, ServoBatch,
 };
-use crate::lanes::LaneSlot;
+use crate::lanes::{LaneSlot, WIDTH};
 use crate::levels::Levels;
 use crate::math::Rot;
 use crate::softness::Softness;
@@ -93,18 +93,18 @@ pub(crate) struct StepContext {
 
 /// One joint's place in the solve order: a plain revolute joint's index in the compact
 /// point-row array, the slot of a joint solved from its record (servos, motors, limits and
-/// drag joints: their rows need the joint's settings anyway), or two joints solved side by
-/// side (an index into the servo pairs or the point pairs).
+/// drag joints: their rows need the joint's settings anyway), or a batch of joints solved side
+/// by side (an index into the servo batches or the point batches).
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum JointRow {
     Point(u32),
     Record(u32),
-    ServoPair(u32),
-    PointPair(u32),
+    ServoBatch(u32),
+    PointBatch(u32),
 }
 
 /// How a joint's rows are solved: alone from its record, or as a servoed joint
-/// ([`ServoPair`]) or a plain one ([`PointPair`], alone a [`PointRow`]) that may share a pair.
+/// ([`ServoBatch`]) or a plain one ([`PointBatch`], alone a [`PointRow`]) that may share a batch.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum RowKind {
     Record,
@@ -122,7 +122,7 @@ struct RowKey {
     kind: RowKind,
 }
 
-/// Where a kept schedule put a joint, by slot: a lane of a servo pair or of a point pair, the
+/// Where a kept schedule put a joint, by slot: a lane of a servo batch or of a point batch, the
 /// point-row array (index), or nowhere it must refill (solved from its record, or gone).
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Place {
@@ -140,13 +140,13 @@ struct JointPlan {
     /// The joints the schedule was made for, and the fixed bodies it assumed.
     keys: Vec<RowKey>,
     fixed: Vec<bool>,
-    /// The scheduled order (`ServoPair(p)` for the p-th entry of `servo_pairs`, `PointPair(p)`
-    /// of `point_pairs`, `Point(k)` for the k-th of `singles`); when not pairing, joint order
+    /// The scheduled order (`ServoBatch(p)` for the p-th entry of `servo_batches`, `PointBatch(p)`
+    /// of `point_batches`, `Point(k)` for the k-th of `singles`); when not batching, joint order
     /// (`Point(k)` for the k-th plain joint).
     order: Vec<JointRow>,
-    /// Each servo pair's and each point pair's two joint slots.
-    servo_pairs: Vec<[u32; 2]>,
-    point_pairs: Vec<[u32; 2]>,
+    /// Each servo batch's and each point batch's joint slots.
+    servo_batches: Vec<Members>,
+    point_batches: Vec<Members>,
     /// The plain joints solved alone, in the order of their point rows.
     singles: Vec<u32>,
     /// By joint slot: where it went.
@@ -159,8 +159,8 @@ impl JointPlan {
         self.keys.clear();
         self.fixed.clear();
         self.order.clear();
-        self.servo_pairs.clear();
-        self.point_pairs.clear();
+        self.servo_batches.clear();
+        self.point_batches.clear();
         self.singles.clear();
         self.places.clear();
     }
@@ -173,7 +173,7 @@ impl JointPlan {
             .unwrap_or(Place::None)
     }
 
-    /// Sorts the joints `keys` (in joint order) by level and pairs the servoed ones, and the
+    /// Sorts the joints `keys` (in joint order) by level and batches the servoed ones, and the
     /// plain ones, within each level.
     fn make(&mut self, keys: &[RowKey], fixed: &[bool], levels: &mut Levels) {
         self.clear();
@@ -183,55 +183,92 @@ impl JointPlan {
         self.places.resize(top as usize, Place::None);
         levels.sort(keys.iter().map(|k| k.bodies), fixed);
         for members in levels.each() {
-            // A servoed and a plain joint of this level waiting for a partner.
-            let mut waiting: [Option<u32>; 2] = [None, None];
+            // The servoed and the plain joints of this level waiting for a full batch.
+            let mut waiting = [Members::default(); 2];
             for &i in members {
                 let RowKey { slot, kind, .. } = keys[i as usize];
-                let (w, pairs) = match kind {
+                let w = match kind {
                     RowKind::Record => {
                         self.order.push(JointRow::Record(slot));
                         continue;
                     }
-                    RowKind::Servo => (0, &mut self.servo_pairs),
-                    RowKind::Plain => (1, &mut self.point_pairs),
+                    RowKind::Servo => 0,
+                    RowKind::Plain => 1,
                 };
-                let Some(first) = waiting[w].take() else {
-                    waiting[w] = Some(slot);
-                    continue;
-                };
-                let p = pairs.len();
-                pairs.push([first, slot]);
-                let (row, place): (_, fn(LaneSlot) -> Place) = if w == 0 {
-                    (JointRow::ServoPair(p as u32), Place::Servo)
-                } else {
-                    (JointRow::PointPair(p as u32), Place::Point)
-                };
-                self.order.push(row);
-                self.places[first as usize] = place(LaneSlot::new(p, 0));
-                self.places[slot as usize] = place(LaneSlot::new(p, 1));
+                let batch = &mut waiting[w];
+                batch.slots[batch.len] = slot;
+                batch.len += 1;
+                if batch.len == WIDTH {
+                    self.batch(w == 0, *batch);
+                    *batch = Members::default();
+                }
             }
-            if let Some(j) = waiting[0] {
-                self.order.push(JointRow::Record(j));
+            // The level's last, short batches; a joint alone is solved alone.
+            match waiting[0].slots() {
+                [] => {}
+                [j] => self.order.push(JointRow::Record(*j)),
+                _ => self.batch(true, waiting[0]),
             }
-            if let Some(j) = waiting[1] {
-                let k = self.singles.len() as u32;
-                self.singles.push(j);
-                self.order.push(JointRow::Point(k));
-                self.places[j as usize] = Place::Single(k);
+            match waiting[1].slots() {
+                [] => {}
+                [j] => {
+                    let k = self.singles.len() as u32;
+                    self.singles.push(*j);
+                    self.order.push(JointRow::Point(k));
+                    self.places[*j as usize] = Place::Single(k);
+                }
+                _ => self.batch(false, waiting[1]),
             }
         }
+    }
+
+    /// Schedules the joints `members` (servoed, or plain) as one batch.
+    fn batch(&mut self, servo: bool, members: Members) {
+        let batches = if servo {
+            &mut self.servo_batches
+        } else {
+            &mut self.point_batches
+        };
+        let p = batches.len();
+        batches.push(members);
+        self.order.push(if servo {
+            JointRow::ServoBatch(p as u32)
+        } else {
+            JointRow::PointBatch(p as u32)
+        });
+        for (k, &slot) in members.slots().iter().enumerate() {
+            let lane = LaneSlot::new(p, k);
+            self.places[slot as usize] = if servo {
+                Place::Servo(lane)
+            } else {
+                Place::Point(lane)
+            };
+        }
+    }
+}
+
+/// Up to [`WIDTH`] joints' slots, solved side by side.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Members {
+    slots: [u32; WIDTH],
+    len: usize,
+}
+
+impl Members {
+    fn slots(&self) -> &[u32] {
+        &self.slots[..self.len]
     }
 }
 
 /// The joints' rows for one step, in dependency-level order (see [`Levels`]).
 #[derive(Debug, Default)]
 pub(crate) struct JointRows {
-    /// Whether the rows are scheduled by level and paired (else solved in joint order, the
+    /// Whether the rows are scheduled by level and batched (else solved in joint order, the
     /// plan holding that order and no keys).
-    pairing: bool,
+    batching: bool,
     points: Vec<PointRow>,
-    pub(crate) servo_pairs: Vec<ServoPair>,
-    pub(crate) point_pairs: Vec<PointPair>,
+    pub(crate) servo_batches: Vec<ServoBatch>,
+    pub(crate) point_batches: Vec<PointBatch>,
     levels: Levels,
     keys: Vec<RowKey>,
     plan: JointPlan,
@@ -241,20 +278,20 @@ pub(crate) struct JointRows {
 }
 
 impl JointRows {
-    /// Starts a step's rows: scheduled by level and paired when `pairing`, else in joint order.
-    fn begin(&mut self, pairing: bool) {
-        self.pairing = pairing;
+    /// Starts a step's rows: scheduled by level and batched when `batching`, else in joint order.
+    fn begin(&mut self, batching: bool) {
+        self.batching = batching;
         self.keys.clear();
-        if !pairing {
+        if !batching {
             self.points.clear();
-            self.servo_pairs.clear();
-            self.point_pairs.clear();
+            self.servo_batches.clear();
+            self.point_batches.clear();
             self.plan.clear();
         }
     }
 
     /// Adds joint `slot`, just prepared, to the rows (in joint order) with its schedule key.
-    /// While pairing, it refills its place in last step's schedule (a lane of a pair, or its
+    /// While batching, it refills its place in last step's schedule (a lane of a batch, or its
     /// point row) if it had one: while the joint is at hand, so that a kept schedule needs no
     /// second pass over the joints. Otherwise plain joints get their point rows in joint order.
     fn push_prepared(&mut self, slot: u32, joint: &JointRecord) {
@@ -263,7 +300,7 @@ impl JointRows {
             JointKind::Revolute(r) if joint.body_a != NO_BODY => {
                 if r.is_plain() {
                     RowKind::Plain
-                } else if r.is_pairable() {
+                } else if r.is_batchable() {
                     RowKind::Servo
                 } else {
                     RowKind::Record
@@ -272,7 +309,7 @@ impl JointRows {
             _ => RowKind::Record,
         };
         self.keys.push(RowKey { slot, bodies, kind });
-        if !self.pairing {
+        if !self.batching {
             let row = match &joint.kind {
                 JointKind::Revolute(r) if kind == RowKind::Plain => {
                     self.points.push(r.point_row(slot, bodies[0], bodies[1]));
@@ -292,21 +329,21 @@ impl JointRows {
     }
 
     /// Fills joint `slot`'s place in the schedule (between `bodies`) from `r`, prepared this
-    /// step: its lane of a pair, or its point row.
+    /// step: its lane of a batch, or its point row.
     fn fill(&mut self, place: Place, slot: u32, bodies: [u32; 2], r: &RevoluteJoint) {
         match place {
             Place::Servo(lane) => {
                 if let Some((p, k)) = lane.get()
-                    && let Some(pair) = self.servo_pairs.get_mut(p)
+                    && let Some(batch) = self.servo_batches.get_mut(p)
                 {
-                    pair.set_lane(k, r);
+                    batch.set_lane(k, r);
                 }
             }
             Place::Point(lane) => {
                 if let Some((p, k)) = lane.get()
-                    && let Some(pair) = self.point_pairs.get_mut(p)
+                    && let Some(batch) = self.point_batches.get_mut(p)
                 {
-                    pair.set_lane(k, r);
+                    batch.set_lane(k, r);
                 }
             }
             Place::Single(k) => {
@@ -318,14 +355,14 @@ impl JointRows {
         }
     }
 
-    /// While pairing, sorts the joints (keyed in joint order by [`JointRows::push_prepared`])
-    /// by level and pairs, within each level, the servoed joints [`ServoPair`] can solve and
-    /// the plain ones ([`PointPair`]); `fixed` as for [`Levels::sort`]. The sort and pairing are
-    /// redone, and the pairs and point rows packed anew, only when the joints, their bodies,
+    /// While batching, sorts the joints (keyed in joint order by [`JointRows::push_prepared`])
+    /// by level and batches, within each level, the servoed joints [`ServoBatch`] can solve and
+    /// the plain ones ([`PointBatch`]); `fixed` as for [`Levels::sort`]. The sort and batching are
+    /// redone, and the batches and point rows packed anew, only when the joints, their bodies,
     /// their kinds or the fixed bodies changed since the last step; otherwise `push_prepared`
     /// has refilled them.
     fn schedule(&mut self, joints: &[JointRecord], fixed: &[bool]) {
-        if !self.pairing {
+        if !self.batching {
             return;
         }
         if self.keys == self.plan.keys && fixed == self.plan.fixed.as_slice() {
@@ -339,24 +376,29 @@ impl JointRows {
         self.pack(joints, fixed);
     }
 
-    /// Packs the plan's pairs and point rows from the prepared joints.
+    /// Packs the plan's batches and point rows from the prepared joints.
     fn pack(&mut self, joints: &[JointRecord], fixed: &[bool]) {
-        let bodies = |j: u32| {
-            let r = &joints[j as usize];
-            [r.body_a, r.body_b]
+        // The body slots of each joint of a batch, lane by lane (lanes past it unused).
+        let bodies = |slots: &[u32]| {
+            let mut bodies = [[0; 2]; WIDTH];
+            for (b, &j) in bodies.iter_mut().zip(slots) {
+                let r = &joints[j as usize];
+                *b = [r.body_a, r.body_b];
+            }
+            bodies
         };
         let plan = &self.plan;
-        self.servo_pairs.clear();
-        self.servo_pairs.extend(
-            plan.servo_pairs
+        self.servo_batches.clear();
+        self.servo_batches.extend(
+            plan.servo_batches
                 .iter()
-                .map(|&[a, b]| ServoPair::empty([a, b], [bodies(a), bodies(b)], fixed)),
+                .map(|m| ServoBatch::empty(m.slots(), &bodies(m.slots())[..m.len], fixed)),
         );
-        self.point_pairs.clear();
-        self.point_pairs.extend(
-            plan.point_pairs
+        self.point_batches.clear();
+        self.point_batches.extend(
+            plan.point_batches
                 .iter()
-                .map(|&[a, b]| PointPair::empty([a, b], [bodies(a), bodies(b)], fixed)),
+                .map(|m| PointBatch::empty(m.slots(), &bodies(m.slots())[..m.len], fixed)),
         );
         self.points.clear();
         self.points.resize(plan.singles.len(), PointRow::default());
@@ -374,8 +416,8 @@ impl JointRows {
             match *row {
                 JointRow::Point(k) => self.points[k as usize].warm_start(states),
                 JointRow::Record(j) => joints[j as usize].warm_start(states),
-                JointRow::ServoPair(p) => self.servo_pairs[p as usize].warm_start(states),
-                JointRow::PointPair(p) => self.point_pairs[p as usize].warm_start(states),
+                JointRow::ServoBatch(p) => self.servo_batches[p as usize].warm_start(states),
+                JointRow::PointBatch(p) => self.point_batches[p as usize].warm_start(states),
             }
         }
     }
@@ -389,14 +431,14 @@ impl JointRows {
     ) {
         let JointRows {
             points,
-            servo_pairs,
-            point_pairs,
+            servo_batches,
+            point_batches,
             plan,
             ..
         } = self;
         let order = &plan.order;
-        // All plain and unpaired (a chain): the compact array in order, without the dispatch.
-        if servo_pairs.is_empty() && point_pairs.is_empty() && points.len() == order.len() {
+        // All plain and unbatched (a chain): the compact array in order, without the dispatch.
+        if servo_batches.is_empty() && point_batches.is_empty() && points.len() == order.len() {
             for p in points.iter_mut() {
                 p.solve(states, ctx, use_bias);
             }
@@ -406,13 +448,13 @@ impl JointRows {
             match *row {
                 JointRow::Point(k) => points[k as usize].solve(states, ctx, use_bias),
                 JointRow::Record(j) => joints[j as usize].solve(states, ctx, use_bias),
-                JointRow::ServoPair(p) => servo_pairs[p as usize].solve(states, ctx, use_bias),
-                JointRow::PointPair(p) => point_pairs[p as usize].solve(states, ctx, use_bias),
+                JointRow::ServoBatch(p) => servo_batches[p as usize].solve(states, ctx, use_bias),
+                JointRow::PointBatch(p) => point_batches[p as usize].solve(states, ctx, use_bias),
             }
         }
     }
 
-    /// Writes the point rows' and pairs' impulses back into their joints, for reports and warm
+    /// Writes the point rows' and batches' impulses back into their joints, for reports and warm
     /// starting.
     fn store(&self, joints: &mut [JointRecord]) {
         for p in &self.points {
@@ -420,17 +462,17 @@ impl JointRows {
                 r.impulses.linear = p.linear;
             }
         }
-        for pair in &self.point_pairs {
-            for (k, &j) in pair.joints.iter().enumerate() {
+        for batch in &self.point_batches {
+            for (k, &j) in batch.joints().iter().enumerate() {
                 if let JointKind::Revolute(r) = &mut joints[j as usize].kind {
-                    r.impulses.linear = pair.linear(k);
+                    r.impulses.linear = batch.linear(k);
                 }
             }
         }
-        for pair in &self.servo_pairs {
-            for (k, &j) in pair.joints.iter().enumerate() {
+        for batch in &self.servo_batches {
+            for (k, &j) in batch.joints().iter().enumerate() {
                 if let JointKind::Revolute(r) = &mut joints[j as usize].kind {
-                    pair.unpack(k, r);
+                    batch.unpack(k, r);
                 }
             }
         }
@@ -537,13 +579,13 @@ impl World {
         }
 
         #[cfg(test)]
-        let pairing = !solver.sequential;
+        let batching = !solver.sequential;
         #[cfg(not(test))]
-        let pairing = true;
+        let batching = true;
 
         // Prepare joints, in joint order.
         let rows = &mut solver.joint_rows;
-        rows.begin(pairing);
+        rows.begin(batching);
         let frame = |i: u32| BodyFrame::of(&bodies[i as usize]);
         for (i, j) in joints.iter_mut().enumerate() {
             if !j.alive {
@@ -556,8 +598,8 @@ impl World {
 
         // (The contacts were prepared with their manifolds, in the collide stage.)
 
-        // Joints and contacts in level order, paired for the two-lane rows (the same results
-        // as in sequence).
+        // Joints and contacts in level order, batched for the lanes' rows (the same results as
+        // in sequence).
         solver.fixed.clear();
         solver
             .fixed
@@ -565,7 +607,7 @@ impl World {
         solver.joint_rows.schedule(joints, &solver.fixed);
         solver
             .contact_rows
-            .schedule(&solver.constraints, &solver.fixed, pairing);
+            .schedule(&solver.constraints, &solver.fixed, batching);
 
         let Solver {
             states,
@@ -615,7 +657,7 @@ impl World {
         }
         contact_rows.unpack(constraints, contacts);
         // Restitution in constraint order; each constraint's impulses are final after its own.
-        // (A paired constraint without restitution is stored already.)
+        // (A batched constraint without restitution is stored already.)
         for (i, c) in constraints.iter_mut().enumerate() {
             if contact_rows.stored(i) {
                 continue;
@@ -635,8 +677,8 @@ mod tests {
     use crate::samples::{Scene, SceneBody, SceneShape};
     use crate::{BodyType, World, WorldDef};
 
-    /// Steps `scene` with the paired lanes and strictly in sequence; returns both state hashes
-    /// and the most pairs (one-point contacts, two-point contacts, servoed joints, plain joints)
+    /// Steps `scene` with the batched lanes and strictly in sequence; returns both state hashes
+    /// and the most batches (one-point contacts, two-point contacts, servoed joints, plain joints)
     /// seen in a step.
     fn both_ways(scene: &Scene, hz: f64, substeps: u32, steps: usize) -> (u64, u64, [usize; 4]) {
         let mut hashes = [0; 2];
@@ -651,9 +693,9 @@ mod tests {
             world.solver.sequential = sequential;
             for _ in 0..steps {
                 world.step(1.0 / hz).expect("step");
-                let (ones, twos) = world.solver.contact_rows.pair_counts();
-                let servos = world.solver.joint_rows.servo_pairs.len();
-                let plain = world.solver.joint_rows.point_pairs.len();
+                let (ones, twos) = world.solver.contact_rows.batch_counts();
+                let servos = world.solver.joint_rows.servo_batches.len();
+                let plain = world.solver.joint_rows.point_batches.len();
                 for (m, n) in most.iter_mut().zip([ones, twos, servos, plain]) {
                     *m = (*m).max(n);
                 }
@@ -664,10 +706,10 @@ mod tests {
     }
 
     #[test]
-    fn paired_lanes_equal_the_sequential_solve_bit_for_bit() {
-        // Boxes on boxes (two-point contacts in pairs), ragdolls (servoed joints in pairs,
+    fn batched_lanes_equal_the_sequential_solve_bit_for_bit() {
+        // Boxes on boxes (two-point contacts in batches), ragdolls (servoed joints in batches,
         // their feet's contacts), a pile where everything touches everything, and a grid of
-        // plain joints (in point pairs) with a thrown ball hitting it.
+        // plain joints (in point batches) with a thrown ball hitting it.
         let mut stack = Scene::default();
         stack.box_ground(0.0, 20.0, 0.6);
         stack.pyramid(DVec2::ZERO, 12, 0.5, 0.0);
@@ -688,7 +730,7 @@ mod tests {
                 },
             )
         });
-        // (The pile's ragdolls are limp: no servos to pair; the ragdolls' and the pile's joints
+        // (The pile's ragdolls are limp: no servos to batch; the ragdolls' and the pile's joints
         // all have limits: none is plain.)
         let mut formed = [0; 4];
         for (name, scene, hz, substeps, servos, plain) in [
@@ -697,23 +739,26 @@ mod tests {
             ("pile", &pile, 60.0, 4, false, false),
             ("grid", &grid, 60.0, 4, false, true),
         ] {
-            let (paired, sequential, most) = both_ways(scene, hz, substeps, 240);
-            assert_eq!(paired, sequential, "{name}: lanes differ from the sequence");
-            assert_eq!(most[2] > 0, servos, "{name}: servo pairs {}", most[2]);
-            assert_eq!(most[3] > 0, plain, "{name}: point pairs {}", most[3]);
+            let (batched, sequential, most) = both_ways(scene, hz, substeps, 240);
+            assert_eq!(
+                batched, sequential,
+                "{name}: lanes differ from the sequence"
+            );
+            assert_eq!(most[2] > 0, servos, "{name}: servo batches {}", most[2]);
+            assert_eq!(most[3] > 0, plain, "{name}: point batches {}", most[3]);
             for (f, m) in formed.iter_mut().zip(most) {
                 *f += m;
             }
         }
-        // Every kind of pair was exercised.
-        assert!(formed.iter().all(|&f| f > 0), "pairs formed: {formed:?}");
+        // Every kind of batch was exercised.
+        assert!(formed.iter().all(|&f| f > 0), "batches formed: {formed:?}");
     }
 
     #[test]
-    fn bouncing_and_resting_contacts_in_pairs_equal_the_sequence_bit_for_bit() {
-        // Boxes and balls dropped onto the ground side by side, every other one bouncy: pairs
-        // whose lanes bounce (their impulses go back to the constraints for restitution) and
-        // pairs whose lanes do not (stored straight into the contacts).
+    fn bouncing_and_resting_contacts_in_batches_equal_the_sequence_bit_for_bit() {
+        // Boxes and balls dropped onto the ground side by side, every other one bouncy: lanes
+        // that bounce (their impulses go back to the constraints for restitution) and lanes
+        // that do not (stored straight into the contacts).
         let mut scene = Scene::default();
         scene.box_ground(0.0, 20.0, 0.6);
         for i in 0..16 {
@@ -764,7 +809,7 @@ mod tests {
         );
         assert_eq!(
             hashes[0], hashes[1],
-            "the paired solve differs from the sequence"
+            "the batched solve differs from the sequence"
         );
     }
 
@@ -785,7 +830,7 @@ mod tests {
             world.solver.sequential = sequential;
             for step in 0..steps {
                 // Three changes to what the schedule depends on: a joint that can no longer be
-                // paired, a body that becomes static, a joint that goes.
+                // batched, a body that becomes static, a joint that goes.
                 match step {
                     60 => world.set_servo(ragdoll.joints[3], None).expect("servo"),
                     120 => world
@@ -810,7 +855,7 @@ mod tests {
     }
 
     #[test]
-    fn a_grid_keeps_its_point_pairs_until_a_joint_goes() {
+    fn a_grid_keeps_its_point_batches_until_a_joint_goes() {
         let mut scene = Scene::default();
         scene.joint_grid(DVec2::ZERO, 8);
         let steps = 120;
@@ -830,14 +875,14 @@ mod tests {
                 let rows = &world.solver.joint_rows;
                 // Made in the first step and after the joint went; kept in every other step.
                 assert_eq!(rows.reused, steps - 2);
-                assert!(
-                    rows.point_pairs.len() > 40,
-                    "{} pairs",
-                    rows.point_pairs.len()
-                );
+                let batched: usize = rows.point_batches.iter().map(|p| p.joints().len()).sum();
+                assert!(batched > 80, "{batched} joints in batches");
             }
         }
-        assert_eq!(hashes[0], hashes[1], "point pairs differ from the sequence");
+        assert_eq!(
+            hashes[0], hashes[1],
+            "point batches differ from the sequence"
+        );
     }
 
     #[test]

@@ -15,17 +15,16 @@
 //!
 //! Row order, as Box2D: servo, motor, limits, point.
 //!
-//! [`ServoPair`] runs the warm start and the servo, limit and point rows of two joints at a
-//! time, one per SIMD lane, and [`PointPair`] the point rows of two plain joints, operation for
-//! operation: a change to the arithmetic of [`RevoluteJoint::solve`] or `point_constraint`
-//! must be made there too
-//! (`solver::tests::paired_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
+//! [`ServoBatch`] runs the warm start and the servo, limit and point rows of up to `WIDTH`
+//! joints at a time, one per SIMD lane, and [`PointBatch`] the point rows of plain joints,
+//! operation for operation: a change to the arithmetic of [`RevoluteJoint::solve`] or
+//! `point_constraint` must be made there too
+//! (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
 
 use glam::DVec2;
-use wide::f64x2;
 
 use crate::body::Body;
-use crate::lanes::{Gathered, PairBodies, apply_impulse, clamp, rotate, where_nonzero};
+use crate::lanes::{BatchBodies, Gathered, WIDTH, Wide, apply_impulse, clamp, rotate};
 
 use crate::math::{Rot, cross, cross_sv, solve22};
 use crate::softness::Softness;
@@ -399,33 +398,29 @@ fn point_constraint(
     sb.w = wb;
 }
 
-/// The point constraint of two revolute joints side by side, one per f64 lane (lane k from
-/// joint k): [`ServoPair`]'s last rows, operation for operation the scalar `point_constraint`
-/// and warm start (see `levels` for why two joints that share no moving body give bit for bit
-/// the results of solving them one after the other).
+/// The point constraint of up to [`WIDTH`] revolute joints side by side, one per f64 lane (lane
+/// k from joint k): [`ServoBatch`]'s last rows, operation for operation the scalar
+/// `point_constraint` and warm start (see `levels` for why joints that share no moving body give
+/// bit for bit the results of solving them one after the other).
 #[derive(Clone, Copy, Debug)]
 struct PointLanes {
-    bodies: PairBodies,
-    anchor_a: [f64x2; 2],
-    anchor_b: [f64x2; 2],
-    delta_center: [f64x2; 2],
+    bodies: BatchBodies,
+    anchor_a: [Wide; 2],
+    anchor_b: [Wide; 2],
+    delta_center: [Wide; 2],
     /// `[ma, ia, mb, ib]`: inverse masses (1/kg) and inertias (1/(kg m^2)).
-    masses: [f64x2; 4],
+    masses: [Wide; 4],
     /// Accumulated linear impulse (N s).
-    linear: [f64x2; 2],
+    linear: [Wide; 2],
 }
 
 impl PointLanes {
     /// Lanes between bodies `bodies` (slots, A then B, per lane), to be filled by
     /// [`PointLanes::set_lane`]; `fixed` as for `Levels::sort`.
-    fn empty(bodies: [[u32; 2]; 2], fixed: &[bool]) -> PointLanes {
-        let zero = f64x2::ZERO;
+    fn empty(bodies: &[[u32; 2]], fixed: &[bool]) -> PointLanes {
+        let zero = Wide::ZERO;
         PointLanes {
-            bodies: PairBodies::new(
-                [bodies[0][0], bodies[1][0]],
-                [bodies[0][1], bodies[1][1]],
-                fixed,
-            ),
+            bodies: BatchBodies::new(bodies, fixed),
             anchor_a: [zero; 2],
             anchor_b: [zero; 2],
             delta_center: [zero; 2],
@@ -436,7 +431,7 @@ impl PointLanes {
 
     /// Refills lane `k` from joint `j`, prepared this step (the bodies stay).
     fn set_lane(&mut self, k: usize, j: &RevoluteJoint) {
-        let set = |lanes: &mut [f64x2; 2], v: DVec2| {
+        let set = |lanes: &mut [Wide; 2], v: DVec2| {
             lanes[0].as_mut_array()[k] = v.x;
             lanes[1].as_mut_array()[k] = v.y;
         };
@@ -456,7 +451,7 @@ impl PointLanes {
 
     /// The warm start with angular impulse `axial` (N m s) from the joint's other rows.
     #[inline(always)]
-    fn warm_start(&self, states: &mut [BodyState], axial: f64x2) {
+    fn warm_start(&self, states: &mut [BodyState], axial: Wide) {
         let g = self.bodies.gather(states);
         let (rax, ray) = rotate(g.qa, self.anchor_a);
         let (rbx, rby) = rotate(g.qb, self.anchor_b);
@@ -480,13 +475,13 @@ impl PointLanes {
         &mut self,
         states: &mut [BodyState],
         g: &Gathered,
-        (wa, wb): (f64x2, f64x2),
+        (wa, wb): (Wide, Wide),
         ctx: &StepContext,
         use_bias: bool,
     ) {
         let [ma, ia, mb, ib] = self.masses;
         let ([vax, vay], [vbx, vby]) = (g.va, g.vb);
-        let zero = f64x2::ZERO;
+        let zero = Wide::ZERO;
         let (rax, ray) = rotate(g.qa, self.anchor_a);
         let (rbx, rby) = rotate(g.qb, self.anchor_b);
         let cdx = (vbx + -wb * rby) - (vax + -wa * ray);
@@ -496,15 +491,15 @@ impl PointLanes {
             let [dcx, dcy] = self.delta_center;
             let sx = (g.dp[0] + (rbx - rax)) + dcx;
             let sy = (g.dp[1] + (rby - ray)) + dcy;
-            let br = f64x2::splat(js.bias_rate);
+            let br = Wide::splat(js.bias_rate);
             (
                 br * sx,
                 br * sy,
-                f64x2::splat(js.mass_scale),
-                f64x2::splat(js.impulse_scale),
+                Wide::splat(js.mass_scale),
+                Wide::splat(js.impulse_scale),
             )
         } else {
-            (zero, zero, f64x2::ONE, zero)
+            (zero, zero, Wide::ONE, zero)
         };
         let k11 = ma + mb + ray * ray * ia + rby * rby * ib;
         let k12 = -ray * rax * ia - rby * rbx * ib;
@@ -513,7 +508,7 @@ impl PointLanes {
         let (b1, b2) = (cdx + bx, cdy + by);
         let det = k11 * k22 - k12 * k12;
         let singular = det.simd_eq(zero);
-        let inv = f64x2::ONE / det;
+        let inv = Wide::ONE / det;
         let x1 = singular.select(zero, inv * (k22 * b1 - k12 * b2));
         let x2 = singular.select(zero, inv * (k11 * b2 - k12 * b1));
         let [lx, ly] = self.linear;
@@ -527,31 +522,36 @@ impl PointLanes {
     }
 }
 
-/// Two plain revolute joints ([`RevoluteJoint::is_plain`]: the point rows alone) side by side:
+/// Up to [`WIDTH`] plain revolute joints ([`RevoluteJoint::is_plain`]: the point rows alone)
+/// side by side:
 /// [`PointRow`]'s warm start and solve in one lane each, operation for operation (the grid's
 /// and the chains' joints).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct PointPair {
-    /// The two joints' slots.
-    pub joints: [u32; 2],
+pub(crate) struct PointBatch {
+    /// The joints' slots (lanes past `len` repeat lane 0's and hold zeros).
+    joints: [u32; WIDTH],
+    /// How many lanes hold a joint.
+    len: usize,
     point: PointLanes,
     /// The warm start's angular impulse (N m s), as [`PointRow`]'s.
-    axial: f64x2,
+    axial: Wide,
 }
 
-impl PointPair {
-    /// The pair of joints `joints` (slots) between bodies `bodies` (slots, A then B), with its
-    /// lanes to be filled by [`PointPair::set_lane`]; `fixed` as for `Levels::sort`.
-    pub(crate) fn empty(joints: [u32; 2], bodies: [[u32; 2]; 2], fixed: &[bool]) -> PointPair {
-        PointPair {
-            joints,
+impl PointBatch {
+    /// The batch of joints `joints` (slots, 1 to [`WIDTH`]) between bodies `bodies` (slots, A
+    /// then B, per joint), with its lanes to be filled by [`PointBatch::set_lane`]; `fixed` as
+    /// for `Levels::sort`.
+    pub(crate) fn empty(joints: &[u32], bodies: &[[u32; 2]], fixed: &[bool]) -> PointBatch {
+        PointBatch {
+            joints: std::array::from_fn(|k| joints.get(k).copied().unwrap_or(joints[0])),
+            len: joints.len(),
             point: PointLanes::empty(bodies, fixed),
-            axial: f64x2::ZERO,
+            axial: Wide::ZERO,
         }
     }
 
-    /// Fills lane `k` from joint `j` (the pair's joint `k`, plain), prepared this step: for a
-    /// new pair, and for a pair kept from the last step.
+    /// Fills lane `k` from joint `j` (the batch's joint `k`, plain), prepared this step: for a
+    /// new batch, and for a batch kept from the last step.
     pub(crate) fn set_lane(&mut self, k: usize, j: &RevoluteJoint) {
         self.point.set_lane(k, j);
         self.axial.as_mut_array()[k] = j.impulses.axial();
@@ -560,6 +560,11 @@ impl PointPair {
     /// Lane `k`'s accumulated linear impulse (N s).
     pub(crate) fn linear(&self, k: usize) -> DVec2 {
         self.point.linear(k)
+    }
+
+    /// The joints' slots, lane by lane.
+    pub(crate) fn joints(&self) -> &[u32] {
+        &self.joints[..self.len]
     }
 
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
@@ -572,32 +577,34 @@ impl PointPair {
     }
 }
 
-/// Two revolute joints with a servo and limits (and no motor) side by side: the scalar
+/// Up to [`WIDTH`] revolute joints with a servo and limits (and no motor) side by side: the scalar
 /// [`RevoluteJoint`] rows (servo, limits, point) operation for operation.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct ServoPair {
-    /// The two joints' slots.
-    pub joints: [u32; 2],
+pub(crate) struct ServoBatch {
+    /// The joints' slots (lanes past `len` repeat lane 0's and hold zeros).
+    joints: [u32; WIDTH],
+    /// How many lanes hold a joint.
+    len: usize,
     point: PointLanes,
-    delta_angle: f64x2,
-    axial_mass: f64x2,
-    servo_softness: [f64x2; 3],
-    target_angle: f64x2,
-    target_rate: f64x2,
-    max_torque: f64x2,
-    lower_angle: f64x2,
-    upper_angle: f64x2,
-    servo: f64x2,
+    delta_angle: Wide,
+    axial_mass: Wide,
+    servo_softness: [Wide; 3],
+    target_angle: Wide,
+    target_rate: Wide,
+    max_torque: Wide,
+    lower_angle: Wide,
+    upper_angle: Wide,
+    servo: Wide,
     /// The motor row's impulse: not solved (no motor), but part of the warm start.
-    motor: f64x2,
-    lower: f64x2,
-    upper: f64x2,
+    motor: Wide,
+    lower: Wide,
+    upper: Wide,
 }
 
 impl RevoluteJoint {
-    /// Whether [`ServoPair`] can solve this joint: a servo and limits, no motor, and a body
+    /// Whether [`ServoBatch`] can solve this joint: a servo and limits, no motor, and a body
     /// free to rotate (the scalar rows skip the angular rows otherwise).
-    pub(crate) fn is_pairable(&self) -> bool {
+    pub(crate) fn is_batchable(&self) -> bool {
         self.servo.is_some()
             && self.enable_limit
             && !self.enable_motor
@@ -605,13 +612,15 @@ impl RevoluteJoint {
     }
 }
 
-impl ServoPair {
-    /// The pair of joints `joints` (slots) between bodies `bodies` (slots, A then B), with its
-    /// lanes to be filled by [`ServoPair::set_lane`]; `fixed` as for `Levels::sort`.
-    pub(crate) fn empty(joints: [u32; 2], bodies: [[u32; 2]; 2], fixed: &[bool]) -> ServoPair {
-        let zero = f64x2::ZERO;
-        ServoPair {
-            joints,
+impl ServoBatch {
+    /// The batch of joints `joints` (slots, 1 to [`WIDTH`]) between bodies `bodies` (slots, A
+    /// then B, per joint), with its lanes to be filled by [`ServoBatch::set_lane`]; `fixed` as
+    /// for `Levels::sort`.
+    pub(crate) fn empty(joints: &[u32], bodies: &[[u32; 2]], fixed: &[bool]) -> ServoBatch {
+        let zero = Wide::ZERO;
+        ServoBatch {
+            joints: std::array::from_fn(|k| joints.get(k).copied().unwrap_or(joints[0])),
+            len: joints.len(),
             point: PointLanes::empty(bodies, fixed),
             delta_angle: zero,
             axial_mass: zero,
@@ -628,8 +637,8 @@ impl ServoPair {
         }
     }
 
-    /// Fills lane `k` from joint `j` (the pair's joint `k`, [`RevoluteJoint::is_pairable`]),
-    /// prepared this step: for a new pair, and for a pair kept from the last step.
+    /// Fills lane `k` from joint `j` (the batch's joint `k`, [`RevoluteJoint::is_batchable`]),
+    /// prepared this step: for a new batch, and for a batch kept from the last step.
     pub(crate) fn set_lane(&mut self, k: usize, j: &RevoluteJoint) {
         self.point.set_lane(k, j);
         let servo = j.servo.unwrap_or_default();
@@ -655,6 +664,11 @@ impl ServoPair {
         }
     }
 
+    /// The joints' slots, lane by lane.
+    pub(crate) fn joints(&self) -> &[u32] {
+        &self.joints[..self.len]
+    }
+
     /// Writes lane `k`'s impulses back into its joint.
     pub(crate) fn unpack(&self, k: usize, joint: &mut RevoluteJoint) {
         let i = &mut joint.impulses;
@@ -674,8 +688,8 @@ impl ServoPair {
         let [_, ia, _, ib] = self.point.masses;
         let (mut wa, mut wb) = (g.wa, g.wb);
         let angle = self.delta_angle + g.dda;
-        let zero = f64x2::ZERO;
-        let one = f64x2::ONE;
+        let zero = Wide::ZERO;
+        let one = Wide::ONE;
 
         // Servo.
         let c = angle - self.target_angle;
@@ -683,7 +697,7 @@ impl ServoPair {
         let cdot = wb - wa - self.target_rate;
         let impulse =
             -mass_scale * self.axial_mass * (cdot + bias_rate * c) - impulse_scale * self.servo;
-        let max = f64x2::splat(ctx.h) * self.max_torque;
+        let max = Wide::splat(ctx.h) * self.max_torque;
         let old = self.servo;
         self.servo = clamp(old + impulse, -max, max);
         let impulse = self.servo - old;
@@ -691,18 +705,18 @@ impl ServoPair {
         wb += ib * impulse;
 
         // Limits: speculative while inactive, soft (or rigid in the relax pass) while violated.
-        let inv_h = f64x2::splat(ctx.inv_h);
+        let inv_h = Wide::splat(ctx.inv_h);
         let js = ctx.joint_softness;
         let (soft_mass, soft_impulse) = if use_bias {
-            (f64x2::splat(js.mass_scale), f64x2::splat(js.impulse_scale))
+            (Wide::splat(js.mass_scale), Wide::splat(js.impulse_scale))
         } else {
             (one, zero)
         };
         let axial_mass = self.axial_mass;
-        let row = |c: f64x2, accumulated: &mut f64x2, cdot: f64x2| -> f64x2 {
+        let row = |c: Wide, accumulated: &mut Wide, cdot: Wide| -> Wide {
             let inactive = c.simd_gt(zero);
             let soft_bias = if use_bias {
-                f64x2::splat(js.bias_rate) * c
+                Wide::splat(js.bias_rate) * c
             } else {
                 zero
             };
@@ -719,12 +733,12 @@ impl ServoPair {
         // impulse.
         let mut w = [wa, wb];
         let lower = row(angle - self.lower_angle, &mut self.lower, w[1] - w[0]);
-        where_nonzero(lower, &mut w, |[wa, wb]| {
+        self.point.bodies.where_nonzero(lower, &mut w, |[wa, wb]| {
             *wa -= ia * lower;
             *wb += ib * lower;
         });
         let upper = row(self.upper_angle - angle, &mut self.upper, w[0] - w[1]);
-        where_nonzero(upper, &mut w, |[wa, wb]| {
+        self.point.bodies.where_nonzero(upper, &mut w, |[wa, wb]| {
             *wa += ia * upper;
             *wb -= ib * upper;
         });

@@ -1,61 +1,62 @@
-//! Contact constraints solved two at a time, one per SIMD lane (`wide::f64x2`: two f64 lanes,
-//! x86-64's SSE2 baseline), with results bit for bit equal to solving them one after the other.
+//! Contact constraints solved [`WIDTH`] at a time, one per SIMD lane (`lanes::Wide`: four f64
+//! lanes with AVX, two on x86-64's SSE2 baseline), with results bit for bit equal to solving
+//! them one after the other.
 //!
-//! [`ContactRows::schedule`] sorts the constraints by dependency level ([`Levels`]) and pairs
+//! [`ContactRows::schedule`] sorts the constraints by dependency level ([`Levels`]) and batches
 //! those of equal point count within each level. The lanes do exactly the scalar
 //! [`ContactConstraint`] rows' arithmetic, operation for operation (no fused multiply-add, the
-//! same expression trees, selects where the scalar code branches), so a pair's results are
-//! those of its two constraints solved alone, and the whole solve's those of the sequence.
+//! same expression trees, selects where the scalar code branches), so a batch's results are
+//! those of its constraints solved alone, and the whole solve's those of the sequence.
 //! Maxima are `fast_max` (`maxpd` alone: wide's `max` adds a NaN test and a select, and no NaN
 //! reaches the solver: the world rejects non-finite input).
 
-use wide::f64x2;
-
 use crate::contact::Contact;
 use crate::contact_solver::ContactConstraint;
-use crate::lanes::{LaneSlot, PairBodies, apply_impulse, clamp, lanes, where_nonzero};
+use crate::lanes::{BatchBodies, LaneSlot, WIDTH, Wide, apply_impulse, clamp, lanes};
 use crate::levels::Levels;
 use crate::solver::{BodyState, StepContext};
 
-/// One point of a [`ContactPair`], lane k from constraint k.
+/// One point of a [`ContactBatch`], lane k from constraint k.
 #[derive(Clone, Copy, Debug, Default)]
-struct PairPoint {
-    anchor_a: [f64x2; 2],
-    anchor_b: [f64x2; 2],
-    base_separation: f64x2,
-    normal_impulse: f64x2,
-    tangent_impulse: f64x2,
-    max_normal_impulse: f64x2,
-    normal_mass: f64x2,
-    tangent_mass: f64x2,
+struct BatchPoint {
+    anchor_a: [Wide; 2],
+    anchor_b: [Wide; 2],
+    base_separation: Wide,
+    normal_impulse: Wide,
+    tangent_impulse: Wide,
+    max_normal_impulse: Wide,
+    normal_mass: Wide,
+    tangent_mass: Wide,
 }
 
-/// Two contact constraints of `N` points each that share no moving body, in
-/// structure-of-arrays form.
+/// Up to [`WIDTH`] contact constraints of `N` points each that share no moving body, in
+/// structure-of-arrays form (lane k from constraint k; lanes past `len` hold zeros).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct ContactPair<const N: usize> {
-    /// The two constraints' slots in the solver's constraint array.
-    constraints: [u32; 2],
+pub(crate) struct ContactBatch<const N: usize> {
+    /// How many lanes hold a constraint.
+    len: usize,
+    /// The constraints' slots in the solver's constraint array.
+    constraints: [u32; WIDTH],
     /// Their contacts' indices in the world's contact array.
-    contacts: [u32; 2],
+    contacts: [u32; WIDTH],
     /// Whether each constraint bounces (has restitution): its impulses go back to the
     /// constraint for the restitution pass, the others' straight to their contacts.
-    bounces: [bool; 2],
-    bodies: PairBodies,
-    normal: [f64x2; 2],
-    friction: f64x2,
-    softness: [f64x2; 3],
+    bounces: [bool; WIDTH],
+    bodies: BatchBodies,
+    normal: [Wide; 2],
+    friction: Wide,
+    softness: [Wide; 3],
     /// `[ma, ia, mb, ib]`: inverse masses (1/kg) and inertias (1/(kg m^2)).
-    masses: [f64x2; 4],
-    points: [PairPoint; N],
+    masses: [Wide; 4],
+    points: [BatchPoint; N],
 }
 
 /// One entry of the contact solve order.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum ContactRow {
-    /// A pair of one-point constraints (index into [`ContactRows::ones`]).
+    /// A batch of one-point constraints (index into [`ContactRows::ones`]).
     Ones(u32),
-    /// A pair of two-point constraints (index into [`ContactRows::twos`]).
+    /// A batch of two-point constraints (index into [`ContactRows::twos`]).
     Twos(u32),
     /// A constraint solved alone (index into the constraint array).
     Single(u32),
@@ -71,17 +72,17 @@ type ContactKey = [u32; 3];
 struct ContactPlan {
     keys: Vec<ContactKey>,
     fixed: Vec<bool>,
-    /// The solve order (without keys, when not pairing: the constraints in sequence).
+    /// The solve order (without keys, when not batching: the constraints in sequence).
     order: Vec<ContactRow>,
-    /// By constraint: its pair (of `ones` or `twos`, by its point count) and lane.
+    /// By constraint: its batch (of `ones` or `twos`, by its point count) and lane.
     lanes: Vec<LaneSlot>,
 }
 
-/// The contact constraints of one step in level order, paired where they can be.
+/// The contact constraints of one step in level order, batched where they can be.
 #[derive(Debug, Default)]
 pub(crate) struct ContactRows {
-    ones: Vec<ContactPair<1>>,
-    twos: Vec<ContactPair<2>>,
+    ones: Vec<ContactBatch<1>>,
+    twos: Vec<ContactBatch<2>>,
     levels: Levels,
     keys: Vec<ContactKey>,
     plan: ContactPlan,
@@ -92,34 +93,37 @@ pub(crate) struct ContactRows {
     pub(crate) reused: usize,
 }
 
-impl<const N: usize> ContactPair<N> {
-    fn new(constraints: &[ContactConstraint], i: u32, j: u32, fixed: &[bool]) -> ContactPair<N> {
-        let c = [&constraints[i as usize], &constraints[j as usize]];
-        let zero = f64x2::ZERO;
-        let mut pair = ContactPair {
-            constraints: [i, j],
-            contacts: [0; 2],
-            bounces: [false; 2],
-            bodies: PairBodies::new(
-                [c[0].body_a, c[1].body_a],
-                [c[0].body_b, c[1].body_b],
-                fixed,
-            ),
+impl<const N: usize> ContactBatch<N> {
+    /// The batch of constraints `members` (slots, 1 to [`WIDTH`] of them).
+    fn new(constraints: &[ContactConstraint], members: &[u32], fixed: &[bool]) -> ContactBatch<N> {
+        let c = |k: usize| &constraints[members[k] as usize];
+        let mut bodies = [[0; 2]; WIDTH];
+        for (k, b) in bodies.iter_mut().enumerate().take(members.len()) {
+            *b = [c(k).body_a, c(k).body_b];
+        }
+        let zero = Wide::ZERO;
+        let mut batch = ContactBatch {
+            len: members.len(),
+            constraints: std::array::from_fn(|k| members.get(k).copied().unwrap_or(u32::MAX)),
+            contacts: [0; WIDTH],
+            bounces: [false; WIDTH],
+            bodies: BatchBodies::new(&bodies[..members.len()], fixed),
             normal: [zero; 2],
             friction: zero,
             softness: [zero; 3],
             masses: [zero; 4],
-            points: [PairPoint::default(); N],
+            points: [BatchPoint::default(); N],
         };
-        pair.set_lane(0, c[0]);
-        pair.set_lane(1, c[1]);
-        pair
+        for k in 0..members.len() {
+            batch.set_lane(k, c(k));
+        }
+        batch
     }
 
-    /// Fills lane `k` from constraint `c`, prepared this step: for a new pair, and for a pair
+    /// Fills lane `k` from constraint `c`, prepared this step: for a new batch, and for a batch
     /// kept from the last step (the bodies stay).
     fn set_lane(&mut self, k: usize, c: &ContactConstraint) {
-        let set = |lane: &mut f64x2, v: f64| lane.as_mut_array()[k] = v;
+        let set = |lane: &mut Wide, v: f64| lane.as_mut_array()[k] = v;
         for (p, q) in self.points.iter_mut().zip(&c.points) {
             set(&mut p.anchor_a[0], q.anchor_a.x);
             set(&mut p.anchor_a[1], q.anchor_a.y);
@@ -157,7 +161,7 @@ impl<const N: usize> ContactPair<N> {
         contacts: &mut [Contact],
         stored: &mut [bool],
     ) {
-        for k in 0..2 {
+        for k in 0..self.len {
             let slot = self.constraints[k] as usize;
             if self.bounces[k] {
                 let c = &mut constraints[slot];
@@ -177,20 +181,10 @@ impl<const N: usize> ContactPair<N> {
         }
     }
 
-    /// The two lanes' bodies' states, A then B.
+    /// The lanes' body velocities: `(v.x, v.y, w)` of A, then of B.
     #[inline(always)]
-    fn states<'a>(&self, states: &'a [BodyState]) -> ([&'a BodyState; 2], [&'a BodyState; 2]) {
-        let (a, b) = (self.bodies.a, self.bodies.b);
-        (
-            [&states[a[0] as usize], &states[a[1] as usize]],
-            [&states[b[0] as usize], &states[b[1] as usize]],
-        )
-    }
-
-    /// The two lanes' body velocities: `(v.x, v.y, w)` of A, then of B.
-    #[inline(always)]
-    fn velocities(&self, states: &[BodyState]) -> [f64x2; 6] {
-        let (a, b) = self.states(states);
+    fn velocities(&self, states: &[BodyState]) -> [Wide; 6] {
+        let (a, b) = self.bodies.states(states);
         [
             lanes(|k| a[k].v.x),
             lanes(|k| a[k].v.y),
@@ -201,7 +195,7 @@ impl<const N: usize> ContactPair<N> {
         ]
     }
 
-    /// [`ContactConstraint::warm_start`] in both lanes.
+    /// [`ContactConstraint::warm_start`] in each lane.
     fn warm_start(&self, states: &mut [BodyState]) {
         let mut v = self.velocities(states);
         let masses = self.masses;
@@ -215,11 +209,11 @@ impl<const N: usize> ContactPair<N> {
         self.bodies.store(states, v);
     }
 
-    /// [`ContactConstraint::solve`] in both lanes, with bias (`USE_BIAS`) or in the relax pass.
-    /// (Its own loads, not `PairBodies::gather`, which also loads the angles: that version
+    /// [`ContactConstraint::solve`] in each lane, with bias (`USE_BIAS`) or in the relax pass.
+    /// (Its own loads, not `BatchBodies::gather`, which also loads the angles: that version
     /// measured 9 % slower on the pyramid.)
     fn solve<const USE_BIAS: bool>(&mut self, states: &mut [BodyState], ctx: &StepContext) {
-        let (sa, sb) = self.states(states);
+        let (sa, sb) = self.bodies.states(states);
         let dpx = lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x);
         let dpy = lanes(|k| sb[k].dp.y) - lanes(|k| sa[k].dp.y);
         let (qac, qas) = (lanes(|k| sa[k].dq.c), lanes(|k| sa[k].dq.s));
@@ -228,11 +222,11 @@ impl<const N: usize> ContactPair<N> {
         let masses = self.masses;
         let [nx, ny] = self.normal;
         let (tx, ty) = (ny, -nx);
-        let zero = f64x2::ZERO;
-        let one = f64x2::ONE;
-        let inv_h = f64x2::splat(ctx.inv_h);
+        let zero = Wide::ZERO;
+        let one = Wide::ONE;
+        let inv_h = Wide::splat(ctx.inv_h);
         let [bias_rate, soft_mass, soft_impulse] = self.softness;
-        let min_bias = f64x2::splat(-ctx.max_push_speed);
+        let min_bias = Wide::splat(-ctx.max_push_speed);
         for cp in &mut self.points {
             let [rax, ray] = cp.anchor_a;
             let [rbx, rby] = cp.anchor_b;
@@ -263,7 +257,7 @@ impl<const N: usize> ContactPair<N> {
             cp.normal_impulse = new;
             cp.max_normal_impulse = cp.max_normal_impulse.fast_max(impulse);
             let p = [impulse * nx, impulse * ny];
-            where_nonzero(impulse, &mut v, |v| {
+            self.bodies.where_nonzero(impulse, &mut v, |v| {
                 apply_impulse(v, masses, cp.anchor_a, cp.anchor_b, p);
             });
         }
@@ -288,7 +282,7 @@ impl<const N: usize> ContactPair<N> {
 
 impl ContactRows {
     /// Called for each constraint as it is prepared (in order, `constraints` ending with it):
-    /// takes its schedule key and refills its lane of last step's pair, if it had one, while
+    /// takes its schedule key and refills its lane of last step's batch, if it had one, while
     /// the constraint is at hand.
     pub(crate) fn push_prepared(&mut self, constraints: &[ContactConstraint]) {
         let Some(c) = constraints.last() else {
@@ -305,25 +299,25 @@ impl ContactRows {
             return;
         };
         if c.count == 1 {
-            if let Some(pair) = self.ones.get_mut(p) {
-                pair.set_lane(k, c);
+            if let Some(batch) = self.ones.get_mut(p) {
+                batch.set_lane(k, c);
             }
-        } else if let Some(pair) = self.twos.get_mut(p) {
-            pair.set_lane(k, c);
+        } else if let Some(batch) = self.twos.get_mut(p) {
+            batch.set_lane(k, c);
         }
     }
 
-    /// Orders `constraints` by level and pairs those of equal point count within each level (when
-    /// `pairing`; otherwise keeps them in sequence); `fixed` as for [`Levels::sort`]. The order
-    /// and the pairs are made anew only when the constraints' keys or the fixed bodies changed
-    /// since the last step; otherwise [`ContactRows::push_prepared`] has refilled the pairs.
+    /// Orders `constraints` by level and batches those of equal point count within each level (when
+    /// `batching`; otherwise keeps them in sequence); `fixed` as for [`Levels::sort`]. The order
+    /// and the batches are made anew only when the constraints' keys or the fixed bodies changed
+    /// since the last step; otherwise [`ContactRows::push_prepared`] has refilled the batches.
     pub(crate) fn schedule(
         &mut self,
         constraints: &[ContactConstraint],
         fixed: &[bool],
-        pairing: bool,
+        batching: bool,
     ) {
-        if pairing && constraints.len() >= 2 {
+        if batching && constraints.len() >= 2 {
             if self.keys == self.plan.keys && fixed == self.plan.fixed.as_slice() {
                 #[cfg(test)]
                 {
@@ -346,7 +340,7 @@ impl ContactRows {
         self.keys.clear();
     }
 
-    /// Sorts by level, pairs and packs: a new plan, for this step's keys and `fixed`.
+    /// Sorts by level, batches and packs: a new plan, for this step's keys and `fixed`.
     fn make(&mut self, constraints: &[ContactConstraint], fixed: &[bool]) {
         let ContactRows {
             ones,
@@ -365,29 +359,44 @@ impl ContactRows {
         plan.lanes.clear();
         plan.lanes.resize(constraints.len(), LaneSlot::NONE);
         levels.sort(constraints.iter().map(|c| [c.body_a, c.body_b]), fixed);
-        for members in levels.each() {
-            // The constraint waiting for a partner, by point count.
-            let mut waiting: [Option<u32>; 2] = [None, None];
-            for &i in members {
-                let count = constraints[i as usize].count;
-                let Some(first) = waiting[count - 1].take() else {
-                    waiting[count - 1] = Some(i);
-                    continue;
-                };
-                let p = if count == 1 {
-                    plan.order.push(ContactRow::Ones(ones.len() as u32));
-                    ones.push(ContactPair::new(constraints, first, i, fixed));
-                    ones.len() - 1
-                } else {
-                    plan.order.push(ContactRow::Twos(twos.len() as u32));
-                    twos.push(ContactPair::new(constraints, first, i, fixed));
-                    twos.len() - 1
-                };
-                plan.lanes[first as usize] = LaneSlot::new(p, 0);
-                plan.lanes[i as usize] = LaneSlot::new(p, 1);
+        // Batches one-point (`twos == false`) or two-point constraints `members` of one level.
+        let mut batch = |twos_: bool, members: &[u32]| {
+            if let [i] = members {
+                plan.order.push(ContactRow::Single(*i));
+                return;
             }
-            plan.order
-                .extend(waiting.into_iter().flatten().map(ContactRow::Single));
+            let p = if twos_ {
+                plan.order.push(ContactRow::Twos(twos.len() as u32));
+                twos.push(ContactBatch::new(constraints, members, fixed));
+                twos.len() - 1
+            } else {
+                plan.order.push(ContactRow::Ones(ones.len() as u32));
+                ones.push(ContactBatch::new(constraints, members, fixed));
+                ones.len() - 1
+            };
+            for (k, &i) in members.iter().enumerate() {
+                plan.lanes[i as usize] = LaneSlot::new(p, k);
+            }
+        };
+        for members in levels.each() {
+            // The constraints waiting for a full batch, by point count.
+            let mut waiting = [[0; WIDTH]; 2];
+            let mut len = [0; 2];
+            for &i in members {
+                let n = constraints[i as usize].count - 1;
+                waiting[n][len[n]] = i;
+                len[n] += 1;
+                if len[n] == WIDTH {
+                    batch(n == 1, &waiting[n]);
+                    len[n] = 0;
+                }
+            }
+            // The level's last, short batches (a constraint alone is solved alone).
+            for n in 0..2 {
+                if len[n] > 0 {
+                    batch(n == 1, &waiting[n][..len[n]]);
+                }
+            }
         }
     }
 
@@ -430,27 +439,27 @@ impl ContactRows {
         }
     }
 
-    /// How many lanes of this step's pairs hold a constraint that bounces, and how many one
+    /// How many lanes of this step's batches hold a constraint that bounces, and how many one
     /// that does not.
     #[cfg(test)]
     pub(crate) fn bouncing_lanes(&self) -> (usize, usize) {
-        let bounces = self.ones.iter().flat_map(|p| p.bounces);
+        let bounces = self.ones.iter().flat_map(|p| p.bounces[..p.len].to_vec());
         let all: Vec<bool> = bounces
-            .chain(self.twos.iter().flat_map(|p| p.bounces))
+            .chain(self.twos.iter().flat_map(|p| p.bounces[..p.len].to_vec()))
             .collect();
         let n = all.iter().filter(|&&b| b).count();
         (n, all.len() - n)
     }
 
-    /// How many pairs of one-point and of two-point constraints this step's schedule formed.
+    /// How many batches of one-point and of two-point constraints this step's schedule formed.
     #[cfg(test)]
-    pub(crate) fn pair_counts(&self) -> (usize, usize) {
+    pub(crate) fn batch_counts(&self) -> (usize, usize) {
         (self.ones.len(), self.twos.len())
     }
 
-    /// Writes the pairs' impulses back: into the constraints that bounce, for restitution, and
+    /// Writes the batches' impulses back: into the constraints that bounce, for restitution, and
     /// into the contacts of the others, whose constraints need nothing more this step
-    /// ([`ContactRows::stored`]). (Unpacking every pair into its constraint, then storing every
+    /// ([`ContactRows::stored`]). (Unpacking every batch into its constraint, then storing every
     /// constraint, wrote and read the pyramid's 4.3 MB of constraints once more.)
     pub(crate) fn unpack(
         &mut self,
