@@ -12,7 +12,7 @@
 
 use crate::contact::Contact;
 use crate::contact_solver::ContactConstraint;
-use crate::lanes::{BatchBodies, LaneSlot, WIDTH, Wide, apply_impulse, clamp, lanes};
+use crate::lanes::{BatchBodies, LaneSlot, WIDTH, Wide, apply_impulse, clamp};
 use crate::levels::Levels;
 use crate::solver::{BodyState, StepContext};
 
@@ -181,23 +181,9 @@ impl<const N: usize> ContactBatch<N> {
         }
     }
 
-    /// The lanes' body velocities: `(v.x, v.y, w)` of A, then of B.
-    #[inline(always)]
-    fn velocities(&self, states: &[BodyState]) -> [Wide; 6] {
-        let (a, b) = self.bodies.states(states);
-        [
-            lanes(|k| a[k].v.x),
-            lanes(|k| a[k].v.y),
-            lanes(|k| a[k].w),
-            lanes(|k| b[k].v.x),
-            lanes(|k| b[k].v.y),
-            lanes(|k| b[k].w),
-        ]
-    }
-
     /// [`ContactConstraint::warm_start`] in each lane.
     fn warm_start(&self, states: &mut [BodyState]) {
-        let mut v = self.velocities(states);
+        let (mut v, dpx) = self.bodies.velocities(states);
         let masses = self.masses;
         let [nx, ny] = self.normal;
         let (tx, ty) = (ny, -nx);
@@ -206,19 +192,15 @@ impl<const N: usize> ContactBatch<N> {
             let py = cp.normal_impulse * ny + cp.tangent_impulse * ty;
             apply_impulse(&mut v, masses, cp.anchor_a, cp.anchor_b, [px, py]);
         }
-        self.bodies.store(states, v);
+        self.bodies.store(states, v, dpx);
     }
 
     /// [`ContactConstraint::solve`] in each lane, with bias (`USE_BIAS`) or in the relax pass.
-    /// (Its own loads, not `BatchBodies::gather`, which also loads the angles: that version
-    /// measured 9 % slower on the pyramid.)
     fn solve<const USE_BIAS: bool>(&mut self, states: &mut [BodyState], ctx: &StepContext) {
-        let (sa, sb) = self.bodies.states(states);
-        let dpx = lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x);
-        let dpy = lanes(|k| sb[k].dp.y) - lanes(|k| sa[k].dp.y);
-        let (qac, qas) = (lanes(|k| sa[k].dq.c), lanes(|k| sa[k].dq.s));
-        let (qbc, qbs) = (lanes(|k| sb[k].dq.c), lanes(|k| sb[k].dq.s));
-        let mut v = self.velocities(states);
+        let g = self.bodies.gather(states);
+        let [dpx, dpy] = g.dp;
+        let ([qac, qas], [qbc, qbs]) = (g.qa, g.qb);
+        let mut v = [g.va[0], g.va[1], g.wa, g.vb[0], g.vb[1], g.wb];
         let masses = self.masses;
         let [nx, ny] = self.normal;
         let (tx, ty) = (ny, -nx);
@@ -276,7 +258,7 @@ impl<const N: usize> ContactBatch<N> {
             let p = [impulse * tx, impulse * ty];
             apply_impulse(&mut v, masses, cp.anchor_a, cp.anchor_b, p);
         }
-        self.bodies.store(states, v);
+        self.bodies.store(states, v, g.dpx);
     }
 }
 

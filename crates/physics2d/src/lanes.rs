@@ -45,8 +45,9 @@ impl LaneSlot {
 }
 
 /// The lanes `[f(0), f(1), ...]`.
+#[cfg(not(target_feature = "avx"))]
 #[inline(always)]
-pub(crate) fn lanes(f: impl Fn(usize) -> f64) -> Wide {
+fn lanes(f: impl Fn(usize) -> f64) -> Wide {
     Wide::new(std::array::from_fn(f))
 }
 
@@ -64,6 +65,8 @@ pub(crate) struct Gathered {
     pub wb: Wide,
     /// `dp_b - dp_a` (m).
     pub dp: [Wide; 2],
+    /// `dp.x` of the A and of the B bodies (m), to be written back with the velocities.
+    pub dpx: [Wide; 2],
     /// `(c, s)` of the A bodies' rotations since the step began.
     pub qa: [Wide; 2],
     /// `(c, s)` of the B bodies' rotations since the step began.
@@ -145,42 +148,96 @@ impl BatchBodies {
         )
     }
 
+    /// The lanes' bodies' states, gathered.
     #[inline(always)]
     pub(crate) fn gather(&self, states: &[BodyState]) -> Gathered {
         let (sa, sb) = self.states(states);
+        let ([vax, vay, wa, dpxa], [dpya, qac, qas, daa]) = (front(sa), back(sa));
+        let ([vbx, vby, wb, dpxb], [dpyb, qbc, qbs, dab]) = (front(sb), back(sb));
         Gathered {
-            va: [lanes(|k| sa[k].v.x), lanes(|k| sa[k].v.y)],
-            wa: lanes(|k| sa[k].w),
-            vb: [lanes(|k| sb[k].v.x), lanes(|k| sb[k].v.y)],
-            wb: lanes(|k| sb[k].w),
-            dp: [
-                lanes(|k| sb[k].dp.x) - lanes(|k| sa[k].dp.x),
-                lanes(|k| sb[k].dp.y) - lanes(|k| sa[k].dp.y),
-            ],
-            qa: [lanes(|k| sa[k].dq.c), lanes(|k| sa[k].dq.s)],
-            qb: [lanes(|k| sb[k].dq.c), lanes(|k| sb[k].dq.s)],
-            dda: lanes(|k| sb[k].da) - lanes(|k| sa[k].da),
+            va: [vax, vay],
+            wa,
+            vb: [vbx, vby],
+            wb,
+            dp: [dpxb - dpxa, dpyb - dpya],
+            dpx: [dpxa, dpxb],
+            qa: [qac, qas],
+            qb: [qbc, qbs],
+            dda: dab - daa,
         }
     }
 
-    /// Writes the velocities `[va.x, va.y, wa, vb.x, vb.y, wb]` of the moving bodies back, lane
-    /// by lane. A fixed body's velocity is zero and the rows leave it so (its inverse mass is
-    /// zero); not writing it keeps every constraint on the ground from waiting for the
-    /// previous one's store.
+    /// The lanes' bodies' velocities `[va.x, va.y, wa, vb.x, vb.y, wb]`, and `dp.x` of A and B
+    /// (for [`BatchBodies::store`]).
     #[inline(always)]
-    pub(crate) fn store(&self, states: &mut [BodyState], v: [Wide; 6]) {
-        let v = v.map(Wide::to_array);
-        for k in 0..WIDTH {
-            if self.moves[0][k] {
-                let a = &mut states[self.a[k] as usize];
-                (a.v.x, a.v.y, a.w) = (v[0][k], v[1][k], v[2][k]);
-            }
-            if self.moves[1][k] {
-                let b = &mut states[self.b[k] as usize];
-                (b.v.x, b.v.y, b.w) = (v[3][k], v[4][k], v[5][k]);
+    pub(crate) fn velocities(&self, states: &[BodyState]) -> ([Wide; 6], [Wide; 2]) {
+        let (sa, sb) = self.states(states);
+        let ([vax, vay, wa, dpxa], [vbx, vby, wb, dpxb]) = (front(sa), front(sb));
+        ([vax, vay, wa, vbx, vby, wb], [dpxa, dpxb])
+    }
+
+    /// Writes the velocities `[va.x, va.y, wa, vb.x, vb.y, wb]` of the moving bodies back, lane
+    /// by lane, with their displacements' x as gathered (`dpx`, A's and B's: see [`front`]). A
+    /// fixed body's velocity is zero and the rows leave it so (its inverse mass is zero); not
+    /// writing it keeps every constraint on the ground from waiting for the previous one's
+    /// store.
+    #[inline(always)]
+    pub(crate) fn store(&self, states: &mut [BodyState], v: [Wide; 6], dpx: [Wide; 2]) {
+        let [vax, vay, wa, vbx, vby, wb] = v;
+        let rows = [rows([vax, vay, wa, dpx[0]]), rows([vbx, vby, wb, dpx[1]])];
+        for (side, slots) in [self.a, self.b].iter().enumerate() {
+            for (k, &slot) in slots.iter().enumerate() {
+                if self.moves[side][k] {
+                    let s = &mut states[slot as usize];
+                    let [vx, vy, w, dpx] = rows[side][k];
+                    (s.v.x, s.v.y, s.w, s.dp.x) = (vx, vy, w, dpx);
+                }
             }
         }
     }
+}
+
+/// The front halves of the states, column by column: `[v.x, v.y, w, dp.x]`, lane k from
+/// `states[k]`. With four lanes, each state's half is one load (`BodyState` is laid out so)
+/// and the columns a transpose; a store writes the half back whole ([`rows`]).
+#[inline(always)]
+fn front(states: [&BodyState; WIDTH]) -> [Wide; 4] {
+    columns(states.map(|s| [s.v.x, s.v.y, s.w, s.dp.x]))
+}
+
+/// The back halves of the states, column by column: `[dp.y, dq.c, dq.s, da]`.
+#[inline(always)]
+fn back(states: [&BodyState; WIDTH]) -> [Wide; 4] {
+    columns(states.map(|s| [s.dp.y, s.dq.c, s.dq.s, s.da]))
+}
+
+/// Four numbers of each lane's state, as four lanes each.
+#[cfg(target_feature = "avx")]
+#[inline(always)]
+fn columns(rows: [[f64; 4]; WIDTH]) -> [Wide; 4] {
+    Wide::transpose(rows.map(Wide::new))
+}
+
+/// Four numbers of each lane's state, as four lanes each.
+#[cfg(not(target_feature = "avx"))]
+#[inline(always)]
+fn columns(rows: [[f64; 4]; WIDTH]) -> [Wide; 4] {
+    std::array::from_fn(|i| lanes(|k| rows[k][i]))
+}
+
+/// Four columns of lanes as each lane's four numbers: [`columns`] undone.
+#[cfg(target_feature = "avx")]
+#[inline(always)]
+fn rows(columns: [Wide; 4]) -> [[f64; 4]; WIDTH] {
+    Wide::transpose(columns).map(Wide::to_array)
+}
+
+/// Four columns of lanes as each lane's four numbers: [`columns`] undone.
+#[cfg(not(target_feature = "avx"))]
+#[inline(always)]
+fn rows(columns: [Wide; 4]) -> [[f64; 4]; WIDTH] {
+    let columns = columns.map(Wide::to_array);
+    std::array::from_fn(|k| std::array::from_fn(|i| columns[i][k]))
 }
 
 /// `Rot::rotate` in each lane: `(c x - s y, s x + c y)`.

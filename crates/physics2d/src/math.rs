@@ -7,6 +7,7 @@ use wide::f64x2;
 
 /// A rotation stored as cosine and sine of its angle.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct Rot {
     /// Cosine of the angle (dimensionless).
     pub c: f64,

@@ -17,8 +17,10 @@ use crate::softness::Softness;
 use crate::world::World;
 
 /// The hot per-body state the solver iterates over. Positions are deltas since the step began,
-/// so constraints compare small numbers however far the world is from the origin.
+/// so constraints compare small numbers however far the world is from the origin. One cache
+/// line, in two halves the lanes load and store whole (`lanes::front` and `lanes::back`).
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 pub(crate) struct BodyState {
     /// Velocity of the centre of mass (m/s).
     pub v: DVec2,

@@ -465,7 +465,7 @@ impl PointLanes {
             g.vb[1] + mb * ly,
             g.wb + ib * ((rbx * ly - rby * lx) + axial),
         ];
-        self.bodies.store(states, v);
+        self.bodies.store(states, v, g.dpx);
     }
 
     /// The point rows on the gathered states, with angular velocities `(wa, wb)` after the
@@ -518,7 +518,7 @@ impl PointLanes {
         let mut v = [vax, vay, wa, vbx, vby, wb];
         let (ra, rb) = ([rax, ray], [rbx, rby]);
         apply_impulse(&mut v, self.masses, ra, rb, [px, py]);
-        self.bodies.store(states, v);
+        self.bodies.store(states, v, g.dpx);
     }
 }
 
