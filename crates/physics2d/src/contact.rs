@@ -152,7 +152,7 @@ impl World {
             );
         }
 
-        solver.constraints.clear();
+        solver.contact_rows.begin(solver.batching());
         let reuse_distance = def.contact_reuse_distance;
         #[cfg(test)]
         let reused = &mut solver.reused_manifolds;
@@ -209,9 +209,8 @@ impl World {
             if c.manifold.count > 0 {
                 let (a, b) = (contact_body(c.body_a), contact_body(c.body_b));
                 solver
-                    .constraints
+                    .contact_rows
                     .push(ContactConstraint::prepare(i as u32, c, &a, &b, ctx));
-                solver.contact_rows.push_prepared(&solver.constraints);
             }
         }
     }

@@ -10,10 +10,13 @@
 //! Maxima are `fast_max` (`maxpd` alone: wide's `max` adds a NaN test and a select, and no NaN
 //! reaches the solver: the world rejects non-finite input).
 
+use glam::DVec2;
+
 use crate::contact::Contact;
-use crate::contact_solver::ContactConstraint;
+use crate::contact_solver::{ConstraintPoint, ContactConstraint};
 use crate::lanes::{BatchBodies, LaneSlot, WIDTH, Wide, apply_impulse, clamp};
 use crate::levels::Levels;
+use crate::softness::Softness;
 use crate::solver::{BodyState, StepContext};
 
 /// One point of a [`ContactBatch`], lane k from constraint k.
@@ -79,18 +82,38 @@ struct ContactPlan {
 }
 
 /// The contact constraints of one step in level order, batched where they can be.
+///
+/// The constraints arrive in order ([`ContactRows::push`]). While each matches last step's plan,
+/// it goes straight into its lane, and only the ones the batches do not finish (solved alone, or
+/// bouncing: restitution runs on the constraint) are also written to the constraint array: the
+/// pyramid's 15 000 constraints are 4.4 MB, and writing them cost a tenth of its step. When a
+/// constraint does not match, the plan is made anew, and the constraints kept only in lanes
+/// are written out first.
 #[derive(Debug, Default)]
 pub(crate) struct ContactRows {
+    /// The step's constraints in order, `count` of them. An entry of a constraint kept only in
+    /// its lane, and the entries past `count`, are from an earlier step and never read.
+    constraints: Vec<ContactConstraint>,
+    count: usize,
+    /// Whether the step's constraints are scheduled by level and batched (else solved in
+    /// order).
+    batching: bool,
+    /// Whether every constraint so far matched the plan and went into its lane.
+    on_plan: bool,
     ones: Vec<ContactBatch<1>>,
     twos: Vec<ContactBatch<2>>,
     levels: Levels,
     keys: Vec<ContactKey>,
     plan: ContactPlan,
-    /// By constraint: whether [`ContactRows::unpack`] stored its impulses in its contact.
+    /// By constraint: whether its batch stored its impulses in its contact ([`ContactRows::finish`]).
     stored: Vec<bool>,
     /// How many steps reused the plan (for the test that checks the reuse).
     #[cfg(test)]
     pub(crate) reused: usize,
+    /// How many constraints were written out from their lanes on leaving a plan (for the test
+    /// that checks them).
+    #[cfg(test)]
+    pub(crate) written_out: usize,
 }
 
 impl<const N: usize> ContactBatch<N> {
@@ -149,6 +172,51 @@ impl<const N: usize> ContactBatch<N> {
         }
         self.contacts[k] = c.contact;
         self.bounces[k] = c.restitution != 0.0;
+    }
+
+    /// Lane `k`'s constraint as [`ContactBatch::set_lane`] filled it (the lanes hold all of it
+    /// but the normal velocity at prepare, which only restitution reads, and a lane that
+    /// bounces keeps its constraint anyway: see [`ContactRows::push`]).
+    fn constraint(&self, k: usize) -> ContactConstraint {
+        debug_assert!(!self.bounces[k]);
+        let lane = |v: Wide| v.to_array()[k];
+        let mut points = [ConstraintPoint::default(); 2];
+        for (cp, p) in points.iter_mut().zip(&self.points) {
+            *cp = ConstraintPoint {
+                anchor_a: DVec2::new(lane(p.anchor_a[0]), lane(p.anchor_a[1])),
+                anchor_b: DVec2::new(lane(p.anchor_b[0]), lane(p.anchor_b[1])),
+                base_separation: lane(p.base_separation),
+                normal_impulse: lane(p.normal_impulse),
+                tangent_impulse: lane(p.tangent_impulse),
+                max_normal_impulse: lane(p.max_normal_impulse),
+                normal_mass: lane(p.normal_mass),
+                tangent_mass: lane(p.tangent_mass),
+                relative_velocity: 0.0,
+            };
+        }
+        let ([body_a, body_b], moves) = self.bodies.lane(k);
+        let [bias_rate, mass_scale, impulse_scale] = self.softness.map(lane);
+        let [inv_mass_a, inv_i_a, inv_mass_b, inv_i_b] = self.masses.map(lane);
+        ContactConstraint {
+            contact: self.contacts[k],
+            body_a,
+            body_b,
+            normal: DVec2::new(lane(self.normal[0]), lane(self.normal[1])),
+            friction: lane(self.friction),
+            restitution: 0.0,
+            softness: Softness {
+                bias_rate,
+                mass_scale,
+                impulse_scale,
+            },
+            inv_mass_a,
+            inv_i_a,
+            inv_mass_b,
+            inv_i_b,
+            count: N,
+            points,
+            moves,
+        }
     }
 
     /// Writes the accumulated impulses of each lane back: into the constraint when it bounces
@@ -263,51 +331,92 @@ impl<const N: usize> ContactBatch<N> {
 }
 
 impl ContactRows {
-    /// Called for each constraint as it is prepared (in order, `constraints` ending with it):
-    /// takes its schedule key and refills its lane of last step's batch, if it had one, while
-    /// the constraint is at hand.
-    pub(crate) fn push_prepared(&mut self, constraints: &[ContactConstraint]) {
-        let Some(c) = constraints.last() else {
-            return;
-        };
-        let n = constraints.len() - 1;
+    /// Starts a step's constraints: batched (by level) when `batching`, else in order.
+    pub(crate) fn begin(&mut self, batching: bool) {
+        self.count = 0;
+        self.keys.clear();
+        self.batching = batching;
+        self.on_plan = batching && !self.plan.keys.is_empty();
+    }
+
+    /// Adds the next constraint, just prepared: into its lane of last step's plan while the
+    /// constraints match it (its bodies and point count), and into the constraint array if it
+    /// is solved alone, bounces or does not match.
+    pub(crate) fn push(&mut self, c: ContactConstraint) {
+        let n = self.count;
+        self.count += 1;
         let key = [c.body_a, c.body_b, c.count as u32];
         self.keys.push(key);
-        // Only while the plan's key here is this one (else the schedule is made anew anyway).
-        if self.plan.keys.get(n) != Some(&key) {
-            return;
-        }
-        let Some((p, k)) = self.plan.lanes.get(n).and_then(|slot| slot.get()) else {
-            return;
-        };
-        if c.count == 1 {
-            if let Some(batch) = self.ones.get_mut(p) {
-                batch.set_lane(k, c);
+        if self.on_plan && self.plan.keys.get(n) == Some(&key) {
+            if let Some((p, k)) = self.plan.lanes[n].get() {
+                if c.count == 1 {
+                    self.ones[p].set_lane(k, &c);
+                } else {
+                    self.twos[p].set_lane(k, &c);
+                }
+                if c.restitution == 0.0 {
+                    return;
+                }
             }
-        } else if let Some(batch) = self.twos.get_mut(p) {
-            batch.set_lane(k, c);
+        } else {
+            self.leave_plan(n);
+        }
+        // The plan's constraints are all within the array (it was made from them), and off
+        // the plan every earlier one has been written: `n` is at most the length.
+        if let Some(slot) = self.constraints.get_mut(n) {
+            *slot = c;
+        } else {
+            self.constraints.push(c);
         }
     }
 
-    /// Orders `constraints` by level and batches those of equal point count within each level (when
-    /// `batching`; otherwise keeps them in sequence); `fixed` as for [`Levels::sort`]. The order
-    /// and the batches are made anew only when the constraints' keys or the fixed bodies changed
-    /// since the last step; otherwise [`ContactRows::push_prepared`] has refilled the batches.
-    pub(crate) fn schedule(
-        &mut self,
-        constraints: &[ContactConstraint],
-        fixed: &[bool],
-        batching: bool,
-    ) {
-        if batching && constraints.len() >= 2 {
-            if self.keys == self.plan.keys && fixed == self.plan.fixed.as_slice() {
+    /// Writes the first `n` constraints that went only into lanes out to the constraint array,
+    /// and follows the plan no further.
+    fn leave_plan(&mut self, n: usize) {
+        if !self.on_plan {
+            return;
+        }
+        self.on_plan = false;
+        for (i, slot) in self.plan.lanes[..n].iter().enumerate() {
+            let Some((p, k)) = slot.get() else {
+                continue;
+            };
+            let bounces = if self.keys[i][2] == 1 {
+                self.ones[p].bounces[k]
+            } else {
+                self.twos[p].bounces[k]
+            };
+            if !bounces {
                 #[cfg(test)]
                 {
-                    self.reused += 1;
+                    self.written_out += 1;
                 }
-            } else {
-                self.make(constraints, fixed);
+                self.constraints[i] = if self.keys[i][2] == 1 {
+                    self.ones[p].constraint(k)
+                } else {
+                    self.twos[p].constraint(k)
+                };
             }
+        }
+    }
+
+    /// Orders the step's constraints by level and batches those of equal point count within
+    /// each level (when batching; otherwise keeps them in sequence); `fixed` as for
+    /// [`Levels::sort`]. The order and the batches are made anew only when the constraints'
+    /// keys or the fixed bodies changed since the last step; otherwise [`ContactRows::push`]
+    /// has refilled the batches.
+    pub(crate) fn schedule(&mut self, fixed: &[bool]) {
+        let count = self.count;
+        if self.on_plan && count == self.plan.keys.len() && fixed == self.plan.fixed.as_slice() {
+            #[cfg(test)]
+            {
+                self.reused += 1;
+            }
+            return;
+        }
+        self.leave_plan(count);
+        if self.batching && count >= 2 {
+            self.make(fixed);
         } else {
             // In sequence (fewer than two constraints: the order as it is), and no plan to
             // keep: no keys.
@@ -317,14 +426,15 @@ impl ContactRows {
             self.plan.order.clear();
             self.plan
                 .order
-                .extend((0..constraints.len() as u32).map(ContactRow::Single));
+                .extend((0..count as u32).map(ContactRow::Single));
         }
-        self.keys.clear();
     }
 
     /// Sorts by level, batches and packs: a new plan, for this step's keys and `fixed`.
-    fn make(&mut self, constraints: &[ContactConstraint], fixed: &[bool]) {
+    fn make(&mut self, fixed: &[bool]) {
         let ContactRows {
+            constraints,
+            count,
             ones,
             twos,
             levels,
@@ -332,6 +442,7 @@ impl ContactRows {
             plan,
             ..
         } = self;
+        let constraints = &constraints[..*count];
         plan.keys.clone_from(keys);
         plan.fixed.clear();
         plan.fixed.extend_from_slice(fixed);
@@ -341,13 +452,13 @@ impl ContactRows {
         plan.lanes.clear();
         plan.lanes.resize(constraints.len(), LaneSlot::NONE);
         levels.sort(constraints.iter().map(|c| [c.body_a, c.body_b]), fixed);
-        // Batches one-point (`twos == false`) or two-point constraints `members` of one level.
-        let mut batch = |twos_: bool, members: &[u32]| {
+        // Batches one-point or two-point constraints `members` of one level.
+        let mut batch = |two_points: bool, members: &[u32]| {
             if let [i] = members {
                 plan.order.push(ContactRow::Single(*i));
                 return;
             }
-            let p = if twos_ {
+            let p = if two_points {
                 plan.order.push(ContactRow::Twos(twos.len() as u32));
                 twos.push(ContactBatch::new(constraints, members, fixed));
                 twos.len() - 1
@@ -382,41 +493,32 @@ impl ContactRows {
         }
     }
 
-    pub(crate) fn warm_start(&self, constraints: &[ContactConstraint], states: &mut [BodyState]) {
+    pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
         for row in &self.plan.order {
             match *row {
                 ContactRow::Ones(p) => self.ones[p as usize].warm_start(states),
                 ContactRow::Twos(p) => self.twos[p as usize].warm_start(states),
-                ContactRow::Single(i) => constraints[i as usize].warm_start(states),
+                ContactRow::Single(i) => self.constraints[i as usize].warm_start(states),
             }
         }
     }
 
-    pub(crate) fn solve(
-        &mut self,
-        constraints: &mut [ContactConstraint],
-        states: &mut [BodyState],
-        ctx: &StepContext,
-        use_bias: bool,
-    ) {
+    pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
         if use_bias {
-            self.solve_rows::<true>(constraints, states, ctx);
+            self.solve_rows::<true>(states, ctx);
         } else {
-            self.solve_rows::<false>(constraints, states, ctx);
+            self.solve_rows::<false>(states, ctx);
         }
     }
 
-    fn solve_rows<const USE_BIAS: bool>(
-        &mut self,
-        constraints: &mut [ContactConstraint],
-        states: &mut [BodyState],
-        ctx: &StepContext,
-    ) {
+    fn solve_rows<const USE_BIAS: bool>(&mut self, states: &mut [BodyState], ctx: &StepContext) {
         for row in &self.plan.order {
             match *row {
                 ContactRow::Ones(p) => self.ones[p as usize].solve::<USE_BIAS>(states, ctx),
                 ContactRow::Twos(p) => self.twos[p as usize].solve::<USE_BIAS>(states, ctx),
-                ContactRow::Single(i) => constraints[i as usize].solve(states, ctx, USE_BIAS),
+                ContactRow::Single(i) => {
+                    self.constraints[i as usize].solve(states, ctx, USE_BIAS);
+                }
             }
         }
     }
@@ -439,28 +541,34 @@ impl ContactRows {
         (self.ones.len(), self.twos.len())
     }
 
-    /// Writes the batches' impulses back: into the constraints that bounce, for restitution, and
-    /// into the contacts of the others, whose constraints need nothing more this step
-    /// ([`ContactRows::stored`]). (Unpacking every batch into its constraint, then storing every
-    /// constraint, wrote and read the pyramid's 4.3 MB of constraints once more.)
-    pub(crate) fn unpack(
+    /// After the sub-steps: writes the batches' impulses back, into the constraints that
+    /// bounce and into the contacts of the others, whose constraints need nothing more this
+    /// step; then, in constraint order, restitution and storing the impulses for the constraints
+    /// not stored yet (each constraint's impulses are final after its own restitution).
+    /// (Unpacking every batch into its constraint, then storing every constraint, wrote and read
+    /// the pyramid's 4.3 MB of constraints once more.)
+    pub(crate) fn finish(
         &mut self,
-        constraints: &mut [ContactConstraint],
+        states: &mut [BodyState],
+        ctx: &StepContext,
         contacts: &mut [Contact],
     ) {
         self.stored.clear();
-        self.stored.resize(constraints.len(), false);
+        self.stored.resize(self.count, false);
         for p in &self.ones {
-            p.unpack(constraints, contacts, &mut self.stored);
+            p.unpack(&mut self.constraints, contacts, &mut self.stored);
         }
         for p in &self.twos {
-            p.unpack(constraints, contacts, &mut self.stored);
+            p.unpack(&mut self.constraints, contacts, &mut self.stored);
         }
-    }
-
-    /// Whether constraint `i`'s impulses are already in its contact (since
-    /// [`ContactRows::unpack`]).
-    pub(crate) fn stored(&self, i: usize) -> bool {
-        self.stored[i]
+        let constraints = &mut self.constraints[..self.count];
+        for (c, _) in constraints
+            .iter_mut()
+            .zip(&self.stored)
+            .filter(|(_, s)| !**s)
+        {
+            c.apply_restitution(states, ctx);
+            c.store(contacts);
+        }
     }
 }

@@ -30,7 +30,8 @@ pub(crate) struct ConstraintPoint {
     pub max_normal_impulse: f64,
     pub normal_mass: f64,
     pub tangent_mass: f64,
-    relative_velocity: f64,
+    /// Normal relative velocity at prepare (m/s), for restitution.
+    pub relative_velocity: f64,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -50,7 +51,7 @@ pub(crate) struct ContactConstraint {
     pub count: usize,
     pub points: [ConstraintPoint; 2],
     /// Whether A and B move (are not static): only those velocities are written back.
-    moves: [bool; 2],
+    pub moves: [bool; 2],
 }
 
 /// What prepare needs of a body: centre of mass (m), velocities and inverse mass.

@@ -136,6 +136,11 @@ impl BatchBodies {
         }
     }
 
+    /// Lane `k`'s bodies (slots, A then B) and whether each moves.
+    pub(crate) fn lane(&self, k: usize) -> ([u32; 2], [bool; 2]) {
+        ([self.a[k], self.b[k]], [self.moves[0][k], self.moves[1][k]])
+    }
+
     /// The lanes' bodies' states, A then B.
     #[inline(always)]
     pub(crate) fn states<'a>(

@@ -6,7 +6,6 @@ use glam::DVec2;
 
 use crate::body::BodyType;
 use crate::contact_batches::ContactRows;
-use crate::contact_solver::ContactConstraint;
 use crate::joint::{
     BodyFrame, JointKind, JointRecord, NO_BODY, PointBatch, PointRow, RevoluteJoint, ServoBatch,
 };
@@ -486,7 +485,6 @@ impl JointRows {
 pub(crate) struct Solver {
     pub states: Vec<BodyState>,
     motions: Vec<BodyMotion>,
-    pub(crate) constraints: Vec<ContactConstraint>,
     pub(crate) contact_rows: ContactRows,
     fixed: Vec<bool>,
     pub(crate) joint_rows: JointRows,
@@ -496,6 +494,21 @@ pub(crate) struct Solver {
     /// How many manifolds the collide stage reused rather than recomputed, so far.
     #[cfg(test)]
     pub reused_manifolds: usize,
+}
+
+impl Solver {
+    /// Whether the constraints are scheduled by level and batched: always, but for the tests'
+    /// reference that solves every constraint alone, in sequence.
+    pub(crate) fn batching(&self) -> bool {
+        #[cfg(test)]
+        {
+            !self.sequential
+        }
+        #[cfg(not(test))]
+        {
+            true
+        }
+    }
 }
 
 impl World {
@@ -580,10 +593,7 @@ impl World {
             });
         }
 
-        #[cfg(test)]
-        let batching = !solver.sequential;
-        #[cfg(not(test))]
-        let batching = true;
+        let batching = solver.batching();
 
         // Prepare joints, in joint order.
         let rows = &mut solver.joint_rows;
@@ -607,14 +617,11 @@ impl World {
             .fixed
             .extend(solver.motions.iter().map(|m| m.kind == 0));
         solver.joint_rows.schedule(joints, &solver.fixed);
-        solver
-            .contact_rows
-            .schedule(&solver.constraints, &solver.fixed, batching);
+        solver.contact_rows.schedule(&solver.fixed);
 
         let Solver {
             states,
             motions,
-            constraints,
             contact_rows,
             joint_rows,
             ..
@@ -640,10 +647,10 @@ impl World {
             }
             // Warm start.
             joint_rows.warm_start(joints, states);
-            contact_rows.warm_start(constraints, states);
+            contact_rows.warm_start(states);
             // Solve with bias.
             joint_rows.solve(joints, states, &ctx, true);
-            contact_rows.solve(constraints, states, &ctx, true);
+            contact_rows.solve(states, &ctx, true);
             // Integrate positions.
             for (s, m) in states.iter_mut().zip(motions.iter()) {
                 if m.kind == 0 {
@@ -655,18 +662,9 @@ impl World {
             }
             // Relax without bias.
             joint_rows.solve(joints, states, &ctx, false);
-            contact_rows.solve(constraints, states, &ctx, false);
+            contact_rows.solve(states, &ctx, false);
         }
-        contact_rows.unpack(constraints, contacts);
-        // Restitution in constraint order; each constraint's impulses are final after its own.
-        // (A batched constraint without restitution is stored already.)
-        for (i, c) in constraints.iter_mut().enumerate() {
-            if contact_rows.stored(i) {
-                continue;
-            }
-            c.apply_restitution(states, &ctx);
-            c.store(contacts);
-        }
+        contact_rows.finish(states, &ctx, contacts);
         joint_rows.store(joints);
         self.last_inv_h = inv_h;
     }
@@ -920,6 +918,10 @@ mod tests {
                     "reused {reused} of {steps} steps"
                 );
                 assert!(reused < steps - 1, "never made anew: {reused}");
+                // Plans left part-way: the constraints kept only in lanes were written out for
+                // the new plan (and the hashes below check them).
+                let written = world.solver.contact_rows.written_out;
+                assert!(written > 0, "no constraint written out from its lane");
             }
         }
         assert_eq!(
