@@ -83,12 +83,12 @@ struct ContactPlan {
 
 /// The contact constraints of one step in level order, batched where they can be.
 ///
-/// The constraints arrive in order ([`ContactRows::push`]). While each matches last step's plan,
-/// it goes straight into its lane, and only the ones the batches do not finish (solved alone, or
-/// bouncing: restitution runs on the constraint) are also written to the constraint array: the
-/// pyramid's 15 000 constraints are 4.4 MB, and writing them cost a tenth of its step. When a
-/// constraint does not match, the plan is made anew, and the constraints kept only in lanes
-/// are written out first.
+/// The constraints arrive in order ([`ContactRows::push`]). While each matches last step's
+/// plan, it goes straight into its lane, and only the ones the batches do not finish (solved
+/// alone, or bouncing: restitution runs on the constraint) are also written to the constraint
+/// array: the pyramid's 15 000 constraints are 4.4 MB, and not writing them takes 3.5 % off its
+/// step. When a constraint does not match, the plan is made anew, and the constraints kept only
+/// in lanes are written out first.
 #[derive(Debug, Default)]
 pub(crate) struct ContactRows {
     /// The step's constraints in order, `count` of them. An entry of a constraint kept only in
@@ -105,7 +105,8 @@ pub(crate) struct ContactRows {
     levels: Levels,
     keys: Vec<ContactKey>,
     plan: ContactPlan,
-    /// By constraint: whether its batch stored its impulses in its contact ([`ContactRows::finish`]).
+    /// By constraint: whether its batch stored its impulses in its contact
+    /// ([`ContactRows::finish`]).
     stored: Vec<bool>,
     /// How many steps reused the plan (for the test that checks the reuse).
     #[cfg(test)]

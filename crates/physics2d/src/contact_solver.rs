@@ -10,7 +10,8 @@
 //!
 //! `contact_batches.rs` runs the same warm start and rows for several constraints at a time,
 //! one per SIMD lane, operation for operation: a change to the arithmetic here must be made
-//! there too (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
+//! there too (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails
+//! until it is).
 
 use glam::DVec2;
 
