@@ -203,8 +203,10 @@ impl BatchBodies {
 }
 
 /// The front halves of the states, column by column: `[v.x, v.y, w, dp.x]`, lane k from
-/// `states[k]`. With four lanes, each state's half is one load (`BodyState` is laid out so)
-/// and the columns a transpose; a store writes the half back whole ([`rows`]).
+/// `states[k]`. With four lanes the columns are a transpose of the halves (`BodyState` is
+/// laid out in them); a store writes the front half's four numbers back ([`rows`]). (The
+/// compiler still loads and stores them one by one; this measured 4 % faster on the pyramid
+/// than gathering each number across the lanes, with 2 % more instructions.)
 #[inline(always)]
 fn front(states: [&BodyState; WIDTH]) -> [Wide; 4] {
     columns(states.map(|s| [s.v.x, s.v.y, s.w, s.dp.x]))

@@ -17,7 +17,7 @@ use crate::world::World;
 
 /// The hot per-body state the solver iterates over. Positions are deltas since the step began,
 /// so constraints compare small numbers however far the world is from the origin. One cache
-/// line, in two halves the lanes load and store whole (`lanes::front` and `lanes::back`).
+/// line, in the two halves of four numbers the lanes gather (`lanes::front` and `lanes::back`).
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub(crate) struct BodyState {
