@@ -14,7 +14,7 @@ use glam::DVec2;
 
 use crate::contact::Contact;
 use crate::contact_solver::{ConstraintPoint, ContactConstraint};
-use crate::lanes::{BatchBodies, LaneSlot, WIDTH, Wide, apply_impulse, clamp};
+use crate::lanes::{BatchBodies, LaneSlot, Members, WIDTH, Wide, apply_impulse, clamp};
 use crate::levels::Levels;
 use crate::softness::Softness;
 use crate::solver::{BodyState, StepContext};
@@ -474,21 +474,17 @@ impl ContactRows {
         };
         for members in levels.each() {
             // The constraints waiting for a full batch, by point count.
-            let mut waiting = [[0; WIDTH]; 2];
-            let mut len = [0; 2];
+            let mut waiting = [Members::default(); 2];
             for &i in members {
                 let n = constraints[i as usize].count - 1;
-                waiting[n][len[n]] = i;
-                len[n] += 1;
-                if len[n] == WIDTH {
-                    batch(n == 1, &waiting[n]);
-                    len[n] = 0;
+                if let Some(full) = waiting[n].add(i) {
+                    batch(n == 1, full.slots());
                 }
             }
             // The level's last, short batches (a constraint alone is solved alone).
-            for n in 0..2 {
-                if len[n] > 0 {
-                    batch(n == 1, &waiting[n][..len[n]]);
+            for (n, rest) in waiting.iter().enumerate() {
+                if !rest.slots().is_empty() {
+                    batch(n == 1, rest.slots());
                 }
             }
         }

@@ -44,6 +44,27 @@ impl LaneSlot {
     }
 }
 
+/// A batch being formed: up to [`WIDTH`] constraints (their slots) of one level.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Members {
+    slots: [u32; WIDTH],
+    len: usize,
+}
+
+impl Members {
+    /// Adds constraint `slot`; once the batch is full, returns it and starts an empty one.
+    pub(crate) fn add(&mut self, slot: u32) -> Option<Members> {
+        self.slots[self.len] = slot;
+        self.len += 1;
+        (self.len == WIDTH).then(|| std::mem::take(self))
+    }
+
+    /// The constraints so far.
+    pub(crate) fn slots(&self) -> &[u32] {
+        &self.slots[..self.len]
+    }
+}
+
 /// The lanes `[f(0), f(1), ...]`.
 #[cfg(not(target_feature = "avx"))]
 #[inline(always)]

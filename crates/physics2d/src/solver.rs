@@ -9,7 +9,7 @@ use crate::contact_batches::ContactRows;
 use crate::joint::{
     BodyFrame, JointKind, JointRecord, NO_BODY, PointBatch, PointRow, RevoluteJoint, ServoBatch,
 };
-use crate::lanes::{LaneSlot, WIDTH};
+use crate::lanes::{LaneSlot, Members, WIDTH};
 use crate::levels::Levels;
 use crate::math::Rot;
 use crate::softness::Softness;
@@ -196,12 +196,8 @@ impl JointPlan {
                     RowKind::Servo => 0,
                     RowKind::Plain => 1,
                 };
-                let batch = &mut waiting[w];
-                batch.slots[batch.len] = slot;
-                batch.len += 1;
-                if batch.len == WIDTH {
-                    self.batch(w == 0, *batch);
-                    *batch = Members::default();
+                if let Some(full) = waiting[w].add(slot) {
+                    self.batch(w == 0, full);
                 }
             }
             // The level's last, short batches; a joint alone is solved alone.
@@ -245,19 +241,6 @@ impl JointPlan {
                 Place::Point(lane)
             };
         }
-    }
-}
-
-/// Up to [`WIDTH`] joints' slots, solved side by side.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Members {
-    slots: [u32; WIDTH],
-    len: usize,
-}
-
-impl Members {
-    fn slots(&self) -> &[u32] {
-        &self.slots[..self.len]
     }
 }
 
@@ -380,9 +363,9 @@ impl JointRows {
     /// Packs the plan's batches and point rows from the prepared joints.
     fn pack(&mut self, joints: &[JointRecord], fixed: &[bool]) {
         // The body slots of each joint of a batch, lane by lane (lanes past it unused).
-        let bodies = |slots: &[u32]| {
+        let bodies = |m: &Members| {
             let mut bodies = [[0; 2]; WIDTH];
-            for (b, &j) in bodies.iter_mut().zip(slots) {
+            for (b, &j) in bodies.iter_mut().zip(m.slots()) {
                 let r = &joints[j as usize];
                 *b = [r.body_a, r.body_b];
             }
@@ -393,13 +376,13 @@ impl JointRows {
         self.servo_batches.extend(
             plan.servo_batches
                 .iter()
-                .map(|m| ServoBatch::empty(m.slots(), &bodies(m.slots())[..m.len], fixed)),
+                .map(|&m| ServoBatch::empty(m, &bodies(&m)[..m.slots().len()], fixed)),
         );
         self.point_batches.clear();
         self.point_batches.extend(
             plan.point_batches
                 .iter()
-                .map(|m| PointBatch::empty(m.slots(), &bodies(m.slots())[..m.len], fixed)),
+                .map(|&m| PointBatch::empty(m, &bodies(&m)[..m.slots().len()], fixed)),
         );
         self.points.clear();
         self.points.resize(plan.singles.len(), PointRow::default());

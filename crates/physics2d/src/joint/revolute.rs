@@ -24,7 +24,7 @@
 use glam::DVec2;
 
 use crate::body::Body;
-use crate::lanes::{BatchBodies, Gathered, WIDTH, Wide, apply_impulse, clamp, rotate};
+use crate::lanes::{BatchBodies, Gathered, Members, Wide, apply_impulse, clamp, rotate};
 
 use crate::math::{Rot, cross, cross_sv, solve22};
 use crate::softness::Softness;
@@ -398,7 +398,7 @@ fn point_constraint(
     sb.w = wb;
 }
 
-/// The point constraint of up to [`WIDTH`] revolute joints side by side, one per f64 lane (lane
+/// The point constraint of up to `WIDTH` revolute joints side by side, one per f64 lane (lane
 /// k from joint k): [`ServoBatch`]'s last rows, operation for operation the scalar
 /// `point_constraint` and warm start (see `levels` for why joints that share no moving body give
 /// bit for bit the results of solving them one after the other).
@@ -522,29 +522,25 @@ impl PointLanes {
     }
 }
 
-/// Up to [`WIDTH`] plain revolute joints ([`RevoluteJoint::is_plain`]: the point rows alone)
+/// Up to `WIDTH` plain revolute joints ([`RevoluteJoint::is_plain`]: the point rows alone)
 /// side by side:
 /// [`PointRow`]'s warm start and solve in one lane each, operation for operation (the grid's
 /// and the chains' joints).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct PointBatch {
-    /// The joints' slots (lanes past `len` repeat lane 0's and hold zeros).
-    joints: [u32; WIDTH],
-    /// How many lanes hold a joint.
-    len: usize,
+    /// The joints' slots, lane by lane.
+    joints: Members,
     point: PointLanes,
     /// The warm start's angular impulse (N m s), as [`PointRow`]'s.
     axial: Wide,
 }
 
 impl PointBatch {
-    /// The batch of joints `joints` (slots, 1 to [`WIDTH`]) between bodies `bodies` (slots, A
-    /// then B, per joint), with its lanes to be filled by [`PointBatch::set_lane`]; `fixed` as
-    /// for `Levels::sort`.
-    pub(crate) fn empty(joints: &[u32], bodies: &[[u32; 2]], fixed: &[bool]) -> PointBatch {
+    /// The batch of joints `joints` between bodies `bodies` (slots, A then B, per joint), with
+    /// its lanes to be filled by [`PointBatch::set_lane`]; `fixed` as for `Levels::sort`.
+    pub(crate) fn empty(joints: Members, bodies: &[[u32; 2]], fixed: &[bool]) -> PointBatch {
         PointBatch {
-            joints: std::array::from_fn(|k| joints.get(k).copied().unwrap_or(joints[0])),
-            len: joints.len(),
+            joints,
             point: PointLanes::empty(bodies, fixed),
             axial: Wide::ZERO,
         }
@@ -564,7 +560,7 @@ impl PointBatch {
 
     /// The joints' slots, lane by lane.
     pub(crate) fn joints(&self) -> &[u32] {
-        &self.joints[..self.len]
+        self.joints.slots()
     }
 
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
@@ -577,14 +573,12 @@ impl PointBatch {
     }
 }
 
-/// Up to [`WIDTH`] revolute joints with a servo and limits (and no motor) side by side: the scalar
+/// Up to `WIDTH` revolute joints with a servo and limits (and no motor) side by side: the scalar
 /// [`RevoluteJoint`] rows (servo, limits, point) operation for operation.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ServoBatch {
-    /// The joints' slots (lanes past `len` repeat lane 0's and hold zeros).
-    joints: [u32; WIDTH],
-    /// How many lanes hold a joint.
-    len: usize,
+    /// The joints' slots, lane by lane.
+    joints: Members,
     point: PointLanes,
     delta_angle: Wide,
     axial_mass: Wide,
@@ -613,14 +607,12 @@ impl RevoluteJoint {
 }
 
 impl ServoBatch {
-    /// The batch of joints `joints` (slots, 1 to [`WIDTH`]) between bodies `bodies` (slots, A
-    /// then B, per joint), with its lanes to be filled by [`ServoBatch::set_lane`]; `fixed` as
-    /// for `Levels::sort`.
-    pub(crate) fn empty(joints: &[u32], bodies: &[[u32; 2]], fixed: &[bool]) -> ServoBatch {
+    /// The batch of joints `joints` between bodies `bodies` (slots, A then B, per joint), with
+    /// its lanes to be filled by [`ServoBatch::set_lane`]; `fixed` as for `Levels::sort`.
+    pub(crate) fn empty(joints: Members, bodies: &[[u32; 2]], fixed: &[bool]) -> ServoBatch {
         let zero = Wide::ZERO;
         ServoBatch {
-            joints: std::array::from_fn(|k| joints.get(k).copied().unwrap_or(joints[0])),
-            len: joints.len(),
+            joints,
             point: PointLanes::empty(bodies, fixed),
             delta_angle: zero,
             axial_mass: zero,
@@ -666,7 +658,7 @@ impl ServoBatch {
 
     /// The joints' slots, lane by lane.
     pub(crate) fn joints(&self) -> &[u32] {
-        &self.joints[..self.len]
+        self.joints.slots()
     }
 
     /// Writes lane `k`'s impulses back into its joint.
