@@ -91,10 +91,9 @@ struct ContactPlan {
 /// in lanes are written out first.
 #[derive(Debug, Default)]
 pub(crate) struct ContactRows {
-    /// The step's constraints in order, `count` of them. An entry of a constraint kept only in
-    /// its lane, and the entries past `count`, are from an earlier step and never read.
+    /// The step's constraints in order, as many as `keys`. An entry of a constraint kept only
+    /// in its lane, and the entries past the step's, are from an earlier step and never read.
     constraints: Vec<ContactConstraint>,
-    count: usize,
     /// Whether the step's constraints are scheduled by level and batched (else solved in
     /// order).
     batching: bool,
@@ -334,7 +333,6 @@ impl<const N: usize> ContactBatch<N> {
 impl ContactRows {
     /// Starts a step's constraints: batched (by level) when `batching`, else in order.
     pub(crate) fn begin(&mut self, batching: bool) {
-        self.count = 0;
         self.keys.clear();
         self.batching = batching;
         self.on_plan = batching && !self.plan.keys.is_empty();
@@ -344,8 +342,7 @@ impl ContactRows {
     /// constraints match it (its bodies and point count), and into the constraint array if it
     /// is solved alone, bounces or does not match.
     pub(crate) fn push(&mut self, c: ContactConstraint) {
-        let n = self.count;
-        self.count += 1;
+        let n = self.keys.len();
         let key = [c.body_a, c.body_b, c.count as u32];
         self.keys.push(key);
         if self.on_plan && self.plan.keys.get(n) == Some(&key) {
@@ -407,7 +404,7 @@ impl ContactRows {
     /// keys or the fixed bodies changed since the last step; otherwise [`ContactRows::push`]
     /// has refilled the batches.
     pub(crate) fn schedule(&mut self, fixed: &[bool]) {
-        let count = self.count;
+        let count = self.keys.len();
         if self.on_plan && count == self.plan.keys.len() && fixed == self.plan.fixed.as_slice() {
             #[cfg(test)]
             {
@@ -435,7 +432,6 @@ impl ContactRows {
     fn make(&mut self, fixed: &[bool]) {
         let ContactRows {
             constraints,
-            count,
             ones,
             twos,
             levels,
@@ -443,7 +439,7 @@ impl ContactRows {
             plan,
             ..
         } = self;
-        let constraints = &constraints[..*count];
+        let constraints = &constraints[..keys.len()];
         plan.keys.clone_from(keys);
         plan.fixed.clear();
         plan.fixed.extend_from_slice(fixed);
@@ -551,14 +547,14 @@ impl ContactRows {
         contacts: &mut [Contact],
     ) {
         self.stored.clear();
-        self.stored.resize(self.count, false);
+        self.stored.resize(self.keys.len(), false);
         for p in &self.ones {
             p.unpack(&mut self.constraints, contacts, &mut self.stored);
         }
         for p in &self.twos {
             p.unpack(&mut self.constraints, contacts, &mut self.stored);
         }
-        let constraints = &mut self.constraints[..self.count];
+        let constraints = &mut self.constraints[..self.keys.len()];
         for (c, _) in constraints
             .iter_mut()
             .zip(&self.stored)
