@@ -174,11 +174,14 @@ impl<const N: usize> ContactBatch<N> {
         self.bounces[k] = c.restitution != 0.0;
     }
 
-    /// Lane `k`'s constraint as [`ContactBatch::set_lane`] filled it (the lanes hold all of it
-    /// but the normal velocity at prepare, which only restitution reads, and a lane that
-    /// bounces keeps its constraint anyway: see [`ContactRows::push`]).
-    fn constraint(&self, k: usize) -> ContactConstraint {
-        debug_assert!(!self.bounces[k]);
+    /// Lane `k`'s constraint as [`ContactBatch::set_lane`] filled it, if it lives only in its
+    /// lane (it does not bounce: a constraint that bounces is kept in the constraint array too,
+    /// see [`ContactRows::push`]). The lanes hold all of it but the normal velocity at prepare,
+    /// which only restitution reads.
+    fn lane_only(&self, k: usize) -> Option<ContactConstraint> {
+        if self.bounces[k] {
+            return None;
+        }
         let lane = |v: Wide| v.to_array()[k];
         let mut points = [ConstraintPoint::default(); 2];
         for (cp, p) in points.iter_mut().zip(&self.points) {
@@ -197,7 +200,7 @@ impl<const N: usize> ContactBatch<N> {
         let ([body_a, body_b], moves) = self.bodies.lane(k);
         let [bias_rate, mass_scale, impulse_scale] = self.softness.map(lane);
         let [inv_mass_a, inv_i_a, inv_mass_b, inv_i_b] = self.masses.map(lane);
-        ContactConstraint {
+        Some(ContactConstraint {
             contact: self.contacts[k],
             body_a,
             body_b,
@@ -216,7 +219,7 @@ impl<const N: usize> ContactBatch<N> {
             count: N,
             points,
             moves,
-        }
+        })
     }
 
     /// Writes the accumulated impulses of each lane back: into the constraint when it bounces
@@ -379,21 +382,17 @@ impl ContactRows {
             let Some((p, k)) = slot.get() else {
                 continue;
             };
-            let bounces = if self.keys[i][2] == 1 {
-                self.ones[p].bounces[k]
+            let lane_only = if self.keys[i][2] == 1 {
+                self.ones[p].lane_only(k)
             } else {
-                self.twos[p].bounces[k]
+                self.twos[p].lane_only(k)
             };
-            if !bounces {
+            if let Some(c) = lane_only {
                 #[cfg(test)]
                 {
                     self.written_out += 1;
                 }
-                self.constraints[i] = if self.keys[i][2] == 1 {
-                    self.ones[p].constraint(k)
-                } else {
-                    self.twos[p].constraint(k)
-                };
+                self.constraints[i] = c;
             }
         }
     }
