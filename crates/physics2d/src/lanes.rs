@@ -164,7 +164,7 @@ impl BatchBodies {
 
     /// The lanes' bodies' states, A then B.
     #[inline(always)]
-    pub(crate) fn states<'a>(
+    fn states<'a>(
         &self,
         states: &'a [BodyState],
     ) -> ([&'a BodyState; WIDTH], [&'a BodyState; WIDTH]) {
