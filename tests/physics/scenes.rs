@@ -97,6 +97,39 @@ fn pyramid_of_base_20_stands() {
     assert!(creep < 0.01, "a box moved {creep} m: the pyramid creeps");
 }
 
+/// The deepest overlap (m) of a base-50 pyramid settling for 3 s at 60 Hz x 4 (the benchmark's
+/// step), built left to right, or mirrored (built right to left).
+fn pyramid_depth(mirrored: bool) -> f64 {
+    let mut scene = samples::Scene::default();
+    scene.box_ground(0.0, 40.0, 0.6);
+    scene.pyramid(DVec2::ZERO, 50, 0.5, 0.0);
+    if mirrored {
+        for b in &mut scene.bodies {
+            b.position.x = -b.position.x;
+        }
+    }
+    let mut w = world();
+    scene.build(&mut w).expect("pyramid");
+    let mut deepest: f64 = 0.0;
+    run(&mut w, DT, 3.0, |w| {
+        deepest = deepest.max(w.max_penetration())
+    });
+    deepest
+}
+
+/// A pyramid settles as deep whichever way it was built. (With a two-point manifold's points
+/// solved one after the other, it settled 15 % deeper built left to right: the points' order
+/// leaned every box the same way.)
+#[test]
+fn a_pyramid_settles_the_same_built_either_way() {
+    let (forward, mirrored) = (pyramid_depth(false), pyramid_depth(true));
+    eprintln!("base-50 pyramid: deepest overlap {forward:.5} m, mirrored {mirrored:.5} m");
+    assert!(
+        (forward - mirrored).abs() < 0.01 * forward.max(mirrored),
+        "{forward} m deep, mirrored {mirrored} m"
+    );
+}
+
 #[test]
 fn heavy_box_does_not_crush_small_ones() {
     let mut w = world();

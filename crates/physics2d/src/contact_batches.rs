@@ -13,7 +13,7 @@
 use glam::DVec2;
 
 use crate::contact::Contact;
-use crate::contact_solver::{ConstraintPoint, ContactConstraint};
+use crate::contact_solver::{ConstraintPoint, ContactConstraint, pair_impulses};
 use crate::lanes::{BatchBodies, LaneSlot, Members, WIDTH, Wide, apply_impulse, clamp};
 use crate::levels::Levels;
 use crate::softness::Softness;
@@ -51,6 +51,10 @@ pub(crate) struct ContactBatch<const N: usize> {
     softness: [Wide; 3],
     /// `[ma, ia, mb, ib]`: inverse masses (1/kg) and inertias (1/(kg m^2)).
     masses: [Wide; 4],
+    /// Two points: `ContactConstraint::pair` (1/kg); idle lanes hold `[1, 1, 0]`.
+    pair: [Wide; 3],
+    /// Two points: 1 where `ContactConstraint::block` holds, else 0; idle lanes hold 1.
+    block: Wide,
     points: [BatchPoint; N],
 }
 
@@ -135,6 +139,8 @@ impl<const N: usize> ContactBatch<N> {
             friction: zero,
             softness: [zero; 3],
             masses: [zero; 4],
+            pair: [Wide::ONE, Wide::ONE, zero],
+            block: Wide::ONE,
             points: [BatchPoint::default(); N],
         };
         for k in 0..members.len() {
@@ -170,6 +176,10 @@ impl<const N: usize> ContactBatch<N> {
         for (lane, m) in self.masses.iter_mut().zip(masses) {
             set(lane, m);
         }
+        for (lane, k) in self.pair.iter_mut().zip(c.pair) {
+            set(lane, k);
+        }
+        set(&mut self.block, if c.block { 1.0 } else { 0.0 });
         self.contacts[k] = c.contact;
         self.bounces[k] = c.restitution != 0.0;
     }
@@ -218,6 +228,8 @@ impl<const N: usize> ContactBatch<N> {
             inv_i_b,
             count: N,
             points,
+            pair: self.pair.map(lane),
+            block: lane(self.block) > 0.0,
             moves,
         })
     }
@@ -280,32 +292,64 @@ impl<const N: usize> ContactBatch<N> {
         let inv_h = Wide::splat(ctx.inv_h);
         let [bias_rate, soft_mass, soft_impulse] = self.softness;
         let min_bias = Wide::splat(-ctx.max_push_speed);
-        for cp in &mut self.points {
+        // A point's normal row at velocities `v`: whether it is speculative, its separation (m)
+        // and its normal velocity (m/s).
+        let row = |cp: &BatchPoint, v: &[Wide; 6]| {
             let [rax, ray] = cp.anchor_a;
             let [rbx, rby] = cp.anchor_b;
             // d = dp + (dq_b r_b - dq_a r_a), s = d . n + base
             let dx = dpx + ((qbc * rbx - qbs * rby) - (qac * rax - qas * ray));
             let dy = dpy + ((qbs * rbx + qbc * rby) - (qas * rax + qac * ray));
             let s = (dx * nx + dy * ny) + cp.base_separation;
-            let speculative = s.simd_gt(zero);
-            let [vax, vay, wa, vbx, vby, wb] = v;
+            let [vax, vay, wa, vbx, vby, wb] = *v;
             let dvx = (vbx + -wb * rby) - (vax + -wa * ray);
             let dvy = (vby + wb * rbx) - (vay + wa * rax);
-            let vn = dvx * nx + dvy * ny;
-            let impulse = if USE_BIAS {
-                let soft_bias = (bias_rate * s).fast_max(min_bias);
-                let bias = speculative.select(s * inv_h, soft_bias);
-                let mass_scale = speculative.select(one, soft_mass);
-                let impulse_scale = speculative.select(zero, soft_impulse);
-                -cp.normal_mass * mass_scale * (vn + bias) - impulse_scale * cp.normal_impulse
+            (s.simd_gt(zero), s, dvx * nx + dvy * ny)
+        };
+        let mut new = [zero; 2];
+        if let [p1, p2] = &self.points[..] {
+            // Both points' rows at the same velocities, then both impulses at once.
+            let mut error = [zero; 2];
+            let mut scale = [one; 2];
+            for (i, cp) in [p1, p2].into_iter().enumerate() {
+                let (speculative, s, vn) = row(cp, &v);
+                let bias = if USE_BIAS {
+                    scale[i] = speculative.select(one, soft_mass);
+                    speculative.select(s * inv_h, (bias_rate * s).fast_max(min_bias))
+                } else {
+                    speculative.select(s * inv_h, zero)
+                };
+                error[i] = vn + bias;
+            }
+            new = pair_impulses(
+                error,
+                scale,
+                [p1.normal_impulse, p2.normal_impulse],
+                [p1.normal_mass, p2.normal_mass],
+                self.pair,
+                self.block.simd_gt(zero),
+            );
+        }
+        for (i, cp) in self.points.iter_mut().enumerate() {
+            let new = if N == 2 {
+                new[i]
             } else {
-                // Mass scale 1 and impulse scale 0 either way: the scalar
-                // `-m * 1 * (vn + bias) - 0 * impulse` is exactly `-m * (vn + bias)` (the
-                // accumulated impulse is finite and not negative).
-                let bias = speculative.select(s * inv_h, zero);
-                -cp.normal_mass * (vn + bias)
+                let (speculative, s, vn) = row(cp, &v);
+                let impulse = if USE_BIAS {
+                    let soft_bias = (bias_rate * s).fast_max(min_bias);
+                    let bias = speculative.select(s * inv_h, soft_bias);
+                    let mass_scale = speculative.select(one, soft_mass);
+                    let impulse_scale = speculative.select(zero, soft_impulse);
+                    -cp.normal_mass * mass_scale * (vn + bias) - impulse_scale * cp.normal_impulse
+                } else {
+                    // Mass scale 1 and impulse scale 0 either way: the scalar
+                    // `-m * 1 * (vn + bias) - 0 * impulse` is exactly `-m * (vn + bias)` (the
+                    // accumulated impulse is finite and not negative).
+                    let bias = speculative.select(s * inv_h, zero);
+                    -cp.normal_mass * (vn + bias)
+                };
+                (cp.normal_impulse + impulse).fast_max(zero)
             };
-            let new = (cp.normal_impulse + impulse).fast_max(zero);
             let impulse = new - cp.normal_impulse;
             cp.normal_impulse = new;
             cp.max_normal_impulse = cp.max_normal_impulse.fast_max(impulse);

@@ -8,6 +8,13 @@
 //! `friction * normal impulse`. The relax pass repeats the rows without bias; restitution
 //! runs once after the sub-steps for points that approached faster than the threshold.
 //!
+//! The two normal rows of a two-point manifold are solved together ([`pair_impulses`]), as
+//! rapier2d and Box2D v2.4 do (Box2D v3 solves them one after the other). One after the other,
+//! the first point of a box resting on a box pushes before the second sees it, and the order of
+//! the points leans every stack the same way: the base-100 pyramid settled 0.0257 m deep in
+//! one orientation and 0.0226 m mirrored. Together, both orientations settle 0.0223 m deep
+//! (BENCHMARKS.md).
+//!
 //! `contact_batches.rs` runs the same warm start and rows for several constraints at a time,
 //! one per SIMD lane, operation for operation: a change to the arithmetic here must be made
 //! there too (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails
@@ -17,6 +24,7 @@ use glam::DVec2;
 
 use crate::body::{Body, BodyType};
 use crate::contact::Contact;
+use crate::lanes::Real;
 use crate::math::{cross, cross_sv, right_perp};
 use crate::softness::Softness;
 use crate::solver::{BodyState, StepContext, state_pair};
@@ -51,6 +59,12 @@ pub(crate) struct ContactConstraint {
     pub inv_i_b: f64,
     pub count: usize,
     pub points: [ConstraintPoint; 2],
+    /// For two points: the normal rows' matrix `K = J M^-1 J^T` (1/kg) as
+    /// `[k11, k22, k12]`; zeros for one point.
+    pub pair: [f64; 3],
+    /// For two points: whether `K` is well enough conditioned to solve them together
+    /// (`det K > 0.01 k11 k22`, rapier2d's test); else they are solved one after the other.
+    pub block: bool,
     /// Whether A and B move (are not static): only those velocities are written back.
     pub moves: [bool; 2],
 }
@@ -97,13 +111,17 @@ impl ContactConstraint {
             ctx.contact_softness
         };
         let mut points = [ConstraintPoint::default(); 2];
-        for (cp, mp) in points.iter_mut().zip(m.points()) {
+        let mut normal_arms = [(0.0, 0.0); 2];
+        let mut pair = [0.0; 3];
+        for (i, (cp, mp)) in points.iter_mut().zip(m.points()).enumerate() {
             let ra = mp.point - a.center;
             let rb = mp.point - b.center;
             let rna = cross(ra, normal);
             let rnb = cross(rb, normal);
             let k_normal =
                 a.inv_mass + b.inv_mass + a.inv_inertia * rna * rna + b.inv_inertia * rnb * rnb;
+            normal_arms[i] = (rna, rnb);
+            pair[i] = k_normal;
             let rta = cross(ra, tangent);
             let rtb = cross(rb, tangent);
             let k_tangent =
@@ -127,6 +145,14 @@ impl ContactConstraint {
                 relative_velocity: normal.dot(vrb - vra),
             };
         }
+        let [(r1a, r1b), (r2a, r2b)] = normal_arms;
+        pair[2] = if m.count == 2 {
+            a.inv_mass + b.inv_mass + a.inv_inertia * r1a * r2a + b.inv_inertia * r1b * r2b
+        } else {
+            0.0
+        };
+        let [k11, k22, k12] = pair;
+        let block = m.count == 2 && k11 * k22 - k12 * k12 > 0.01 * k11 * k22;
         ContactConstraint {
             contact: index,
             body_a: c.body_a,
@@ -141,6 +167,8 @@ impl ContactConstraint {
             inv_i_b: b.inv_inertia,
             count: m.count,
             points,
+            pair,
+            block,
             moves: [!a.is_static, !b.is_static],
         }
     }
@@ -186,14 +214,17 @@ impl ContactConstraint {
         let tangent = right_perp(normal);
         let (mut va, mut wa, mut vb, mut wb) = (sa.v, sa.w, sb.v, sb.w);
         let dp = sb.dp - sa.dp;
-        for cp in &mut self.points[..self.count] {
+        let (qa, qb) = (sa.dq, sb.dq);
+        let soft = self.softness;
+        // A point's normal row at velocities `(va, wa, vb, wb)`: its velocity error with bias
+        // (m/s), and its mass and impulse scales.
+        let row = |cp: &ConstraintPoint, va: DVec2, wa: f64, vb: DVec2, wb: f64| {
             let (ra, rb) = (cp.anchor_a, cp.anchor_b);
-            let d = dp + (sb.dq.rotate(rb) - sa.dq.rotate(ra));
+            let d = dp + (qb.rotate(rb) - qa.rotate(ra));
             let s = d.dot(normal) + cp.base_separation;
             let (bias, mass_scale, impulse_scale) = if s > 0.0 {
                 (s * ctx.inv_h, 1.0, 0.0)
             } else if use_bias {
-                let soft = self.softness;
                 (
                     (soft.bias_rate * s).max(-ctx.max_push_speed),
                     soft.mass_scale,
@@ -203,10 +234,32 @@ impl ContactConstraint {
                 (0.0, 1.0, 0.0)
             };
             let dv = (vb + cross_sv(wb, rb)) - (va + cross_sv(wa, ra));
-            let vn = dv.dot(normal);
-            let impulse =
-                -cp.normal_mass * mass_scale * (vn + bias) - impulse_scale * cp.normal_impulse;
-            let new = (cp.normal_impulse + impulse).max(0.0);
+            (dv.dot(normal) + bias, mass_scale, impulse_scale)
+        };
+        let mut new = [0.0; 2];
+        if self.count == 2 {
+            // Both points' rows at the same velocities, then both impulses at once.
+            let [p1, p2] = &self.points;
+            let (e1, s1, _) = row(p1, va, wa, vb, wb);
+            let (e2, s2, _) = row(p2, va, wa, vb, wb);
+            new = pair_impulses(
+                [e1, e2],
+                [s1, s2],
+                [p1.normal_impulse, p2.normal_impulse],
+                [p1.normal_mass, p2.normal_mass],
+                self.pair,
+                self.block,
+            );
+        }
+        for (i, cp) in self.points[..self.count].iter_mut().enumerate() {
+            let new = if self.count == 2 {
+                new[i]
+            } else {
+                let (error, mass_scale, impulse_scale) = row(cp, va, wa, vb, wb);
+                let impulse =
+                    -cp.normal_mass * mass_scale * error - impulse_scale * cp.normal_impulse;
+                (cp.normal_impulse + impulse).max(0.0)
+            };
             let impulse = new - cp.normal_impulse;
             cp.normal_impulse = new;
             cp.max_normal_impulse = cp.max_normal_impulse.max(impulse);
@@ -216,9 +269,9 @@ impl ContactConstraint {
             if impulse != 0.0 {
                 let p = impulse * normal;
                 va -= ma * p;
-                wa -= ia * cross(ra, p);
+                wa -= ia * cross(cp.anchor_a, p);
                 vb += mb * p;
-                wb += ib * cross(rb, p);
+                wb += ib * cross(cp.anchor_b, p);
             }
         }
         for cp in &mut self.points[..self.count] {
@@ -272,6 +325,209 @@ impl ContactConstraint {
         for (mp, cp) in m.points.iter_mut().zip(&self.points[..self.count]) {
             mp.normal_impulse = cp.normal_impulse;
             mp.tangent_impulse = cp.tangent_impulse;
+        }
+    }
+}
+
+/// The normal impulses (N s) of a two-point constraint with both rows solved together: the
+/// soft step's 2x2 mixed complementarity problem, `0 <= x` complementary to `K' x + b >= 0`,
+/// solved exactly by trying its four cases in turn (both points push; only the first; only
+/// the second; neither), as rapier2d's block solver does.
+///
+/// Per point: `dvel` is the normal velocity error with bias (m/s), `scale` the row's mass scale
+/// (1 for a rigid row, `Softness::mass_scale` for a soft one), `prev` the accumulated impulse
+/// (N s), `mass` the normal mass `1 / k_ii` (kg); `pair` is `[k11, k22, k12]` (1/kg). With
+/// `b = dvel - K prev` and `K'` = `K` with its diagonal divided by the scales, one point alone
+/// gives `x_i = -scale_i mass_i b_i`, the one-point soft row's impulse; both give
+/// `x = -K'^-1 b`, here with each row multiplied through by its scale so that no scale is
+/// divided by. Where `block` does not hold (`K` nearly singular), the rows are solved one after
+/// the other, the second seeing the first's impulse through `k12`.
+#[inline(always)]
+pub(crate) fn pair_impulses<T: Real>(
+    dvel: [T; 2],
+    scale: [T; 2],
+    prev: [T; 2],
+    mass: [T; 2],
+    pair: [T; 3],
+    block: T::Mask,
+) -> [T; 2] {
+    let [k11, k22, k12] = pair;
+    let b1 = dvel[0] - k11 * prev[0] - k12 * prev[1];
+    let b2 = dvel[1] - k12 * prev[0] - k22 * prev[1];
+    // Both push: (s1 k12, k22 / s2 ...) multiplied through, det = k11 k22 - s1 s2 k12^2.
+    let inv_det = T::ONE / (k11 * k22 - (scale[0] * scale[1]) * (k12 * k12));
+    let both = [
+        -(scale[0] * (k22 * b1 - scale[1] * (k12 * b2))) * inv_det,
+        -(scale[1] * (k11 * b2 - scale[0] * (k12 * b1))) * inv_det,
+    ];
+    let first = -(scale[0] * mass[0]) * b1;
+    let second = -(scale[1] * mass[1]) * b2;
+    let use_both = both[0].at_least_zero() & both[1].at_least_zero();
+    let use_first = first.at_least_zero() & (b2 + k12 * first).at_least_zero();
+    let use_second = second.at_least_zero() & (b1 + k12 * second).at_least_zero();
+    let use_neither = b1.at_least_zero() & b2.at_least_zero();
+    // The first case that holds, in order; none holding (round-off) keeps the impulses.
+    let zero = T::ZERO;
+    let together = [
+        T::pick(
+            use_both,
+            both[0],
+            T::pick(
+                use_first,
+                first,
+                T::pick(use_second | use_neither, zero, prev[0]),
+            ),
+        ),
+        T::pick(
+            use_both,
+            both[1],
+            T::pick(
+                use_first,
+                zero,
+                T::pick(use_second, second, T::pick(use_neither, zero, prev[1])),
+            ),
+        ),
+    ];
+    if T::all(block) {
+        return together;
+    }
+    let x1 = (scale[0] * (prev[0] - mass[0] * dvel[0])).max_zero();
+    let dvel2 = dvel[1] + k12 * (x1 - prev[0]);
+    let x2 = (scale[1] * (prev[1] - mass[1] * dvel2)).max_zero();
+    [
+        T::pick(block, together[0], x1),
+        T::pick(block, together[1], x2),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::pair_impulses;
+    use crate::lanes::{WIDTH, Wide};
+
+    /// A two-point contact's numbers: body masses and lever arms give `K`; the rest is drawn.
+    #[derive(Clone, Copy, Debug)]
+    struct Case {
+        dvel: [f64; 2],
+        scale: [f64; 2],
+        prev: [f64; 2],
+        mass: [f64; 2],
+        pair: [f64; 3],
+        block: bool,
+    }
+
+    fn case() -> impl Strategy<Value = Case> {
+        (
+            (0.1f64..10.0, 0.0f64..5.0, 0.0f64..10.0, 0.0f64..5.0),
+            [-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0],
+            [-3.0f64..3.0, -3.0f64..3.0],
+            [0.05f64..=1.0, 0.05f64..=1.0],
+            [0.0f64..5.0, 0.0f64..5.0],
+        )
+            .prop_map(
+                |((ma, ia, mb, ib), [r1a, r1b, r2a, r2b], dvel, scale, prev)| {
+                    let k11 = ma + mb + ia * r1a * r1a + ib * r1b * r1b;
+                    let k22 = ma + mb + ia * r2a * r2a + ib * r2b * r2b;
+                    let k12 = ma + mb + ia * r1a * r2a + ib * r1b * r2b;
+                    Case {
+                        dvel,
+                        scale,
+                        prev,
+                        mass: [1.0 / k11, 1.0 / k22],
+                        pair: [k11, k22, k12],
+                        block: k11 * k22 - k12 * k12 > 0.01 * k11 * k22,
+                    }
+                },
+            )
+    }
+
+    fn solve(c: &Case) -> [f64; 2] {
+        pair_impulses(c.dvel, c.scale, c.prev, c.mass, c.pair, c.block)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+
+        /// Solved together, the impulses push only (`x >= 0`), leave no point approaching
+        /// (`w >= 0`, the soft rows' velocity error after the impulses) and push only where
+        /// the point would otherwise approach (`x w = 0`).
+        #[test]
+        fn the_pair_solves_its_complementarity_problem(c in case()) {
+            prop_assume!(c.block);
+            let x = solve(&c);
+            let [k11, k22, k12] = c.pair;
+            let b = [
+                c.dvel[0] - k11 * c.prev[0] - k12 * c.prev[1],
+                c.dvel[1] - k12 * c.prev[0] - k22 * c.prev[1],
+            ];
+            let w = [
+                k11 / c.scale[0] * x[0] + k12 * x[1] + b[0],
+                k12 * x[0] + k22 / c.scale[1] * x[1] + b[1],
+            ];
+            let size = 1.0 + b[0].abs() + b[1].abs();
+            for (xi, wi) in x.into_iter().zip(w) {
+                prop_assert!(xi >= 0.0, "x = {x:?}");
+                prop_assert!(wi >= -1e-9 * size * (k11 + k22), "w = {w:?}, x = {x:?}");
+                prop_assert!((xi * wi).abs() <= 1e-9 * size * size, "x = {x:?}, w = {w:?}");
+            }
+        }
+
+        /// Rows that do not share a lever (`k12 = 0`) are each the one-point soft row:
+        /// `max(0, prev - m s dvel - (1 - s) prev)`.
+        #[test]
+        fn uncoupled_rows_are_the_one_point_rows(mut c in case()) {
+            c.pair[2] = 0.0;
+            c.block = true;
+            let x = solve(&c);
+            for (i, xi) in x.into_iter().enumerate() {
+                let one = (c.prev[i] - c.mass[i] * c.scale[i] * c.dvel[i]
+                    - (1.0 - c.scale[i]) * c.prev[i])
+                    .max(0.0);
+                prop_assert!((xi - one).abs() <= 1e-12 * (1.0 + one.abs()), "{xi} != {one}");
+            }
+        }
+
+        /// Rows too nearly parallel to solve together are solved one after the other: the
+        /// first as alone, the second after it.
+        #[test]
+        fn ill_conditioned_rows_are_solved_in_turn(mut c in case()) {
+            c.block = false;
+            let x = solve(&c);
+            let [_, _, k12] = c.pair;
+            let first = (c.scale[0] * (c.prev[0] - c.mass[0] * c.dvel[0])).max(0.0);
+            let dvel = c.dvel[1] + k12 * (first - c.prev[0]);
+            let second = (c.scale[1] * (c.prev[1] - c.mass[1] * dvel)).max(0.0);
+            prop_assert_eq!(x, [first, second]);
+        }
+
+        /// Each lane of a batch gets exactly the impulses of its constraint solved alone, whether
+        /// or not the lanes are all solved together.
+        #[test]
+        fn lanes_give_each_lane_the_scalar_impulses(cases in prop::array::uniform4(case())) {
+            let cases = &cases[..WIDTH];
+            let lanes = |f: &dyn Fn(&Case) -> f64| {
+                let mut a = [0.0; WIDTH];
+                for (a, c) in a.iter_mut().zip(cases) {
+                    *a = f(c);
+                }
+                Wide::new(a)
+            };
+            let x = pair_impulses(
+                [lanes(&|c| c.dvel[0]), lanes(&|c| c.dvel[1])],
+                [lanes(&|c| c.scale[0]), lanes(&|c| c.scale[1])],
+                [lanes(&|c| c.prev[0]), lanes(&|c| c.prev[1])],
+                [lanes(&|c| c.mass[0]), lanes(&|c| c.mass[1])],
+                [lanes(&|c| c.pair[0]), lanes(&|c| c.pair[1]), lanes(&|c| c.pair[2])],
+                lanes(&|c| if c.block { 1.0 } else { 0.0 }).simd_gt(Wide::ZERO),
+            );
+            for (k, c) in cases.iter().enumerate() {
+                let alone = solve(c);
+                for i in 0..2 {
+                    prop_assert_eq!(x[i].to_array()[k].to_bits(), alone[i].to_bits());
+                }
+            }
         }
     }
 }

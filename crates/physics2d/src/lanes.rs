@@ -8,6 +8,8 @@
 //! not depend on it: a batch's constraints share no moving body, and each lane does the scalar
 //! row's arithmetic operation for operation.
 
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Sub};
+
 use crate::solver::BodyState;
 
 /// The lanes: [`WIDTH`] f64 in one register.
@@ -299,4 +301,83 @@ pub(crate) fn apply_impulse(
     v[3] += mb * px;
     v[4] += mb * py;
     v[5] += ib * (rbx * py - rby * px);
+}
+
+/// One f64, or the lanes: the arithmetic of a computation written once for a constraint solved
+/// alone and for a batch (`contact_solver::pair_impulses`), so that both run the same
+/// expression tree and the results agree bit for bit.
+pub(crate) trait Real:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// A comparison's result: one bool, or one per lane.
+    type Mask: Copy + BitAnd<Output = Self::Mask> + BitOr<Output = Self::Mask>;
+    /// 0.
+    const ZERO: Self;
+    /// 1.
+    const ONE: Self;
+    /// `self >= 0`.
+    fn at_least_zero(self) -> Self::Mask;
+    /// `self > 0 ? self : 0`: the order `maxpd` tests in, and the scalar `if`'s.
+    fn max_zero(self) -> Self;
+    /// `yes` where `mask` holds, else `no`.
+    fn pick(mask: Self::Mask, yes: Self, no: Self) -> Self;
+    /// Whether `mask` holds everywhere (in every lane).
+    fn all(mask: Self::Mask) -> bool;
+}
+
+impl Real for f64 {
+    type Mask = bool;
+    const ZERO: f64 = 0.0;
+    const ONE: f64 = 1.0;
+
+    #[inline(always)]
+    fn at_least_zero(self) -> bool {
+        self >= 0.0
+    }
+
+    #[inline(always)]
+    fn max_zero(self) -> f64 {
+        if self > 0.0 { self } else { 0.0 }
+    }
+
+    #[inline(always)]
+    fn pick(mask: bool, yes: f64, no: f64) -> f64 {
+        if mask { yes } else { no }
+    }
+
+    #[inline(always)]
+    fn all(mask: bool) -> bool {
+        mask
+    }
+}
+
+impl Real for Wide {
+    type Mask = Wide;
+    const ZERO: Wide = Wide::ZERO;
+    const ONE: Wide = Wide::ONE;
+
+    #[inline(always)]
+    fn at_least_zero(self) -> Wide {
+        self.simd_ge(Wide::ZERO)
+    }
+
+    #[inline(always)]
+    fn max_zero(self) -> Wide {
+        self.fast_max(Wide::ZERO)
+    }
+
+    #[inline(always)]
+    fn pick(mask: Wide, yes: Wide, no: Wide) -> Wide {
+        mask.select(yes, no)
+    }
+
+    #[inline(always)]
+    fn all(mask: Wide) -> bool {
+        mask.to_bitmask() == ALL_LANES
+    }
 }

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use scenario::{RunOptions, Scenario, run};
 
-const GOLDEN_REPORT_HASH: u64 = 0x0473_c9a8_8419_c3ef;
+const GOLDEN_REPORT_HASH: u64 = 0x26ee_585e_8243_41b2;
 
 /// human16 walking onto seeded rough ground, pushed and hit by a ball (no gait switch: some
 /// switch moments still make it fall, which is not what this test is about):
