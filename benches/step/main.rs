@@ -44,6 +44,18 @@ fn ragdolls(count: usize) -> Scene {
     s
 }
 
+/// `scene` mirrored left to right, so that it is built from right to left: its bodies'
+/// positions and velocities (its shapes must be symmetric, like boxes, and it must have no
+/// joints).
+fn mirrored(mut scene: Scene) -> Scene {
+    assert!(scene.joints.is_empty(), "mirrored: joints are not mirrored");
+    for b in &mut scene.bodies {
+        b.position.x = -b.position.x;
+        b.velocity.x = -b.velocity.x;
+    }
+    scene
+}
+
 fn cases() -> Vec<Case> {
     let mut pile = Scene::default();
     pile.ragdoll_pile(20);
@@ -63,7 +75,8 @@ fn cases() -> Vec<Case> {
         case("ragdoll_100", ragdolls(100), 2000.0, 1),
         case("ragdoll_100", ragdolls(100), 60.0, 4),
         case("ragdoll_pile_20", pile, 60.0, 4),
-        case("pyramid_100", pyramid, 60.0, 4),
+        case("pyramid_100", pyramid.clone(), 60.0, 4),
+        case("pyramid_100_mirrored", mirrored(pyramid), 60.0, 4),
         case("joint_grid_100", grid, 60.0, 4),
         case("ball_and_chain_40", chain, 60.0, 4),
     ]
