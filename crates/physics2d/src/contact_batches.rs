@@ -5,7 +5,8 @@
 //! [`ContactRows::schedule`] sorts the constraints by dependency level ([`Levels`]) and batches
 //! those of equal point count within each level. The lanes do exactly the scalar
 //! [`ContactConstraint`] rows' arithmetic, operation for operation (no fused multiply-add, the
-//! same expression trees, selects where the scalar code branches), so a batch's results are
+//! same expression trees, selects where the scalar code branches; a two-point manifold's normal
+//! rows run the very same generic `contact_solver::pair_impulses`), so a batch's results are
 //! those of its constraints solved alone, and the whole solve's those of the sequence.
 //! Maxima are `fast_max` (`maxpd` alone: wide's `max` adds a NaN test and a select, and no NaN
 //! reaches the solver: the world rejects non-finite input).

@@ -16,8 +16,8 @@
 //! (BENCHMARKS.md).
 //!
 //! `contact_batches.rs` runs the same warm start and rows for several constraints at a time,
-//! one per SIMD lane, operation for operation: a change to the arithmetic here must be made
-//! there too (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails
+//! one per SIMD lane, operation for operation (the two-point normal rows through the same
+//! generic [`pair_impulses`]): a change to the other arithmetic here must be made there too (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails
 //! until it is).
 
 use glam::DVec2;
@@ -354,7 +354,9 @@ pub(crate) fn pair_impulses<T: Real>(
     let [k11, k22, k12] = pair;
     let b1 = dvel[0] - k11 * prev[0] - k12 * prev[1];
     let b2 = dvel[1] - k12 * prev[0] - k22 * prev[1];
-    // Both push: (s1 k12, k22 / s2 ...) multiplied through, det = k11 k22 - s1 s2 k12^2.
+    // Both push: `K' x = -b` with row i multiplied by `s_i`,
+    // `[[k11, s1 k12], [s2 k12, k22]] x = -[s1 b1, s2 b2]`, of determinant
+    // `k11 k22 - s1 s2 k12^2` (positive where `block` holds: the scales are at most 1).
     let inv_det = T::ONE / (k11 * k22 - (scale[0] * scale[1]) * (k12 * k12));
     let both = [
         -(scale[0] * (k22 * b1 - scale[1] * (k12 * b2))) * inv_det,
