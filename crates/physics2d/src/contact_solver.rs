@@ -17,8 +17,8 @@
 //!
 //! `contact_batches.rs` runs the same warm start and rows for several constraints at a time,
 //! one per SIMD lane, operation for operation (the two-point normal rows through the same
-//! generic [`pair_impulses`]): a change to the other arithmetic here must be made there too (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails
-//! until it is).
+//! generic [`pair_impulses`]): a change to the other arithmetic here must be made there too
+//! (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
 
 use glam::DVec2;
 
@@ -62,8 +62,8 @@ pub(crate) struct ContactConstraint {
     /// For two points: the normal rows' matrix `K = J M^-1 J^T` (1/kg) as
     /// `[k11, k22, k12]`; zeros for one point.
     pub pair: [f64; 3],
-    /// For two points: whether `K` is well enough conditioned to solve them together
-    /// (`det K > 0.01 k11 k22`, rapier2d's test); else they are solved one after the other.
+    /// For two points: whether they are solved together ([`solvable_together`]); else one
+    /// after the other.
     pub block: bool,
     /// Whether A and B move (are not static): only those velocities are written back.
     pub moves: [bool; 2],
@@ -151,8 +151,7 @@ impl ContactConstraint {
         } else {
             0.0
         };
-        let [k11, k22, k12] = pair;
-        let block = m.count == 2 && k11 * k22 - k12 * k12 > 0.01 * k11 * k22;
+        let block = m.count == 2 && solvable_together(pair);
         ContactConstraint {
             contact: index,
             body_a: c.body_a,
@@ -329,6 +328,12 @@ impl ContactConstraint {
     }
 }
 
+/// Whether a two-point constraint's normal rows, of matrix `[k11, k22, k12]` (1/kg), are well
+/// enough conditioned to be solved together: `det K > 0.01 k11 k22` (rapier2d's test).
+pub(crate) fn solvable_together([k11, k22, k12]: [f64; 3]) -> bool {
+    k11 * k22 - k12 * k12 > 0.01 * k11 * k22
+}
+
 /// The normal impulses (N s) of a two-point constraint with both rows solved together: the
 /// soft step's 2x2 mixed complementarity problem, `0 <= x` complementary to `K' x + b >= 0`,
 /// solved exactly by trying its four cases in turn (both points push; only the first; only
@@ -406,7 +411,7 @@ pub(crate) fn pair_impulses<T: Real>(
 mod tests {
     use proptest::prelude::*;
 
-    use super::pair_impulses;
+    use super::{pair_impulses, solvable_together};
     use crate::lanes::{WIDTH, Wide};
 
     /// A two-point contact's numbers: body masses and lever arms give `K`; the rest is drawn.
@@ -439,7 +444,7 @@ mod tests {
                         prev,
                         mass: [1.0 / k11, 1.0 / k22],
                         pair: [k11, k22, k12],
-                        block: k11 * k22 - k12 * k12 > 0.01 * k11 * k22,
+                        block: solvable_together([k11, k22, k12]),
                     }
                 },
             )
