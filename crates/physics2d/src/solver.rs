@@ -10,7 +10,7 @@ use crate::joint::{
     BodyFrame, JointKind, JointRecord, NO_BODY, PointBatch, PointRow, RevoluteJoint, ServoBatch,
 };
 use crate::lanes::{LaneSlot, Members, WIDTH};
-use crate::levels::Levels;
+use crate::levels::Colours;
 use crate::math::Rot;
 use crate::softness::Softness;
 use crate::world::World;
@@ -142,8 +142,8 @@ struct JointPlan {
     keys: Vec<RowKey>,
     fixed: Vec<bool>,
     /// The scheduled order (`ServoBatch(p)` for the p-th entry of `servo_batches`, `PointBatch(p)`
-    /// of `point_batches`, `Point(k)` for the k-th of `singles`); when not batching, joint order
-    /// (`Point(k)` for the k-th plain joint).
+    /// of `point_batches`, `Point(k)` for the k-th of `singles`); when not batching, colour order
+    /// (`Point(k)` for the k-th plain joint in it).
     order: Vec<JointRow>,
     /// Each servo batch's and each point batch's joint slots.
     servo_batches: Vec<Members>,
@@ -174,17 +174,17 @@ impl JointPlan {
             .unwrap_or(Place::None)
     }
 
-    /// Sorts the joints `keys` (in joint order) by level and batches the servoed ones, and the
-    /// plain ones, within each level.
-    fn make(&mut self, keys: &[RowKey], fixed: &[bool], levels: &mut Levels) {
+    /// Puts the joints `keys` (in joint order) in colour order and batches the servoed joints,
+    /// and the plain ones, within each colour (a level of that order).
+    fn make(&mut self, keys: &[RowKey], fixed: &[bool], colours: &mut Colours) {
         self.clear();
         self.keys.extend_from_slice(keys);
         self.fixed.extend_from_slice(fixed);
         let top = keys.iter().map(|k| k.slot + 1).max().unwrap_or(0);
         self.places.resize(top as usize, Place::None);
-        levels.sort(keys.iter().map(|k| k.bodies), fixed);
-        for members in levels.each() {
-            // The servoed and the plain joints of this level waiting for a full batch.
+        colours.order(keys.iter().map(|k| k.bodies), fixed);
+        for members in colours.each() {
+            // The servoed and the plain joints of this colour waiting for a full batch.
             let mut waiting = [Members::default(); 2];
             for &i in members {
                 let RowKey { slot, kind, .. } = keys[i as usize];
@@ -200,7 +200,7 @@ impl JointPlan {
                     self.batch(w == 0, full);
                 }
             }
-            // The level's last, short batches; a joint alone is solved alone.
+            // The colour's last, short batches; a joint alone is solved alone.
             match waiting[0].slots() {
                 [] => {}
                 [j] => self.order.push(JointRow::Record(*j)),
@@ -244,16 +244,17 @@ impl JointPlan {
     }
 }
 
-/// The joints' rows for one step, in dependency-level order (see [`Levels`]).
+/// The joints' rows for one step, in colour order (see [`Colours`]): the batches solve each
+/// colour's joints side by side, bit for bit as that sequence.
 #[derive(Debug, Default)]
 pub(crate) struct JointRows {
-    /// Whether the rows are scheduled by level and batched (else solved in joint order, the
-    /// plan holding that order and no keys).
+    /// Whether the rows are scheduled by level and batched (else solved one by one in colour
+    /// order, the plan holding that order and no keys).
     batching: bool,
     points: Vec<PointRow>,
     pub(crate) servo_batches: Vec<ServoBatch>,
     pub(crate) point_batches: Vec<PointBatch>,
-    levels: Levels,
+    colours: Colours,
     keys: Vec<RowKey>,
     plan: JointPlan,
     /// How many steps reused the plan (for the test that checks the reuse).
@@ -262,7 +263,7 @@ pub(crate) struct JointRows {
 }
 
 impl JointRows {
-    /// Starts a step's rows: scheduled by level and batched when `batching`, else in joint order.
+    /// Starts a step's rows: scheduled by level and batched when `batching`, else one by one.
     fn begin(&mut self, batching: bool) {
         self.batching = batching;
         self.keys.clear();
@@ -277,7 +278,7 @@ impl JointRows {
     /// Adds joint `slot`, just prepared, to the rows (in joint order) with its schedule key.
     /// While batching, it refills its place in last step's schedule (a lane of a batch, or its
     /// point row) if it had one: while the joint is at hand, so that a kept schedule needs no
-    /// second pass over the joints. Otherwise plain joints get their point rows in joint order.
+    /// second pass over the joints. (Otherwise [`JointRows::schedule`] orders the rows.)
     fn push_prepared(&mut self, slot: u32, joint: &JointRecord) {
         let bodies = [joint.body_a, joint.body_b];
         let kind = match &joint.kind {
@@ -294,14 +295,6 @@ impl JointRows {
         };
         self.keys.push(RowKey { slot, bodies, kind });
         if !self.batching {
-            let row = match &joint.kind {
-                JointKind::Revolute(r) if kind == RowKind::Plain => {
-                    self.points.push(r.point_row(slot, bodies[0], bodies[1]));
-                    JointRow::Point(self.points.len() as u32 - 1)
-                }
-                _ => JointRow::Record(slot),
-            };
-            self.plan.order.push(row);
             return;
         }
         let JointKind::Revolute(r) = &joint.kind else {
@@ -339,14 +332,33 @@ impl JointRows {
         }
     }
 
-    /// While batching, sorts the joints (keyed in joint order by [`JointRows::push_prepared`])
-    /// by level and batches, within each level, the servoed joints [`ServoBatch`] can solve and
-    /// the plain ones ([`PointBatch`]); `fixed` as for [`Levels::sort`]. The sort and batching are
-    /// redone, and the batches and point rows packed anew, only when the joints, their bodies,
-    /// their kinds or the fixed bodies changed since the last step; otherwise `push_prepared`
-    /// has refilled them.
+    /// Orders the joints (keyed in joint order by [`JointRows::push_prepared`]) by colour;
+    /// `fixed` as for [`Colours::order`]. While batching, batches within each colour the servoed
+    /// joints [`ServoBatch`] can solve and the plain ones ([`PointBatch`]). The order and
+    /// batching are redone, and the batches and point rows packed anew, only when the joints,
+    /// their bodies, their kinds or the fixed bodies changed since the last step; otherwise
+    /// `push_prepared` has refilled them. Not batching, every step orders the joints anew, plain
+    /// ones in point rows and the others from their records.
     fn schedule(&mut self, joints: &[JointRecord], fixed: &[bool]) {
         if !self.batching {
+            let JointRows {
+                points,
+                colours,
+                keys,
+                plan,
+                ..
+            } = self;
+            for &i in colours.order(keys.iter().map(|k| k.bodies), fixed) {
+                let RowKey { slot, bodies, kind } = keys[i as usize];
+                let row = match &joints[slot as usize].kind {
+                    JointKind::Revolute(r) if kind == RowKind::Plain => {
+                        points.push(r.point_row(slot, bodies[0], bodies[1]));
+                        JointRow::Point(points.len() as u32 - 1)
+                    }
+                    _ => JointRow::Record(slot),
+                };
+                plan.order.push(row);
+            }
             return;
         }
         if self.keys == self.plan.keys && fixed == self.plan.fixed.as_slice() {
@@ -356,7 +368,7 @@ impl JointRows {
             }
             return;
         }
-        self.plan.make(&self.keys, fixed, &mut self.levels);
+        self.plan.make(&self.keys, fixed, &mut self.colours);
         self.pack(joints, fixed);
     }
 
@@ -471,7 +483,8 @@ pub(crate) struct Solver {
     pub(crate) contact_rows: ContactRows,
     fixed: Vec<bool>,
     pub(crate) joint_rows: JointRows,
-    /// Off: every constraint alone, in sequence (the reference the lanes must equal).
+    /// Off: every constraint alone, in sequence (joints in colour order, contacts in contact
+    /// order: the reference the lanes must equal).
     #[cfg(test)]
     pub sequential: bool,
     /// How many manifolds the collide stage reused rather than recomputed, so far.
@@ -593,8 +606,8 @@ impl World {
 
         // (The contacts were prepared with their manifolds, in the collide stage.)
 
-        // Joints and contacts in level order, batched for the lanes' rows (the same results as
-        // in sequence).
+        // Joints (in colour order) and contacts in level order, batched for the lanes' rows (the
+        // same results as in sequence).
         solver.fixed.clear();
         solver
             .fixed

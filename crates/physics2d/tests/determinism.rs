@@ -9,7 +9,7 @@ use glam::DVec2;
 use physics2d::samples::{self, RagdollOptions};
 use physics2d::{Circle, Shape, ShapeDef, World, WorldDef};
 
-const GOLDEN_HASH: u64 = 0x5438_d123_9892_19a2;
+const GOLDEN_HASH: u64 = 0x29ad_afa0_a239_2067;
 
 fn scene_hash() -> u64 {
     let mut w = World::new(WorldDef::default()).expect("world");
@@ -96,7 +96,7 @@ fn mixed_joints_hash() -> u64 {
     w.state_hash()
 }
 
-const GOLDEN_MIXED_HASH: u64 = 0x3520_64db_8fa9_0e3b;
+const GOLDEN_MIXED_HASH: u64 = 0x3a8a_aff4_aee6_59ad;
 
 #[test]
 fn golden_hash_of_mixed_joints_is_unchanged() {
