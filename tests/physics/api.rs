@@ -365,3 +365,64 @@ fn drag_joint_pulls_a_body_to_the_target_and_servo_reports_torque() {
     );
     assert!(w.set_body_type(arm, BodyType::Kinematic).is_ok());
 }
+
+#[test]
+fn one_call_reads_give_what_the_single_getters_give() {
+    // A servoed pendulum swinging past its pivot: everything moving, the servo working.
+    let mut w = world();
+    let pivot = static_body(&mut w);
+    let arm = w
+        .create_body(&BodyDef {
+            position: DVec2::new(0.5, 0.0),
+            angular_velocity: 2.0,
+            ..BodyDef::default()
+        })
+        .expect("arm");
+    w.create_shape(
+        arm,
+        &ShapeDef::default(),
+        Shape::Polygon(Polygon::make_box(0.5, 0.05).expect("box")),
+    )
+    .expect("shape");
+    let mut def = w.revolute_def_at(pivot, arm, DVec2::ZERO).expect("def");
+    def.servo = Some(Servo {
+        stiffness: 50.0,
+        damping: 1.0,
+        max_torque: 1000.0,
+        ..Servo::default()
+    });
+    let j = w.create_revolute_joint(&def).expect("joint");
+    run(&mut w, 1.0 / 60.0, 0.7, |_| {});
+    let m = w.body_motion(arm).expect("motion");
+    assert_eq!(m.center, w.body_center(arm).expect("center"));
+    assert_eq!(m.angle, w.body_angle(arm).expect("angle"));
+    assert_eq!(m.linear_velocity, w.linear_velocity(arm).expect("v"));
+    assert_eq!(m.angular_velocity, w.angular_velocity(arm).expect("w"));
+    assert!(m.angular_velocity != 0.0 && m.linear_velocity != DVec2::ZERO);
+    let s = w.revolute_state(j).expect("state");
+    assert_eq!(s.angle, w.revolute_angle(j).expect("angle"));
+    assert_eq!(s.speed, w.revolute_speed(j).expect("speed"));
+    assert_eq!(s.torques, w.joint_torques(j).expect("torques"));
+    assert!(s.torques.servo != 0.0);
+    // Stale ids and the wrong kind of joint are errors, as for the single getters.
+    let drag = w
+        .create_drag_joint(&DragJointDef {
+            body: arm,
+            local_anchor: DVec2::ZERO,
+            target: DVec2::ZERO,
+            hertz: 5.0,
+            damping_ratio: 0.7,
+            max_force: 10.0,
+        })
+        .expect("drag");
+    assert!(matches!(
+        w.revolute_state(drag),
+        Err(PhysicsError::WrongKind(_))
+    ));
+    w.destroy_body(arm).expect("destroy");
+    assert!(matches!(
+        w.body_motion(arm),
+        Err(PhysicsError::InvalidId { kind: "body" })
+    ));
+    assert!(w.revolute_state(j).is_err());
+}

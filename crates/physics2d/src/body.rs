@@ -162,6 +162,19 @@ fn validate_def(def: &BodyDef) -> Result<(), PhysicsError> {
     check_finite("body gravity scale", def.gravity_scale)
 }
 
+/// A body's motion after the last step ([`World::body_motion`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyMotion {
+    /// World centre of mass (m).
+    pub center: DVec2,
+    /// World angle (rad), continuous: it is not wrapped into (-pi, pi].
+    pub angle: f64,
+    /// Velocity of the centre of mass (m/s).
+    pub linear_velocity: DVec2,
+    /// Angular velocity (rad/s).
+    pub angular_velocity: f64,
+}
+
 impl World {
     /// Creates a body with no shapes. A dynamic body gets 1 kg until shapes or
     /// [`World::set_mass_data`] give it mass.
@@ -279,6 +292,18 @@ impl World {
     /// Angular velocity (rad/s).
     pub fn angular_velocity(&self, id: BodyId) -> Result<f64, PhysicsError> {
         Ok(self.body(id)?.angular_velocity)
+    }
+
+    /// The body's centre of mass, angle and velocities, read in one call (one id check where
+    /// the four getters make four).
+    pub fn body_motion(&self, id: BodyId) -> Result<BodyMotion, PhysicsError> {
+        let b = self.body(id)?;
+        Ok(BodyMotion {
+            center: b.center,
+            angle: b.angle,
+            linear_velocity: b.linear_velocity,
+            angular_velocity: b.angular_velocity,
+        })
     }
 
     /// Velocity of a world point (m) fixed to the body (m/s).

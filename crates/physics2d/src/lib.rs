@@ -67,12 +67,12 @@ mod world;
 
 pub mod samples;
 
-pub use body::{BodyDef, BodyType};
+pub use body::{BodyDef, BodyMotion, BodyType};
 pub use collision::Aabb;
 pub use contact::{ContactInfo, ContactPoint};
 pub use error::PhysicsError;
 pub use id::{BodyId, JointId, ShapeId};
-pub use joint::{DragJointDef, JointTorques, RevoluteJointDef, Servo};
+pub use joint::{DragJointDef, JointTorques, RevoluteJointDef, RevoluteState, Servo};
 pub use math::{Rot, Transform};
 pub use query::RayHit;
 pub use shape::{

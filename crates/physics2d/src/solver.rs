@@ -63,7 +63,7 @@ pub(crate) fn state_pair(
 
 /// Per-body numbers for velocity integration, computed once per step.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct BodyMotion {
+pub(crate) struct Integration {
     /// Velocity change per sub-step from gravity and applied force (m/s).
     dv: DVec2,
     /// Angular velocity change per sub-step from applied torque (rad/s).
@@ -479,7 +479,7 @@ impl JointRows {
 #[derive(Debug, Default)]
 pub(crate) struct Solver {
     pub states: Vec<BodyState>,
-    motions: Vec<BodyMotion>,
+    motions: Vec<Integration>,
     pub(crate) contact_rows: ContactRows,
     fixed: Vec<bool>,
     pub(crate) joint_rows: JointRows,
@@ -566,7 +566,7 @@ impl World {
                 BodyState::REST
             });
             let dynamic = b.alive && b.is_dynamic();
-            solver.motions.push(BodyMotion {
+            solver.motions.push(Integration {
                 dv: if dynamic {
                     h * (b.inv_mass * b.force + b.gravity_scale * def.gravity)
                 } else {

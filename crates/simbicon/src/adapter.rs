@@ -161,19 +161,24 @@ impl Biped {
         obs: &mut Observation,
         applied: &[f64],
     ) -> Result<(), PhysicsError> {
-        for (i, b) in self.bodies.iter().enumerate() {
-            obs.link_angles[i] = world.body_angle(*b)?;
-            obs.link_rates[i] = world.angular_velocity(*b)?;
+        // The centre of mass as `center_of_mass` sums it, from the same reads.
+        let mut c = DVec2::ZERO;
+        let mut v = DVec2::ZERO;
+        for (i, (b, l)) in self.bodies.iter().zip(&self.character.links).enumerate() {
+            let m = world.body_motion(*b)?;
+            obs.link_angles[i] = m.angle;
+            obs.link_rates[i] = m.angular_velocity;
+            c += l.mass * m.center;
+            v += l.mass * m.linear_velocity;
         }
         for (i, j) in self.joints.iter().enumerate() {
-            obs.joint_angles[i] = world.revolute_angle(*j)?;
-            obs.joint_rates[i] = world.revolute_speed(*j)?;
-            obs.joint_torques[i] =
-                world.joint_torques(*j)?.servo + applied.get(i).copied().unwrap_or(0.0);
+            let state = world.revolute_state(*j)?;
+            obs.joint_angles[i] = state.angle;
+            obs.joint_rates[i] = state.speed;
+            obs.joint_torques[i] = state.torques.servo + applied.get(i).copied().unwrap_or(0.0);
         }
-        let (com, vel) = self.center_of_mass(world)?;
-        obs.com = com;
-        obs.com_velocity = vel;
+        obs.com = c / self.total_mass;
+        obs.com_velocity = v / self.total_mass;
         for side in [Side::Left, Side::Right] {
             let ankle = &self.character.joints[self.character.ankles[side.index()]];
             let foot = self.bodies[ankle.child];

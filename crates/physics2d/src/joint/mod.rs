@@ -105,6 +105,17 @@ impl JointTorques {
     }
 }
 
+/// A revolute joint's state after the last step ([`World::revolute_state`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RevoluteState {
+    /// Joint angle: angle of B minus angle of A minus the reference angle (rad, continuous).
+    pub angle: f64,
+    /// Joint angular velocity: B's minus A's (rad/s).
+    pub speed: f64,
+    /// Torques applied by the servo, motor and limits in the last sub-step (N m).
+    pub torques: JointTorques,
+}
+
 #[derive(Clone, Debug)]
 pub(crate) enum JointKind {
     Revolute(RevoluteJoint),
@@ -366,6 +377,22 @@ impl World {
             - self.bodies[rec.body_a as usize].angular_velocity)
     }
 
+    /// A revolute joint's angle, speed and torques, read in one call (one id check where
+    /// [`World::revolute_angle`], [`World::revolute_speed`] and [`World::joint_torques`] make
+    /// three).
+    pub fn revolute_state(&self, id: JointId) -> Result<RevoluteState, PhysicsError> {
+        let (rec, r) = self.revolute(id)?;
+        let (a, b) = (
+            &self.bodies[rec.body_a as usize],
+            &self.bodies[rec.body_b as usize],
+        );
+        Ok(RevoluteState {
+            angle: b.angle - a.angle - r.reference_angle,
+            speed: b.angular_velocity - a.angular_velocity,
+            torques: self.torques_of(r),
+        })
+    }
+
     /// Distance between the joint's two anchor points (m): how far the solver is from keeping the
     /// pivot shared. For a drag joint, the distance from the anchor to the target.
     pub fn joint_separation(&self, id: JointId) -> Result<f64, PhysicsError> {
@@ -384,12 +411,16 @@ impl World {
     /// Torques applied by the servo, motor and limits in the last sub-step (N m).
     pub fn joint_torques(&self, id: JointId) -> Result<JointTorques, PhysicsError> {
         let (_, r) = self.revolute(id)?;
+        Ok(self.torques_of(r))
+    }
+
+    fn torques_of(&self, r: &RevoluteJoint) -> JointTorques {
         let inv_h = self.last_inv_h;
-        Ok(JointTorques {
+        JointTorques {
             servo: r.impulses.servo * inv_h,
             motor: r.impulses.motor * inv_h,
             limit: (r.impulses.lower - r.impulses.upper) * inv_h,
-        })
+        }
     }
 
     /// Linear constraint force of the last sub-step (N), on body B.
