@@ -65,21 +65,23 @@ impl Rot {
     pub fn integrate(self, delta: f64) -> Rot {
         // s = delta (1 - x2/6 (1 - x2/20 (1 - x2/42 (1 - x2/72 (1 - x2/110))))) and
         // c = 1 - x2/2 (1 - x2/12 (1 - x2/30 (1 - x2/56 (1 - x2/90 (1 - x2/132))))), evaluated
-        // from the inside out with the two series side by side in the lanes of one `f64x2`:
-        // the same operations as one after the other (the sine's innermost term is multiplied
-        // by an exact 1), in six divisions instead of eleven.
+        // from the inside out with the two series side by side in the lanes of one `f64x2`
+        // (the sine's innermost term is multiplied by an exact 1), each division by a constant
+        // a multiplication by its reciprocal: a division takes several times a multiplication's
+        // time, and every moving body integrates its rotation every sub-step.
+        const INVERSE: [[f64; 2]; 5] = [
+            [1.0 / 110.0, 1.0 / 90.0],
+            [1.0 / 72.0, 1.0 / 56.0],
+            [1.0 / 42.0, 1.0 / 30.0],
+            [1.0 / 20.0, 1.0 / 12.0],
+            [1.0 / 6.0, 1.0 / 2.0],
+        ];
         let x2 = delta * delta;
         let x2s = f64x2::splat(x2);
         let one = f64x2::ONE;
-        let mut t = f64x2::new([1.0, 1.0 - x2 / 132.0]);
-        for d in [
-            [110.0, 90.0],
-            [72.0, 56.0],
-            [42.0, 30.0],
-            [20.0, 12.0],
-            [6.0, 2.0],
-        ] {
-            t = one - x2s / f64x2::new(d) * t;
+        let mut t = f64x2::new([1.0, 1.0 - x2 * (1.0 / 132.0)]);
+        for inverse in INVERSE {
+            t = one - x2s * f64x2::new(inverse) * t;
         }
         let [s, c] = t.to_array();
         self.then(Rot { c, s: delta * s })
@@ -101,9 +103,10 @@ impl Rot {
     pub fn normalized(self) -> Rot {
         let mag = (self.c * self.c + self.s * self.s).sqrt();
         if mag > 0.0 {
+            let inv = 1.0 / mag;
             Rot {
-                c: self.c / mag,
-                s: self.s / mag,
+                c: inv * self.c,
+                s: inv * self.s,
             }
         } else {
             Rot::IDENTITY

@@ -75,6 +75,26 @@ pub(crate) struct Integration {
     kind: u8,
 }
 
+/// The velocity factor `1 / (1 + h damping)` of a sub-step `h` (s) for `damping` (1/s): exactly
+/// 1 without damping, the common case, without the division.
+#[inline]
+fn damping_factor(h: f64, damping: f64) -> f64 {
+    if damping == 0.0 {
+        1.0
+    } else {
+        1.0 / (1.0 + h * damping)
+    }
+}
+
+/// `v` (m/s), of squared length `speed2`, scaled down to length `max` (m/s). Out of line and
+/// cold: inline, the compiler computes the square root and the division for every body every
+/// sub-step and then keeps `v` (a tenth of the walking character's integration).
+#[cold]
+#[inline(never)]
+fn capped(v: DVec2, speed2: f64, max: f64) -> DVec2 {
+    v * (max / speed2.sqrt())
+}
+
 /// Numbers shared by all constraints for one step.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct StepContext {
@@ -577,8 +597,8 @@ impl World {
                 } else {
                     0.0
                 },
-                linear_factor: 1.0 / (1.0 + h * b.linear_damping),
-                angular_factor: 1.0 / (1.0 + h * b.angular_damping),
+                linear_factor: damping_factor(h, b.linear_damping),
+                angular_factor: damping_factor(h, b.angular_damping),
                 kind: if !moving {
                     0
                 } else if dynamic {
@@ -633,7 +653,7 @@ impl World {
                 let mut w = m.angular_factor * (s.w + m.dw);
                 let speed2 = v.length_squared();
                 if speed2 > max_linear_speed * max_linear_speed {
-                    v *= max_linear_speed / speed2.sqrt();
+                    v = capped(v, speed2, max_linear_speed);
                 }
                 if w.abs() > max_angular_speed {
                     w = w.signum() * max_angular_speed;

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use scenario::{RunOptions, Scenario, run};
 
-const GOLDEN_REPORT_HASH: u64 = 0x03c9_e500_1385_f7cb;
+const GOLDEN_REPORT_HASH: u64 = 0xfcb7_a2f2_f191_b402;
 
 /// human16 walking onto seeded rough ground, pushed and hit by a ball (no gait switch: some
 /// switch moments still make it fall, which is not what this test is about):
