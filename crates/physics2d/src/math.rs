@@ -79,9 +79,16 @@ impl Rot {
         let x2 = delta * delta;
         let x2s = f64x2::splat(x2);
         let one = f64x2::ONE;
-        let mut t = f64x2::new([1.0, 1.0 - x2 * (1.0 / 132.0)]);
-        for inverse in INVERSE {
-            t = one - x2s * f64x2::new(inverse) * t;
+        // Below 1/16 rad (30 rad/s at 480 sub-steps a second), the terms past delta^9 and
+        // delta^8 are below a thousandth of the last bit: the series stop there, two steps
+        // shorter along each body's chain.
+        let (mut t, from) = if x2 < 1.0 / 256.0 {
+            (one, 1)
+        } else {
+            (f64x2::new([1.0, 1.0 - x2 * (1.0 / 132.0)]), 0)
+        };
+        for inverse in &INVERSE[from..] {
+            t = one - x2s * f64x2::new(*inverse) * t;
         }
         let [s, c] = t.to_array();
         self.then(Rot { c, s: delta * s })
@@ -110,6 +117,20 @@ impl Rot {
             }
         } else {
             Rot::IDENTITY
+        }
+    }
+
+    /// A rotation within rounding of unit length (one composed of unit rotations) scaled back
+    /// to it by one Newton step for `1 / sqrt(c^2 + s^2)` about 1: `1.5 - 0.5 (c^2 + s^2)`, whose
+    /// error is of the order of the squared drift, without the square root and the division of
+    /// [`Rot::normalized`].
+    #[must_use]
+    #[inline]
+    pub fn renormalized(self) -> Rot {
+        let k = 1.5 - 0.5 * (self.c * self.c + self.s * self.s);
+        Rot {
+            c: k * self.c,
+            s: k * self.s,
         }
     }
 
@@ -240,6 +261,41 @@ mod tests {
                 "{delta}"
             );
         }
+    }
+
+    #[test]
+    fn integrate_is_as_exact_on_both_sides_of_the_short_series() {
+        // The short series (below 1/16 rad) and the long one, at and around the switch, and
+        // the largest error over many small angles, against `sin_cos` (both to rounding).
+        let start = Rot::from_angle(-1.3);
+        let mut worst = 0.0_f64;
+        for i in -2000..=2000 {
+            let delta = f64::from(i) * (0.07 / 2000.0);
+            let got = start.integrate(delta);
+            let want = Rot::from_angle(-1.3 + delta);
+            worst = worst.max((got.c - want.c).abs().max((got.s - want.s).abs()));
+        }
+        assert!(worst < 4e-16, "worst error {worst:e}");
+    }
+
+    #[test]
+    fn renormalized_keeps_composed_rotations_unit() {
+        // Ten thousand compositions of sub-step rotations, renormalised after each.
+        let mut q = Rot::from_angle(0.3);
+        let step = Rot::IDENTITY.integrate(0.0123);
+        for _ in 0..10_000 {
+            q = q.then(step).renormalized();
+        }
+        assert!((q.c * q.c + q.s * q.s - 1.0).abs() < 1e-15);
+        let want = Rot::from_angle(0.3 + 10_000.0 * 0.0123);
+        assert!((q.c - want.c).abs() < 1e-11 && (q.s - want.s).abs() < 1e-11);
+        // A drift far past rounding is corrected to its square.
+        let drifted = Rot {
+            c: 0.6 * (1.0 + 1e-6),
+            s: 0.8 * (1.0 + 1e-6),
+        };
+        let r = drifted.renormalized();
+        assert!((r.c * r.c + r.s * r.s - 1.0).abs() < 1e-11);
     }
 
     #[test]

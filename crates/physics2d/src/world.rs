@@ -217,7 +217,7 @@ impl World {
             b.angle += s.da;
             // The sub-steps' rotation is exactly the rotation by `da` (see `Rot::integrate`):
             // compose instead of calling sin_cos, renormalised against rounding drift.
-            b.rot = b.rot.then(s.dq).normalized();
+            b.rot = b.rot.then(s.dq).renormalized();
             b.origin = b.center - b.rot.rotate(b.local_center);
             b.force = DVec2::ZERO;
             b.torque = 0.0;

@@ -9,7 +9,7 @@ use glam::DVec2;
 use physics2d::samples::{self, RagdollOptions};
 use physics2d::{Circle, Shape, ShapeDef, World, WorldDef};
 
-const GOLDEN_HASH: u64 = 0x8470_1436_5183_b5e4;
+const GOLDEN_HASH: u64 = 0x5dd9_61ed_66e0_89ca;
 
 fn scene_hash() -> u64 {
     let mut w = World::new(WorldDef::default()).expect("world");
@@ -96,7 +96,7 @@ fn mixed_joints_hash() -> u64 {
     w.state_hash()
 }
 
-const GOLDEN_MIXED_HASH: u64 = 0x84e9_ad98_81d8_cfd9;
+const GOLDEN_MIXED_HASH: u64 = 0x1a6c_1563_5c8a_8e62;
 
 #[test]
 fn golden_hash_of_mixed_joints_is_unchanged() {
