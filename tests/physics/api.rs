@@ -335,27 +335,7 @@ fn drag_joint_pulls_a_body_to_the_target_and_servo_reports_torque() {
 
     // A servo holding a horizontal arm against gravity reports the holding torque.
     let mut w = world();
-    let pivot = static_body(&mut w);
-    let arm = w
-        .create_body(&BodyDef {
-            position: DVec2::new(0.5, 0.0),
-            ..BodyDef::default()
-        })
-        .expect("arm");
-    w.create_shape(
-        arm,
-        &ShapeDef::default(),
-        Shape::Polygon(Polygon::make_box(0.5, 0.05).expect("box")),
-    )
-    .expect("shape");
-    let mut def = w.revolute_def_at(pivot, arm, DVec2::ZERO).expect("def");
-    def.servo = Some(Servo {
-        stiffness: 5000.0,
-        damping: 100.0,
-        max_torque: 1000.0,
-        ..Servo::default()
-    });
-    let j = w.create_revolute_joint(&def).expect("joint");
+    let (arm, j) = servoed_arm(&mut w, 0.0, 5000.0, 100.0);
     run(&mut w, 1.0 / 60.0, 2.0, |_| {});
     let expected = w.body_mass(arm).expect("m") * 9.8 * 0.5;
     let torque = w.joint_torques(j).expect("torques").servo;
@@ -370,28 +350,7 @@ fn drag_joint_pulls_a_body_to_the_target_and_servo_reports_torque() {
 fn one_call_reads_give_what_the_single_getters_give() {
     // A servoed pendulum swinging past its pivot: everything moving, the servo working.
     let mut w = world();
-    let pivot = static_body(&mut w);
-    let arm = w
-        .create_body(&BodyDef {
-            position: DVec2::new(0.5, 0.0),
-            angular_velocity: 2.0,
-            ..BodyDef::default()
-        })
-        .expect("arm");
-    w.create_shape(
-        arm,
-        &ShapeDef::default(),
-        Shape::Polygon(Polygon::make_box(0.5, 0.05).expect("box")),
-    )
-    .expect("shape");
-    let mut def = w.revolute_def_at(pivot, arm, DVec2::ZERO).expect("def");
-    def.servo = Some(Servo {
-        stiffness: 50.0,
-        damping: 1.0,
-        max_torque: 1000.0,
-        ..Servo::default()
-    });
-    let j = w.create_revolute_joint(&def).expect("joint");
+    let (arm, j) = servoed_arm(&mut w, 2.0, 50.0, 1.0);
     run(&mut w, 1.0 / 60.0, 0.7, |_| {});
     let m = w.body_motion(arm).expect("motion");
     assert_eq!(m.center, w.body_center(arm).expect("center"));
@@ -425,4 +384,37 @@ fn one_call_reads_give_what_the_single_getters_give() {
         Err(PhysicsError::InvalidId { kind: "body" })
     ));
     assert!(w.revolute_state(j).is_err());
+}
+
+/// A 1 m arm (a 0.1 m thick box) pinned at its left end to a static body at the origin,
+/// horizontal, turning at `angular_velocity` (rad/s), held by a servo of gains `stiffness`
+/// (N m/rad) and `damping` (N m s/rad) towards its start angle.
+fn servoed_arm(
+    w: &mut World,
+    angular_velocity: f64,
+    stiffness: f64,
+    damping: f64,
+) -> (physics2d::BodyId, physics2d::JointId) {
+    let pivot = static_body(w);
+    let arm = w
+        .create_body(&BodyDef {
+            position: DVec2::new(0.5, 0.0),
+            angular_velocity,
+            ..BodyDef::default()
+        })
+        .expect("arm");
+    w.create_shape(
+        arm,
+        &ShapeDef::default(),
+        Shape::Polygon(Polygon::make_box(0.5, 0.05).expect("box")),
+    )
+    .expect("shape");
+    let mut def = w.revolute_def_at(pivot, arm, DVec2::ZERO).expect("def");
+    def.servo = Some(Servo {
+        stiffness,
+        damping,
+        max_torque: 1000.0,
+        ..Servo::default()
+    });
+    (arm, w.create_revolute_joint(&def).expect("joint"))
 }

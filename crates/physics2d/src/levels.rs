@@ -103,15 +103,17 @@ impl Colours {
     /// Colours a sequence of constraints and returns its indices by colour: colour by colour
     /// in the order they were opened, in sequence order within each. `bodies` yields each
     /// constraint's two body slots in sequence order ([`u32::MAX`] for none); `fixed[b]` says
-    /// whether body slot `b` never moves (static or destroyed), so sharing it orders nothing. Each constraint takes, of the colours that no earlier constraint
-    /// on either of its moving bodies took, the one that fewest took so far (the first of
-    /// those tied), or a new colour if none is free, so the colours fill about equally. Past
-    /// [`MAX_COLOURS`], a constraint takes the colour after them of its dependency level among
-    /// the constraints past them.
+    /// whether body slot `b` never moves (static or destroyed), so sharing it orders nothing.
+    /// Each constraint takes, of the colours that no earlier constraint on either of its
+    /// moving bodies took, the one that fewest took so far (the first of those tied), or a new
+    /// colour if none is free, so the colours fill about equally. Past [`MAX_COLOURS`], a
+    /// constraint takes the colour after them of its dependency level among the constraints
+    /// past them.
     ///
-    /// No two constraints of one colour share a moving body, and each body's constraints come
-    /// in sequence order within the colour order's ones: every colour, in order, is a level of
-    /// the colour order (see [`Colours::each`]).
+    /// No two constraints of one colour share a moving body, so each colour, in order, is a
+    /// level of the colour order: the colours solved one after the other, each one's
+    /// constraints in any order or side by side, give the colour order's sequential results
+    /// (see [`Colours::each`]).
     pub(crate) fn order(
         &mut self,
         bodies: impl Iterator<Item = [u32; 2]>,

@@ -57,9 +57,10 @@ impl Rot {
     }
 
     /// Advances the rotation by a small angle `delta` (rad; the solver caps it at pi/4 per
-    /// sub-step). Sine and cosine come from their Taylor series to the 11th and 12th power: to
-    /// rounding for |delta| < 0.1, within 1e-11 at pi/4, and without a `sin_cos` call, so a body
-    /// rotated by sub-steps h w stays the rotation by the summed angle.
+    /// sub-step). Sine and cosine come from their Taylor series to the 11th and 12th power (the
+    /// 9th and 8th below 1/16 rad): to rounding for |delta| < 0.1, within 1e-11 at pi/4, and
+    /// without a `sin_cos` call, so a body rotated by sub-steps h w stays the rotation by the
+    /// summed angle.
     #[must_use]
     #[inline]
     pub fn integrate(self, delta: f64) -> Rot {

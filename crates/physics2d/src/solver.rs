@@ -87,8 +87,8 @@ fn damping_factor(h: f64, damping: f64) -> f64 {
 }
 
 /// `v` (m/s), of squared length `speed2`, scaled down to length `max` (m/s). Out of line and
-/// cold: inline, the compiler computes the square root and the division for every body every
-/// sub-step and then keeps `v` (a tenth of the walking character's integration).
+/// cold: inline, the compiler computed the square root and the division for every body every
+/// sub-step and then kept `v` (the walking character's step took 3 % longer).
 #[cold]
 #[inline(never)]
 fn capped(v: DVec2, speed2: f64, max: f64) -> DVec2 {
@@ -268,7 +268,7 @@ impl JointPlan {
 /// colour's joints side by side, bit for bit as that sequence.
 #[derive(Debug, Default)]
 pub(crate) struct JointRows {
-    /// Whether the rows are scheduled by level and batched (else solved one by one in colour
+    /// Whether the rows are scheduled by colour and batched (else solved one by one in colour
     /// order, the plan holding that order and no keys).
     batching: bool,
     points: Vec<PointRow>,
@@ -283,7 +283,7 @@ pub(crate) struct JointRows {
 }
 
 impl JointRows {
-    /// Starts a step's rows: scheduled by level and batched when `batching`, else one by one.
+    /// Starts a step's rows: scheduled by colour and batched when `batching`, else one by one.
     fn begin(&mut self, batching: bool) {
         self.batching = batching;
         self.keys.clear();
