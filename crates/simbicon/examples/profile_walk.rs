@@ -47,7 +47,6 @@ fn main() -> Result<(), simbicon::Error> {
         &SpawnOptions::default(),
     )?;
     let dt = 1.0 / hz;
-    measured(&mut world, &mut walker, dt, 0)?;
     for _ in 0..(2.0 * hz).round() as usize {
         walker.step(&mut world, dt)?;
     }
