@@ -362,6 +362,12 @@ fn one_call_reads_give_what_the_single_getters_give() {
     assert_eq!(s.angle, w.revolute_angle(j).expect("angle"));
     assert_eq!(s.speed, w.revolute_speed(j).expect("speed"));
     assert_eq!(s.torques, w.joint_torques(j).expect("torques"));
+    // The single getters read the joint's state too: against the bodies' own figures.
+    let (pivot, _) = w.joint_bodies(j).expect("bodies");
+    let angle = |b| w.body_angle(b).expect("angle");
+    let rate = |b| w.angular_velocity(b).expect("rate");
+    assert_eq!(s.angle, angle(arm) - angle(pivot));
+    assert_eq!(s.speed, rate(arm) - rate(pivot));
     assert!(s.torques.servo != 0.0);
     // Stale ids and the wrong kind of joint are errors, as for the single getters.
     let drag = w

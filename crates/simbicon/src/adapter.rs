@@ -3,7 +3,8 @@
 
 use glam::DVec2;
 use physics2d::{
-    BodyDef, BodyId, BodyType, Filter, JointId, MassData, PhysicsError, Servo, ShapeDef, World,
+    BodyDef, BodyId, BodyMotion, BodyType, Filter, JointId, MassData, PhysicsError, Servo,
+    ShapeDef, World,
 };
 
 use crate::character::{Character, Side};
@@ -128,11 +129,23 @@ impl Biped {
 
     /// Whole-body centre of mass (m) and its velocity (m/s).
     pub fn center_of_mass(&self, world: &World) -> Result<(DVec2, DVec2), PhysicsError> {
+        self.read_links(world, |_, _| {})
+    }
+
+    /// Reads every link's motion, hands it to `each` with the link's index, and returns the
+    /// whole-body centre of mass (m) and its velocity (m/s) from the same reads.
+    fn read_links(
+        &self,
+        world: &World,
+        mut each: impl FnMut(usize, &BodyMotion),
+    ) -> Result<(DVec2, DVec2), PhysicsError> {
         let mut c = DVec2::ZERO;
         let mut v = DVec2::ZERO;
-        for (b, l) in self.bodies.iter().zip(&self.character.links) {
-            c += l.mass * world.body_center(*b)?;
-            v += l.mass * world.linear_velocity(*b)?;
+        for (i, (b, l)) in self.bodies.iter().zip(&self.character.links).enumerate() {
+            let m = world.body_motion(*b)?;
+            each(i, &m);
+            c += l.mass * m.center;
+            v += l.mass * m.linear_velocity;
         }
         Ok((c / self.total_mass, v / self.total_mass))
     }
@@ -161,24 +174,18 @@ impl Biped {
         obs: &mut Observation,
         applied: &[f64],
     ) -> Result<(), PhysicsError> {
-        // The centre of mass as `center_of_mass` sums it, from the same reads.
-        let mut c = DVec2::ZERO;
-        let mut v = DVec2::ZERO;
-        for (i, (b, l)) in self.bodies.iter().zip(&self.character.links).enumerate() {
-            let m = world.body_motion(*b)?;
+        let (com, com_velocity) = self.read_links(world, |i, m| {
             obs.link_angles[i] = m.angle;
             obs.link_rates[i] = m.angular_velocity;
-            c += l.mass * m.center;
-            v += l.mass * m.linear_velocity;
-        }
+        })?;
         for (i, j) in self.joints.iter().enumerate() {
             let state = world.revolute_state(*j)?;
             obs.joint_angles[i] = state.angle;
             obs.joint_rates[i] = state.speed;
             obs.joint_torques[i] = state.torques.servo + applied.get(i).copied().unwrap_or(0.0);
         }
-        obs.com = c / self.total_mass;
-        obs.com_velocity = v / self.total_mass;
+        obs.com = com;
+        obs.com_velocity = com_velocity;
         for side in [Side::Left, Side::Right] {
             let ankle = &self.character.joints[self.character.ankles[side.index()]];
             let foot = self.bodies[ankle.child];

@@ -364,17 +364,12 @@ impl World {
 
     /// Joint angle: angle of B minus angle of A minus the reference angle (rad, continuous).
     pub fn revolute_angle(&self, id: JointId) -> Result<f64, PhysicsError> {
-        let (rec, r) = self.revolute(id)?;
-        Ok(self.bodies[rec.body_b as usize].angle
-            - self.bodies[rec.body_a as usize].angle
-            - r.reference_angle)
+        Ok(self.revolute_state(id)?.angle)
     }
 
     /// Joint angular velocity: B's minus A's (rad/s).
     pub fn revolute_speed(&self, id: JointId) -> Result<f64, PhysicsError> {
-        let (rec, _) = self.revolute(id)?;
-        Ok(self.bodies[rec.body_b as usize].angular_velocity
-            - self.bodies[rec.body_a as usize].angular_velocity)
+        Ok(self.revolute_state(id)?.speed)
     }
 
     /// A revolute joint's angle, speed and torques, read in one call (one id check where
@@ -410,8 +405,7 @@ impl World {
 
     /// Torques applied by the servo, motor and limits in the last sub-step (N m).
     pub fn joint_torques(&self, id: JointId) -> Result<JointTorques, PhysicsError> {
-        let (_, r) = self.revolute(id)?;
-        Ok(self.torques_of(r))
+        Ok(self.revolute_state(id)?.torques)
     }
 
     fn torques_of(&self, r: &RevoluteJoint) -> JointTorques {
