@@ -122,12 +122,14 @@ impl World {
             def,
             ..
         } = self;
+        let prediction = crate::AABB_PREDICTION * ctx.inv_dt;
         for (index, shape) in shapes.iter_mut().enumerate() {
             if !shape.alive {
                 continue;
             }
             let body = &bodies[shape.body as usize];
             if body.body_type != crate::BodyType::Static {
+                let before = shape.aabb.center();
                 shape.aabb = shape
                     .core
                     .aabb(body.transform())
@@ -135,7 +137,10 @@ impl World {
                 // Placed on demand below, once, if a manifold needs it.
                 shape.placed = false;
                 if !shape.fat_aabb.contains(&shape.aabb) {
-                    shape.fat_aabb = shape.aabb.expanded(crate::AABB_MARGIN);
+                    // Ahead along the last step's motion (see `AABB_PREDICTION`).
+                    let limit = DVec2::splat(crate::AABB_PREDICTION_LIMIT);
+                    let ahead = ((shape.aabb.center() - before) * prediction).clamp(-limit, limit);
+                    shape.fat_aabb = shape.aabb.enlarged(crate::AABB_MARGIN, ahead);
                     broad_phase.set_aabb(index as u32, shape.fat_aabb);
                 }
             }
@@ -352,7 +357,7 @@ mod tests {
     use glam::DVec2;
 
     use crate::samples::{Scene, SceneBody, SceneShape};
-    use crate::{BodyType, World, WorldDef};
+    use crate::{BodyDef, BodyId, BodyType, Circle, Shape, ShapeDef, World, WorldDef};
 
     /// A world with `scene` and manifold reuse within `distance` (m).
     fn world(scene: &Scene, distance: f64) -> World {
@@ -427,6 +432,82 @@ mod tests {
         }
         let slider = kept.bodies.last().expect("box");
         assert!(slider.linear_velocity.x > 1.0, "still sliding");
+    }
+
+    /// A ball of radius 0.1 m flying along +x at `speed` (m/s), without gravity, and its body.
+    fn flying_ball(speed: f64) -> (World, BodyId) {
+        let mut world = World::new(WorldDef {
+            gravity: DVec2::ZERO,
+            ..WorldDef::default()
+        })
+        .expect("world");
+        let ball = world
+            .create_body(&BodyDef {
+                linear_velocity: DVec2::new(speed, 0.0),
+                ..BodyDef::default()
+            })
+            .expect("body");
+        let circle = Circle {
+            center: DVec2::ZERO,
+            radius: 0.1,
+        };
+        world
+            .create_shape(ball, &ShapeDef::default(), Shape::Circle(circle))
+            .expect("shape");
+        (world, ball)
+    }
+
+    /// How far the ball's broad-phase box reaches beyond its tight box on the left and on the
+    /// right (m).
+    fn reach(world: &World) -> (f64, f64) {
+        let s = &world.shapes[0];
+        assert!(
+            s.fat_aabb.contains(&s.aabb),
+            "{:?} {:?}",
+            s.fat_aabb,
+            s.aabb
+        );
+        (
+            s.aabb.min.x - s.fat_aabb.min.x,
+            s.fat_aabb.max.x - s.aabb.max.x,
+        )
+    }
+
+    #[test]
+    fn a_moving_shape_gets_its_box_ahead_of_it_and_leaves_it_less_often() {
+        // 5 cm a step at 60 Hz: the margin alone (0.1 m) would be left every third step, 20
+        // times in a second. The box reaches 0.15 m further ahead (0.05 s of travel): the ball
+        // leaves it every fifth step.
+        let (mut world, _) = flying_ball(3.0);
+        let before = world.broad_phase.boxes_moved;
+        let margin = crate::AABB_MARGIN;
+        for step in 0..60 {
+            let moved = world.broad_phase.boxes_moved;
+            world.step(1.0 / 60.0).expect("step");
+            let (behind, ahead) = reach(&world);
+            if world.broad_phase.boxes_moved > moved && step > 0 {
+                // A new box: the margin behind, and the margin and 0.15 m ahead.
+                assert!((behind - margin).abs() < 1e-12, "behind {behind}");
+                assert!((ahead - (margin + 0.15)).abs() < 1e-9, "ahead {ahead}");
+            }
+        }
+        let moves = world.broad_phase.boxes_moved - before;
+        assert!((10..=13).contains(&moves), "{moves} new boxes in 60 steps");
+    }
+
+    #[test]
+    fn a_shape_set_far_away_gets_a_box_of_ordinary_size() {
+        let (mut world, ball) = flying_ball(3.0);
+        world.step(1.0 / 60.0).expect("step");
+        world
+            .set_transform(ball, DVec2::new(-100.0, 50.0), 0.0)
+            .expect("move");
+        world.step(1.0 / 60.0).expect("step");
+        let s = &world.shapes[0];
+        assert!(s.fat_aabb.contains(&s.aabb));
+        let size = (s.fat_aabb.max - s.fat_aabb.min) - (s.aabb.max - s.aabb.min);
+        let most = 2.0 * crate::AABB_MARGIN + crate::AABB_PREDICTION_LIMIT;
+        assert!(size.x <= most + 1e-9 && size.y <= most + 1e-9, "{size}");
     }
 
     #[test]

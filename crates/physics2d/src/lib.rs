@@ -90,3 +90,13 @@ pub const SPECULATIVE_DISTANCE: f64 = 4.0 * LINEAR_SLOP;
 /// Box2D's `B2_AABB_MARGIN`: pairs are searched again only when a shape leaves its enlarged
 /// box.
 pub const AABB_MARGIN: f64 = 0.1;
+
+/// How far ahead (s) a moving shape's enlarged box reaches along the way it moved in the last
+/// step, beyond [`AABB_MARGIN`] (Box2D v2's predictive enlargement, `b2_aabbMultiplier`, which
+/// is four 60 Hz steps of travel, as a time). A shape moving at a steady speed leaves its box
+/// less often; a settled one gets the margin alone.
+pub const AABB_PREDICTION: f64 = 0.05;
+
+/// The most the prediction adds on a side (m): a shape moved far in one step (set to a new
+/// place) gets a box of ordinary size.
+pub const AABB_PREDICTION_LIMIT: f64 = 4.0 * AABB_MARGIN;

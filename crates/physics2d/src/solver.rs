@@ -102,6 +102,8 @@ pub(crate) struct StepContext {
     pub h: f64,
     /// 1 / h (1/s).
     pub inv_h: f64,
+    /// 1 / the step (1/s).
+    pub inv_dt: f64,
     pub joint_softness: Softness,
     pub contact_softness: Softness,
     pub static_softness: Softness,
@@ -538,6 +540,7 @@ impl World {
         StepContext {
             h,
             inv_h,
+            inv_dt: 1.0 / dt,
             joint_softness: Softness::new(
                 def.joint_hertz.min(0.25 * inv_h),
                 def.joint_damping_ratio,

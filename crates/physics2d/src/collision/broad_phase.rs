@@ -25,6 +25,9 @@ pub(crate) struct BroadPhase {
     is_moved: Vec<bool>,
     /// Set when the rules for pairs changed: the next update searches for every shape.
     pub dirty: bool,
+    /// How many times a shape got a new box (for the tests of the boxes' prediction).
+    #[cfg(test)]
+    pub(crate) boxes_moved: usize,
 }
 
 impl BroadPhase {
@@ -74,6 +77,10 @@ impl BroadPhase {
         {
             self.tree.set_aabb(leaf, aabb);
             self.mark_moved(shape);
+            #[cfg(test)]
+            {
+                self.boxes_moved += 1;
+            }
         }
     }
 

@@ -62,6 +62,24 @@ impl Aabb {
         Aabb::new(self.min.min(other.min), self.max.max(other.max))
     }
 
+    /// The centre (m).
+    #[must_use]
+    #[inline]
+    pub fn center(&self) -> DVec2 {
+        0.5 * (self.min + self.max)
+    }
+
+    /// The box grown by `margin` (m) on every side, and then by `ahead` (m) on the sides it
+    /// points to: `ahead.x > 0` moves the right side, `< 0` the left, and so on.
+    #[must_use]
+    pub fn enlarged(&self, margin: f64, ahead: DVec2) -> Aabb {
+        let grown = self.expanded(margin);
+        Aabb::new(
+            grown.min + ahead.min(DVec2::ZERO),
+            grown.max + ahead.max(DVec2::ZERO),
+        )
+    }
+
     /// The box grown by `margin` (m) on every side.
     #[must_use]
     pub fn expanded(&self, margin: f64) -> Aabb {

@@ -23,8 +23,9 @@ pub(crate) struct ShapeRecord {
     pub body: u32,
     /// World bounding box, grown by the speculative distance (m).
     pub aabb: Aabb,
-    /// The broad phase's box (m): `aabb` grown by [`crate::AABB_MARGIN`] when it was last
-    /// refreshed (equal to `aabb` for static shapes); it contains `aabb`.
+    /// The broad phase's box (m): `aabb` grown by [`crate::AABB_MARGIN`], and ahead along the
+    /// shape's motion ([`crate::AABB_PREDICTION`]), when it was last refreshed (equal to `aabb`
+    /// for static shapes); it contains `aabb`.
     pub fat_aabb: Aabb,
     /// How far the shape reaches from its body's origin (m), for manifold reuse.
     pub reach: f64,
