@@ -183,7 +183,7 @@ fn scaled_characters_keep_their_joints_together() {
     assert!(human.scaled(3.0, 1.0).is_err());
     // It still walks.
     let mut world = physics2d::World::new(physics2d::WorldDef {
-        substeps: 2,
+        substeps: crate::SUBSTEPS,
         ..physics2d::WorldDef::default()
     })
     .expect("world");
@@ -197,8 +197,8 @@ fn scaled_characters_keep_their_joints_together() {
         &simbicon::SpawnOptions::default(),
     )
     .expect("walker");
-    for _ in 0..(240 * 10) {
-        walker.step(&mut world, 1.0 / 240.0).expect("step");
+    for _ in 0..(10.0 / crate::DT).round() as usize {
+        walker.step(&mut world, crate::DT).expect("step");
     }
     assert!(!walker.has_fallen(), "the long-legged human fell");
 }

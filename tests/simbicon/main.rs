@@ -11,8 +11,11 @@ use glam::DVec2;
 use physics2d::{BodyDef, BodyType, Circle, Shape, ShapeDef, World, WorldDef, samples};
 use simbicon::{Character, ControlMode, Event, Gait, SpawnOptions, Walker};
 
-/// The default control step of these tests: 240 Hz with 2 physics sub-steps.
-pub(crate) const DT: f64 = 1.0 / 240.0;
+/// The control step of these tests (s): the scenario runner's and the viewer's default, so
+/// that the walking figures hold at the step users run.
+pub(crate) const DT: f64 = scenario::DEFAULT_TIME_STEP;
+/// Physics sub-steps per control step, the default's as well.
+pub(crate) const SUBSTEPS: u32 = scenario::DEFAULT_SUBSTEPS;
 
 /// Ground under the walker.
 #[derive(Clone, Copy, Debug)]
@@ -52,7 +55,7 @@ impl Run {
             gait,
             mode: ControlMode::Servo,
             dt: DT,
-            substeps: 2,
+            substeps: SUBSTEPS,
             seconds: 20.0,
             ground: Ground::Flat,
             pushes: Vec::new(),

@@ -196,7 +196,7 @@ fn a_2_kg_ball_at_8_m_per_s_does_not_topple_the_walker() {
 fn walking_is_deterministic() {
     let hash = || {
         let mut world = physics2d::World::new(physics2d::WorldDef {
-            substeps: 2,
+            substeps: crate::SUBSTEPS,
             ..physics2d::WorldDef::default()
         })
         .expect("world");
@@ -212,7 +212,7 @@ fn walking_is_deterministic() {
         )
         .expect("walker");
         for _ in 0..1200 {
-            walker.step(&mut world, 1.0 / 240.0).expect("step");
+            walker.step(&mut world, crate::DT).expect("step");
         }
         world.state_hash()
     };
