@@ -76,7 +76,7 @@ type ContactKey = [u32; 3];
 
 /// Last step's contact schedule, reused while the constraints' bodies and point counts and the
 /// fixed bodies are those it was made for (contacts at rest keep them step after step).
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 struct ContactPlan {
     keys: Vec<ContactKey>,
     fixed: Vec<bool>,
@@ -94,7 +94,7 @@ struct ContactPlan {
 /// array: the pyramid's 15 000 constraints are 4.4 MB, and not writing them takes 3.5 % off its
 /// step. When a constraint does not match, the plan is made anew, and the constraints kept only
 /// in lanes are written out first.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct ContactRows {
     /// The step's constraints in order, as many as `keys`. An entry of a constraint kept only
     /// in its lane, and the entries past the step's, are from an earlier step and never read.

@@ -17,7 +17,7 @@
 //! so the results do not either.
 
 /// Scratch for sorting a sequence of constraints by level; allocation-free once warm.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct Levels {
     last_level: Vec<u32>,
     levels: Vec<u32>,
@@ -83,7 +83,7 @@ impl Levels {
 const MAX_COLOURS: usize = 64;
 
 /// Scratch for ordering a sequence of constraints by colour; allocation-free once warm.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct Colours {
     /// By body slot: the colours its constraints took so far, one bit each.
     taken: Vec<u64>,

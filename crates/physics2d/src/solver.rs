@@ -158,7 +158,7 @@ enum Place {
 /// Last step's joint schedule, reused while the constraint graph is unchanged (a ragdoll's
 /// joints stay the same step after step; sorting and packing them every step had cost a tenth
 /// of a ragdoll's step, and a grid's 19 701 are now sorted once, not every step).
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 struct JointPlan {
     /// The joints the schedule was made for, and the fixed bodies it assumed.
     keys: Vec<RowKey>,
@@ -268,7 +268,7 @@ impl JointPlan {
 
 /// The joints' rows for one step, in colour order (see [`Colours`]): the batches solve each
 /// colour's joints side by side, bit for bit as that sequence.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct JointRows {
     /// Whether the rows are scheduled by colour and batched (else solved one by one in colour
     /// order, the plan holding that order and no keys).
@@ -498,7 +498,7 @@ impl JointRows {
 }
 
 /// Scratch arrays reused every step, so a warm world allocates nothing.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct Solver {
     pub states: Vec<BodyState>,
     motions: Vec<Integration>,

@@ -71,7 +71,11 @@ impl Default for WorldDef {
 }
 
 /// A 2D physics world.
-#[derive(Debug)]
+///
+/// A clone is a snapshot of the whole simulation, its contacts' warm-start impulses and kept
+/// manifolds and the solver's kept schedules included: stepped alike, it gives the same bits as
+/// the world it was taken from.
+#[derive(Clone, Debug)]
 pub struct World {
     pub(crate) def: WorldDef,
     pub(crate) bodies: Vec<Body>,

@@ -11,7 +11,8 @@ use physics2d::{Circle, Shape, ShapeDef, World, WorldDef};
 
 const GOLDEN_HASH: u64 = 0x5dd9_61ed_66e0_89ca;
 
-fn scene_hash() -> u64 {
+/// The determinism scene: ground, a pyramid, three ragdolls and ten bouncing balls.
+fn scene() -> World {
     let mut w = World::new(WorldDef::default()).expect("world");
     samples::flat_ground(&mut w, 30.0, 0.8).expect("ground");
     samples::pyramid(&mut w, DVec2::new(6.0, 0.0), 6, 0.25, 0.0).expect("pyramid");
@@ -49,15 +50,38 @@ fn scene_hash() -> u64 {
         )
         .expect("shape");
     }
-    for _ in 0..300 {
+    w
+}
+
+fn run(w: &mut World, steps: usize) {
+    for _ in 0..steps {
         w.step(1.0 / 60.0).expect("step");
     }
+}
+
+fn scene_hash() -> u64 {
+    let mut w = scene();
+    run(&mut w, 300);
     w.state_hash()
 }
 
 #[test]
 fn same_scene_gives_identical_state() {
     assert_eq!(scene_hash(), scene_hash());
+}
+
+/// A clone taken in the middle of a run (contacts with their impulses and kept manifolds, the
+/// solver's kept schedules, the broad phase's tree) steps on bit for bit like the world it was
+/// taken from.
+#[test]
+fn a_clone_steps_on_exactly_like_its_original() {
+    let mut w = scene();
+    run(&mut w, 150);
+    let mut copy = w.clone();
+    run(&mut w, 150);
+    run(&mut copy, 150);
+    assert_eq!(copy.state_hash(), w.state_hash());
+    assert_eq!(w.state_hash(), scene_hash());
 }
 
 #[test]

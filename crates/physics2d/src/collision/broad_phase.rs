@@ -14,7 +14,7 @@ use super::tree::Tree;
 const NO_LEAF: u32 = u32::MAX;
 
 /// The broad phase: one tree leaf per shape.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct BroadPhase {
     tree: Tree,
     /// Per shape slot: its leaf in the tree, `NO_LEAF` for none.

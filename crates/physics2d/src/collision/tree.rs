@@ -34,7 +34,7 @@ fn perimeter(b: &Aabb) -> f64 {
     2.0 * ((b.max.x - b.min.x) + (b.max.y - b.min.y))
 }
 
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct Tree {
     nodes: Vec<Node>,
     root: Option<u32>,
