@@ -53,8 +53,15 @@ impl Quality {
 
 /// One engine holding one scene.
 pub trait Engine {
+    /// A copy of the simulation's whole state (bodies, contacts, warm-start data), not of the
+    /// engine's scratch space.
+    type State;
     /// Advances one step.
     fn step(&mut self);
+    /// The state now, to come back to with [`Engine::restore`].
+    fn save(&self) -> Self::State;
+    /// Puts the simulation back in a saved state.
+    fn restore(&mut self, state: &Self::State);
     /// Joint gap (m) and the sum of |servo angle error| (rad) now, with the number of servoed
     /// joints.
     fn sample(&self) -> (f64, f64, usize);
@@ -109,7 +116,7 @@ impl Gauge {
 
 /// Steps `engine` for `steps` and returns the worst gap and penetration and the mean servo
 /// error seen.
-pub fn measure(engine: &mut dyn Engine, gauge: &mut Gauge, steps: usize) -> Quality {
+pub fn measure(engine: &mut impl Engine, gauge: &mut Gauge, steps: usize) -> Quality {
     let mut q = Quality::default();
     let mut error_sum = 0.0;
     let mut samples = 0usize;
@@ -168,8 +175,18 @@ impl Ours {
 }
 
 impl Engine for Ours {
+    type State = World;
+
     fn step(&mut self) {
         self.world.step(self.dt).expect("step");
+    }
+
+    fn save(&self) -> World {
+        self.world.clone()
+    }
+
+    fn restore(&mut self, state: &World) {
+        self.world.clone_from(state);
     }
 
     fn sample(&self) -> (f64, f64, usize) {
@@ -336,9 +353,49 @@ impl Rapier {
     }
 }
 
+/// What a rapier2d world simulates, without its pipelines (scratch space only, rapier says).
+pub struct RapierState {
+    islands: r::IslandManager,
+    broad_phase: r::BroadPhaseBvh,
+    narrow_phase: r::NarrowPhase,
+    bodies: r::RigidBodySet,
+    colliders: r::ColliderSet,
+    impulse_joints: r::ImpulseJointSet,
+    multibody_joints: r::MultibodyJointSet,
+    ccd_solver: r::CCDSolver,
+}
+
 impl Engine for Rapier {
+    type State = RapierState;
+
     fn step(&mut self) {
         self.world.step();
+    }
+
+    fn save(&self) -> RapierState {
+        let w = &self.world;
+        RapierState {
+            islands: w.islands.clone(),
+            broad_phase: w.broad_phase.clone(),
+            narrow_phase: w.narrow_phase.clone(),
+            bodies: w.bodies.clone(),
+            colliders: w.colliders.clone(),
+            impulse_joints: w.impulse_joints.clone(),
+            multibody_joints: w.multibody_joints.clone(),
+            ccd_solver: w.ccd_solver.clone(),
+        }
+    }
+
+    fn restore(&mut self, state: &RapierState) {
+        let w = &mut self.world;
+        w.islands.clone_from(&state.islands);
+        w.broad_phase.clone_from(&state.broad_phase);
+        w.narrow_phase.clone_from(&state.narrow_phase);
+        w.bodies.clone_from(&state.bodies);
+        w.colliders.clone_from(&state.colliders);
+        w.impulse_joints.clone_from(&state.impulse_joints);
+        w.multibody_joints.clone_from(&state.multibody_joints);
+        w.ccd_solver.clone_from(&state.ccd_solver);
     }
 
     fn sample(&self) -> (f64, f64, usize) {

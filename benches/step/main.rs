@@ -5,7 +5,8 @@
 //! settings that make the work equal; BENCHMARKS.md writes them down). Each engine first runs
 //! the scene for 2 s of simulated time while its quality figures are recorded (peak joint gap,
 //! deepest penetration, mean servo tracking error), which are printed as a table; then
-//! criterion times `step` as the scene goes on. Filter as usual: `cargo bench -- pyramid`.
+//! criterion times `step` over the next 0.5 s of the scene (`WINDOW_TIME`), the same stretch
+//! for both engines, each going back to its start (untimed) as often as criterion needs. Filter as usual: `cargo bench -- pyramid`.
 
 mod engines;
 
@@ -85,6 +86,43 @@ fn cases() -> Vec<Case> {
 /// Simulated time each engine runs, recording quality, before it is timed (s).
 const QUALITY_TIME: f64 = 2.0;
 
+/// The stretch of simulated time that is timed, from the end of the quality run (s). Both
+/// engines are timed over the same stretch of their scene: criterion runs an engine for as
+/// many steps as fit in its time budget, and the faster one would otherwise be timed further
+/// into the scene (where the ragdolls have fallen, say, with four times the contacts).
+const WINDOW_TIME: f64 = 0.5;
+
+/// Times `engine`'s steps through the window of `window` steps that starts where it stands:
+/// each time it reaches the window's end it goes back to the start, untimed, and takes the
+/// window's first step untimed too (the step after a restore is the one that grows scratch
+/// buffers the restore did not copy); so `window - 1` steps of each pass are timed.
+fn time_window<E: Engine>(b: &mut criterion::Bencher, engine: &mut E, window: usize) {
+    assert!(window >= 2, "a window of {window} steps");
+    let start = engine.save();
+    // Steps into the window; at its end, so the first pass starts with a restore too.
+    let mut at = window;
+    b.iter_custom(|iters| {
+        let mut total = Duration::ZERO;
+        let mut left = iters;
+        while left > 0 {
+            if at == window {
+                engine.restore(&start);
+                engine.step();
+                at = 1;
+            }
+            let n = ((window - at) as u64).min(left);
+            let clock = Instant::now();
+            for _ in 0..n {
+                engine.step();
+            }
+            total += clock.elapsed();
+            at += n as usize;
+            left -= n;
+        }
+        total
+    });
+}
+
 /// Whether the command line's filter (criterion's positional argument, read here as a plain
 /// substring) selects `name`, so filtered runs skip the other scenes' set-up too.
 fn selected(name: &str) -> bool {
@@ -117,9 +155,10 @@ fn physics(c: &mut Criterion) {
             fmt_quality(&q_ours),
             fmt_quality(&q_rapier)
         );
+        let window = (WINDOW_TIME / case.stepping.dt).round() as usize;
         let mut group = c.benchmark_group(&case.name);
-        group.bench_function("physics2d", |b| b.iter(|| ours.step()));
-        group.bench_function("rapier2d", |b| b.iter(|| rapier.step()));
+        group.bench_function("physics2d", |b| time_window(b, &mut ours, window));
+        group.bench_function("rapier2d", |b| time_window(b, &mut rapier, window));
         group.finish();
     }
 }
