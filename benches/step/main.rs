@@ -5,8 +5,9 @@
 //! settings that make the work equal; BENCHMARKS.md writes them down). Each engine first runs
 //! the scene for 2 s of simulated time while its quality figures are recorded (peak joint gap,
 //! deepest penetration, mean servo tracking error), which are printed as a table; then
-//! criterion times `step` over the next 0.5 s of the scene (`WINDOW_TIME`), the same stretch
-//! for both engines, each going back to its start (untimed) as often as criterion needs. Filter as usual: `cargo bench -- pyramid`.
+//! criterion times `step` over the next 0.5 s of the scene (`WINDOW_TIME`, `Stretch`), the same
+//! stretch for both engines, each going back to its start (untimed) as often as criterion needs.
+//! Filter as usual: `cargo bench -- pyramid`.
 
 mod engines;
 
@@ -92,35 +93,53 @@ const QUALITY_TIME: f64 = 2.0;
 /// into the scene (where the ragdolls have fallen, say, with four times the contacts).
 const WINDOW_TIME: f64 = 0.5;
 
-/// Times `engine`'s steps through the window of `window` steps that starts where it stands:
-/// each time it reaches the window's end it goes back to the start, untimed, and takes the
-/// window's first step untimed too (the step after a restore is the one that grows scratch
-/// buffers the restore did not copy); so `window - 1` steps of each pass are timed.
-fn time_window<E: Engine>(b: &mut criterion::Bencher, engine: &mut E, window: usize) {
-    assert!(window >= 2, "a window of {window} steps");
-    let start = engine.save();
-    // Steps into the window; at its end, so the first pass starts with a restore too.
-    let mut at = window;
-    b.iter_custom(|iters| {
+/// An engine timed over one stretch of its scene, `steps` steps from where it stood when the
+/// stretch was made, again and again: each time it reaches the stretch's end it goes back to
+/// the start, untimed, and takes the first step untimed too (the step after a restore is the
+/// one that grows scratch buffers the restore did not copy); so `steps - 1` steps of each pass
+/// are timed. Criterion calls the routine many times (warm-up, then every sample); the
+/// stretch carries on across the calls.
+struct Stretch<'a, E: Engine> {
+    engine: &'a mut E,
+    start: E::State,
+    steps: usize,
+    /// Steps into the stretch; at its end when made, so the first pass starts with a restore.
+    at: usize,
+}
+
+impl<'a, E: Engine> Stretch<'a, E> {
+    fn new(engine: &'a mut E, steps: usize) -> Self {
+        assert!(steps >= 2, "a stretch of {steps} steps");
+        let start = engine.save();
+        Stretch {
+            engine,
+            start,
+            steps,
+            at: steps,
+        }
+    }
+
+    /// Steps `iters` timed steps along the stretch; their time.
+    fn run(&mut self, iters: u64) -> Duration {
         let mut total = Duration::ZERO;
         let mut left = iters;
         while left > 0 {
-            if at == window {
-                engine.restore(&start);
-                engine.step();
-                at = 1;
+            if self.at == self.steps {
+                self.engine.restore(&self.start);
+                self.engine.step();
+                self.at = 1;
             }
-            let n = ((window - at) as u64).min(left);
+            let n = ((self.steps - self.at) as u64).min(left);
             let clock = Instant::now();
             for _ in 0..n {
-                engine.step();
+                self.engine.step();
             }
             total += clock.elapsed();
-            at += n as usize;
+            self.at += n as usize;
             left -= n;
         }
         total
-    });
+    }
 }
 
 /// Whether the command line's filter (criterion's positional argument, read here as a plain
@@ -155,10 +174,12 @@ fn physics(c: &mut Criterion) {
             fmt_quality(&q_ours),
             fmt_quality(&q_rapier)
         );
-        let window = (WINDOW_TIME / case.stepping.dt).round() as usize;
+        let steps = (WINDOW_TIME / case.stepping.dt).round() as usize;
         let mut group = c.benchmark_group(&case.name);
-        group.bench_function("physics2d", |b| time_window(b, &mut ours, window));
-        group.bench_function("rapier2d", |b| time_window(b, &mut rapier, window));
+        let mut stretch = Stretch::new(&mut ours, steps);
+        group.bench_function("physics2d", |b| b.iter_custom(|n| stretch.run(n)));
+        let mut stretch = Stretch::new(&mut rapier, steps);
+        group.bench_function("rapier2d", |b| b.iter_custom(|n| stretch.run(n)));
         group.finish();
     }
 }
