@@ -5,7 +5,7 @@
 //! settings that make the work equal; BENCHMARKS.md writes them down). Each engine first runs
 //! the scene for 2 s of simulated time while its quality figures are recorded (peak joint gap,
 //! deepest penetration, mean servo tracking error), which are printed as a table; then
-//! criterion times `step` over the next 0.5 s of the scene (`WINDOW_TIME`, `Stretch`), the same
+//! criterion times `step` over the next 0.5 s of the scene (`STRETCH_TIME`, `Stretch`), the same
 //! stretch for both engines, each going back to its start (untimed) as often as criterion needs.
 //! Filter as usual: `cargo bench -- pyramid`.
 
@@ -91,7 +91,7 @@ const QUALITY_TIME: f64 = 2.0;
 /// engines are timed over the same stretch of their scene: criterion runs an engine for as
 /// many steps as fit in its time budget, and the faster one would otherwise be timed further
 /// into the scene (where the ragdolls have fallen, say, with four times the contacts).
-const WINDOW_TIME: f64 = 0.5;
+const STRETCH_TIME: f64 = 0.5;
 
 /// An engine timed over one stretch of its scene, `steps` steps from where it stood when the
 /// stretch was made, again and again: each time it reaches the stretch's end it goes back to
@@ -174,7 +174,7 @@ fn physics(c: &mut Criterion) {
             fmt_quality(&q_ours),
             fmt_quality(&q_rapier)
         );
-        let steps = (WINDOW_TIME / case.stepping.dt).round() as usize;
+        let steps = (STRETCH_TIME / case.stepping.dt).round() as usize;
         let mut group = c.benchmark_group(&case.name);
         let mut stretch = Stretch::new(&mut ours, steps);
         group.bench_function("physics2d", |b| b.iter_custom(|n| stretch.run(n)));
