@@ -103,6 +103,14 @@ fn should_collide(
     !crate::joint::joined_without_collision(bodies, joints, sa.body, sb.body)
 }
 
+/// The world's contact slots and their order, lent to the pair update.
+struct ContactSlots<'a> {
+    contacts: &'a mut Vec<Contact>,
+    order: &'a mut Vec<u32>,
+    free: &'a mut Vec<u32>,
+    scratch: &'a mut Vec<u32>,
+}
+
 impl World {
     /// The collide stage: refresh boxes, find overlapping pairs, keep the contacts that persist
     /// (with their impulses, for warm starting), compute every manifold (or keep it, moved with
@@ -116,7 +124,9 @@ impl World {
             joints,
             broad_phase,
             contacts,
-            contacts_scratch,
+            contact_order,
+            free_contacts,
+            order_scratch,
             pair_buffer,
             solver,
             def,
@@ -151,8 +161,12 @@ impl World {
                 bodies,
                 joints,
                 broad_phase,
-                contacts,
-                contacts_scratch,
+                ContactSlots {
+                    contacts,
+                    order: contact_order,
+                    free: free_contacts,
+                    scratch: order_scratch,
+                },
                 pair_buffer,
             );
         }
@@ -162,7 +176,8 @@ impl World {
         #[cfg(test)]
         let reused = &mut solver.reused_manifolds;
         let contact_body = |i: u32| ContactBody::of(&bodies[i as usize]);
-        for (i, c) in contacts.iter_mut().enumerate() {
+        for &i in contact_order.iter() {
+            let c = &mut contacts[i as usize];
             let (a, b) = (c.shape_a as usize, c.shape_b as usize);
             if !shapes[a].aabb.overlaps(&shapes[b].aabb) {
                 // Farther apart than twice the speculative distance: no manifold points. (Most
@@ -215,7 +230,7 @@ impl World {
                 let (a, b) = (contact_body(c.body_a), contact_body(c.body_b));
                 solver
                     .contact_rows
-                    .push(ContactConstraint::prepare(i as u32, c, &a, &b, ctx));
+                    .push(ContactConstraint::prepare(i, c, &a, &b, ctx));
             }
         }
     }
@@ -224,14 +239,12 @@ impl World {
     /// contacts (sorted by key): contacts between shapes that did not move are kept, those of
     /// moved shapes are kept if their pair still overlaps (with their manifolds and impulses)
     /// and dropped otherwise, and new pairs get new contacts.
-    #[allow(clippy::too_many_arguments)]
     fn find_pairs(
         shapes: &[ShapeRecord],
         bodies: &[Body],
         joints: &[JointRecord],
         broad_phase: &mut crate::collision::broad_phase::BroadPhase,
-        contacts: &mut Vec<Contact>,
-        contacts_scratch: &mut Vec<Contact>,
+        slots: ContactSlots<'_>,
         pair_buffer: &mut Vec<u64>,
     ) {
         pair_buffer.clear();
@@ -242,43 +255,89 @@ impl World {
         });
         pair_buffer.sort_unstable();
 
-        // Merge the sorted new pairs with the sorted old contacts. The merge writes nothing
-        // until it first changes the list: most updates find only the pairs there were (a shape
-        // left its enlarged box and met its old neighbours), and then the contacts stay where
-        // they are instead of being copied (a settled base-100 pyramid updates its pairs almost
-        // every step, and its 15 000 contacts are 4 MB).
-        contacts_scratch.clear();
+        // Merge the sorted new pairs with the contacts in key order. Only slot numbers move:
+        // a contact keeps its slot while it lives, a dropped one frees it, a new one takes a
+        // free slot or a new one. The merge writes nothing until its first change: most updates
+        // find only the pairs there were (a shape left its enlarged box and met its old
+        // neighbours), and then the order stays as it is.
+        let ContactSlots {
+            contacts,
+            order,
+            free,
+            scratch,
+        } = slots;
+        scratch.clear();
         let mut changed = false;
-        // From the first change on, at contact `i`, the merge writes into the scratch list,
-        // starting with the contacts before it.
-        fn change_at(i: usize, changed: &mut bool, scratch: &mut Vec<Contact>, old: &[Contact]) {
+        // From the first change on, at position `i` of the order, the merge writes into the
+        // scratch order, starting with the slots before it.
+        fn change_at(i: usize, changed: &mut bool, scratch: &mut Vec<u32>, old: &[u32]) {
             if !*changed {
                 scratch.extend_from_slice(&old[..i]);
                 *changed = true;
             }
         }
-        let mut new = pair_buffer.iter().copied().peekable();
-        for (i, c) in contacts.iter().enumerate() {
-            while let Some(key) = new.next_if(|&k| k < c.key) {
-                change_at(i, &mut changed, contacts_scratch, contacts);
-                contacts_scratch.push(Self::new_contact(shapes, key));
+        let add = |key: u64, contacts: &mut Vec<Contact>, free: &mut Vec<u32>| {
+            let contact = Self::new_contact(shapes, key);
+            match free.pop() {
+                Some(slot) => {
+                    contacts[slot as usize] = contact;
+                    slot
+                }
+                None => {
+                    contacts.push(contact);
+                    (contacts.len() - 1) as u32
+                }
             }
-            let keep = new.next_if_eq(&c.key).is_some()
-                || !(broad_phase.moved(c.shape_a) || broad_phase.moved(c.shape_b));
+        };
+        let mut new = pair_buffer.iter().copied().peekable();
+        for (i, &slot) in order.iter().enumerate() {
+            let c = &contacts[slot as usize];
+            let (key, shape_a, shape_b) = (c.key, c.shape_a, c.shape_b);
+            while let Some(k) = new.next_if(|&k| k < key) {
+                change_at(i, &mut changed, scratch, order);
+                scratch.push(add(k, contacts, free));
+            }
+            let keep = new.next_if_eq(&key).is_some()
+                || !(broad_phase.moved(shape_a) || broad_phase.moved(shape_b));
             if !keep {
-                change_at(i, &mut changed, contacts_scratch, contacts);
+                change_at(i, &mut changed, scratch, order);
+                free.push(slot);
             } else if changed {
-                contacts_scratch.push(*c);
+                scratch.push(slot);
             }
         }
-        for key in new {
-            change_at(contacts.len(), &mut changed, contacts_scratch, contacts);
-            contacts_scratch.push(Self::new_contact(shapes, key));
+        for k in new {
+            change_at(order.len(), &mut changed, scratch, order);
+            scratch.push(add(k, contacts, free));
         }
         if changed {
-            std::mem::swap(contacts, contacts_scratch);
+            std::mem::swap(order, scratch);
         }
         broad_phase.finish_update();
+    }
+
+    /// The live contacts, in key order.
+    pub(crate) fn live_contacts(&self) -> impl Iterator<Item = &Contact> + '_ {
+        self.contact_order
+            .iter()
+            .map(|&slot| &self.contacts[slot as usize])
+    }
+
+    /// Drops the contacts `drop` picks (their slots are freed; the others keep their order).
+    pub(crate) fn drop_contacts(&mut self, drop: impl Fn(&Contact) -> bool) {
+        let World {
+            contacts,
+            contact_order,
+            free_contacts,
+            ..
+        } = self;
+        contact_order.retain(|&slot| {
+            let gone = drop(&contacts[slot as usize]);
+            if gone {
+                free_contacts.push(slot);
+            }
+            !gone
+        });
     }
 
     fn new_contact(shapes: &[ShapeRecord], key: u64) -> Contact {
@@ -300,8 +359,7 @@ impl World {
     /// Touching shape pairs (a manifold point within the linear slop, 0.005 m), as of the last
     /// step, in a deterministic order.
     pub fn contacts(&self) -> impl Iterator<Item = ContactInfo> + '_ {
-        self.contacts
-            .iter()
+        self.live_contacts()
             .filter(|c| {
                 c.manifold
                     .points()
@@ -345,8 +403,7 @@ impl World {
     /// Deepest overlap among all contacts (m, >= 0).
     #[must_use]
     pub fn max_penetration(&self) -> f64 {
-        self.contacts
-            .iter()
+        self.live_contacts()
             .flat_map(|c| c.manifold.points().iter().map(|p| -p.separation))
             .fold(0.0, f64::max)
     }
@@ -368,6 +425,45 @@ mod tests {
         .expect("world");
         scene.build(&mut world).expect("scene");
         world
+    }
+
+    #[test]
+    fn contacts_keep_their_slots_and_their_order_stays_sorted_while_pairs_come_and_go() {
+        // Ragdolls tumbling into a box: pairs appear and disappear every step.
+        let mut scene = Scene::default();
+        scene.ragdoll_pile(6);
+        let mut w = world(&scene, 0.001);
+        let (mut added, mut dropped) = (0, 0);
+        let mut before: Vec<(u64, u32)> = Vec::new();
+        for _ in 0..180 {
+            w.step(1.0 / 60.0).expect("step");
+            let now: Vec<(u64, u32)> = w
+                .contact_order
+                .iter()
+                .map(|&slot| (w.contacts[slot as usize].key, slot))
+                .collect();
+            assert!(now.windows(2).all(|p| p[0].0 < p[1].0), "order sorted by key");
+            let mut slots: Vec<u32> = now.iter().map(|&(_, slot)| slot).collect();
+            slots.extend_from_slice(&w.free_contacts);
+            slots.sort_unstable();
+            let every: Vec<u32> = (0..w.contacts.len() as u32).collect();
+            assert_eq!(slots, every, "each slot is live once or free once");
+            for &(key, slot) in &before {
+                match now.binary_search_by_key(&key, |&(k, _)| k) {
+                    Ok(i) => assert_eq!(now[i].1, slot, "a kept contact keeps its slot"),
+                    Err(_) => dropped += 1,
+                }
+            }
+            added += now
+                .iter()
+                .filter(|(key, _)| before.binary_search_by_key(key, |&(k, _)| k).is_err())
+                .count();
+            before = now;
+        }
+        eprintln!("{added} added, {dropped} dropped, {} slots", w.contacts.len());
+        assert!(dropped > 50 && added > 50, "{added} added, {dropped} dropped");
+        // Freed slots were taken again: fewer slots than contacts ever made.
+        assert!(w.contacts.len() < added, "{} slots for {added} contacts", w.contacts.len());
     }
 
     /// A base-4 pyramid on the ground, and a lone box 8 m away moving at `velocity` (m/s), if

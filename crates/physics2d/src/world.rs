@@ -85,8 +85,16 @@ pub struct World {
     pub(crate) joints: Vec<JointRecord>,
     pub(crate) free_joints: Vec<u32>,
     pub(crate) broad_phase: BroadPhase,
+    /// Contact records in slots; a slot a contact left is reused by a later one, so the pair
+    /// update moves slot numbers, not records.
     pub(crate) contacts: Vec<Contact>,
-    pub(crate) contacts_scratch: Vec<Contact>,
+    /// The live contacts' slots, sorted by pair key: the order every pass over the contacts
+    /// takes.
+    pub(crate) contact_order: Vec<u32>,
+    /// Slots of `contacts` that hold no live contact.
+    pub(crate) free_contacts: Vec<u32>,
+    /// The pair update's new `contact_order`, while it is built.
+    pub(crate) order_scratch: Vec<u32>,
     pub(crate) pair_buffer: Vec<u64>,
     pub(crate) solver: Solver,
     pub(crate) query_buffer: Vec<u32>,
@@ -130,7 +138,9 @@ impl World {
             free_joints: Vec::new(),
             broad_phase: BroadPhase::default(),
             contacts: Vec::new(),
-            contacts_scratch: Vec::new(),
+            contact_order: Vec::new(),
+            free_contacts: Vec::new(),
+            order_scratch: Vec::new(),
             pair_buffer: Vec::new(),
             solver: Solver::default(),
             query_buffer: Vec::new(),

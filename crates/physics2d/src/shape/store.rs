@@ -166,8 +166,7 @@ impl World {
 
     pub(crate) fn remove_shape_internal(&mut self, index: u32) {
         self.broad_phase.remove(index);
-        self.contacts
-            .retain(|c| c.shape_a != index && c.shape_b != index);
+        self.drop_contacts(|c| c.shape_a == index || c.shape_b == index);
         let s = &mut self.shapes[index as usize];
         s.alive = false;
         self.free_shapes.push(index);
@@ -216,14 +215,19 @@ impl World {
         check_non_negative("friction", friction)?;
         let i = self.shape_index(id)?;
         self.shapes[i].friction = friction;
-        let shapes = &self.shapes;
-        for c in self
-            .contacts
-            .iter_mut()
-            .filter(|c| c.shape_a as usize == i || c.shape_b as usize == i)
-        {
-            c.friction =
-                (shapes[c.shape_a as usize].friction * shapes[c.shape_b as usize].friction).sqrt();
+        let World {
+            shapes,
+            contacts,
+            contact_order,
+            ..
+        } = self;
+        for &slot in contact_order.iter() {
+            let c = &mut contacts[slot as usize];
+            if c.shape_a as usize == i || c.shape_b as usize == i {
+                c.friction = (shapes[c.shape_a as usize].friction
+                    * shapes[c.shape_b as usize].friction)
+                    .sqrt();
+            }
         }
         Ok(())
     }
