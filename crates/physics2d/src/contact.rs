@@ -442,7 +442,10 @@ mod tests {
                 .iter()
                 .map(|&slot| (w.contacts[slot as usize].key, slot))
                 .collect();
-            assert!(now.windows(2).all(|p| p[0].0 < p[1].0), "order sorted by key");
+            assert!(
+                now.windows(2).all(|p| p[0].0 < p[1].0),
+                "order sorted by key"
+            );
             let mut slots: Vec<u32> = now.iter().map(|&(_, slot)| slot).collect();
             slots.extend_from_slice(&w.free_contacts);
             slots.sort_unstable();
@@ -460,10 +463,20 @@ mod tests {
                 .count();
             before = now;
         }
-        eprintln!("{added} added, {dropped} dropped, {} slots", w.contacts.len());
-        assert!(dropped > 50 && added > 50, "{added} added, {dropped} dropped");
+        eprintln!(
+            "{added} added, {dropped} dropped, {} slots",
+            w.contacts.len()
+        );
+        assert!(
+            dropped > 50 && added > 50,
+            "{added} added, {dropped} dropped"
+        );
         // Freed slots were taken again: fewer slots than contacts ever made.
-        assert!(w.contacts.len() < added, "{} slots for {added} contacts", w.contacts.len());
+        assert!(
+            w.contacts.len() < added,
+            "{} slots for {added} contacts",
+            w.contacts.len()
+        );
     }
 
     /// A base-4 pyramid on the ground, and a lone box 8 m away moving at `velocity` (m/s), if
