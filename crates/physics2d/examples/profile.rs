@@ -1,6 +1,7 @@
 //! A fixed workload for profilers:
 //! `valgrind --tool=callgrind target/release/examples/profile SCENE [hz] [substeps] [steps]
-//! [warmup]` with SCENE one of `ragdoll` (1 ragdoll, the default), `ragdolls` (100), `pyramid`
+//! [warmup]` with SCENE one of `ragdoll` (1 ragdoll, the default), `ragdolls` (100; `ragdolls:N`
+//! for N side by side, to see how the cost grows with the count), `pyramid`
 //! (base 100), `grid` (100 x 100), `pile` (20 ragdolls in a box), `chain` (ball and chain, 40
 //! links): the scenes of `cargo bench`; defaults 2000 Hz x 1 for ragdolls, 60 Hz x 4 otherwise.
 //! Instruction counts are repeatable on a noisy machine, unlike wall time.
@@ -25,10 +26,22 @@ fn measured(world: &mut World, dt: f64, steps: usize) -> Result<(), physics2d::P
 fn main() -> Result<(), physics2d::PhysicsError> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let scene_name = args.first().map_or("ragdoll", String::as_str);
+    let (scene_name, count) = match scene_name.split_once(':') {
+        Some((name, count)) => match count.parse::<usize>() {
+            Ok(count) if count > 0 => (name, count),
+            _ => {
+                eprintln!(
+                    "profile: `{count}` in `{scene_name}` is not a ragdoll count (1 or more)"
+                );
+                std::process::exit(2);
+            }
+        },
+        None => (scene_name, 100),
+    };
     let mut scene = Scene::default();
     let (hz, substeps, steps) = match scene_name {
         "ragdolls" => {
-            scene.ragdoll_row(100, 1.5);
+            scene.ragdoll_row(count, 1.5);
             (2000.0, 1.0, 200.0)
         }
         "pyramid" => {
