@@ -28,11 +28,9 @@ fn main() -> Result<(), physics2d::PhysicsError> {
     let scene_name = args.first().map_or("ragdoll", String::as_str);
     let (scene_name, count) = match scene_name.split_once(':') {
         Some((name, count)) => match count.parse::<usize>() {
-            Ok(count) if count > 0 => (name, count),
+            Ok(count) if count > 0 && name == "ragdolls" => (name, count),
             _ => {
-                eprintln!(
-                    "profile: `{count}` in `{scene_name}` is not a ragdoll count (1 or more)"
-                );
+                eprintln!("profile: `{scene_name}`: only `ragdolls:N` takes a count, N 1 or more");
                 std::process::exit(2);
             }
         },

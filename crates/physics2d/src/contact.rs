@@ -103,6 +103,11 @@ fn should_collide(
     !crate::joint::joined_without_collision(bodies, joints, sa.body, sb.body)
 }
 
+/// A contact's friction from its shapes' (Box2D's rule: the geometric mean).
+pub(crate) fn mixed_friction(shapes: &[ShapeRecord], a: u32, b: u32) -> f64 {
+    (shapes[a as usize].friction * shapes[b as usize].friction).sqrt()
+}
+
 /// The world's contact slots and their order, lent to the pair update.
 struct ContactSlots<'a> {
     contacts: &'a mut Vec<Contact>,
@@ -349,7 +354,7 @@ impl World {
             shape_b: b,
             body_a: sa.body,
             body_b: sb.body,
-            friction: (sa.friction * sb.friction).sqrt(),
+            friction: mixed_friction(shapes, a, b),
             restitution: sa.restitution.max(sb.restitution),
             manifold: Manifold::default(),
             cache: PairCache::default(),

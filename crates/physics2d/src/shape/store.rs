@@ -224,9 +224,7 @@ impl World {
         for &slot in contact_order.iter() {
             let c = &mut contacts[slot as usize];
             if c.shape_a as usize == i || c.shape_b as usize == i {
-                c.friction = (shapes[c.shape_a as usize].friction
-                    * shapes[c.shape_b as usize].friction)
-                    .sqrt();
+                c.friction = crate::contact::mixed_friction(shapes, c.shape_a, c.shape_b);
             }
         }
         Ok(())
