@@ -4,10 +4,11 @@
 
 use glam::DVec2;
 
-use crate::body::BodyType;
+use crate::body::{Body, BodyType};
 use crate::contact_batches::ContactRows;
 use crate::joint::{
-    BodyFrame, JointKind, JointRecord, NO_BODY, PointBatch, PointRow, RevoluteJoint, ServoBatch,
+    BodyFrame, JointKind, JointRecord, NO_BODY, PointBatch, PointRow, Prepared, RevoluteJoint,
+    ServoBatch,
 };
 use crate::lanes::{LaneSlot, Members, WIDTH};
 use crate::levels::Colours;
@@ -297,57 +298,57 @@ impl JointRows {
         }
     }
 
-    /// Adds joint `slot`, just prepared, to the rows (in joint order) with its schedule key.
-    /// While batching, it refills its place in last step's schedule (a lane of a batch, or its
-    /// point row) if it had one: while the joint is at hand, so that a kept schedule needs no
-    /// second pass over the joints. (Otherwise [`JointRows::schedule`] orders the rows.)
-    fn push_prepared(&mut self, slot: u32, joint: &JointRecord) {
-        let bodies = [joint.body_a, joint.body_b];
-        let kind = match &joint.kind {
-            JointKind::Revolute(r) if joint.body_a != NO_BODY => {
-                if r.is_plain() {
-                    RowKind::Plain
-                } else if r.is_batchable() {
-                    RowKind::Servo
-                } else {
-                    RowKind::Record
-                }
-            }
-            _ => RowKind::Record,
+    /// Adds revolute joint `slot` between `bodies` (slots), with `p`, this step's numbers, to
+    /// the rows (in joint order) with its schedule key. While batching, a joint solved in a
+    /// batch's lane or a point row is prepared straight into its place in last step's schedule,
+    /// if it had one: while the joint is at hand, so that a kept schedule needs no second pass
+    /// over the joints (otherwise [`JointRows::schedule`] orders and packs the rows anew). The
+    /// joints solved from their records keep `p` there.
+    fn push_revolute(&mut self, slot: u32, bodies: [u32; 2], r: &mut RevoluteJoint, p: Prepared) {
+        let kind = if r.is_plain() {
+            RowKind::Plain
+        } else if r.is_batchable(&p) {
+            RowKind::Servo
+        } else {
+            RowKind::Record
         };
         self.keys.push(RowKey { slot, bodies, kind });
-        if !self.batching {
+        if !self.batching || kind == RowKind::Record {
+            r.keep(p);
             return;
         }
-        let JointKind::Revolute(r) = &joint.kind else {
-            return;
-        };
         // (If the plan turns out stale, `schedule` makes and packs a new one over this.)
         let place = self.plan.place(slot);
-        self.fill(place, slot, bodies, r);
+        self.fill(place, slot, bodies, r, &p);
     }
 
-    /// Fills joint `slot`'s place in the schedule (between `bodies`) from `r`, prepared this
-    /// step: its lane of a batch, or its point row.
-    fn fill(&mut self, place: Place, slot: u32, bodies: [u32; 2], r: &RevoluteJoint) {
+    /// Adds joint `slot` (prepared this step), solved from its record, to the rows.
+    fn push_record(&mut self, slot: u32, bodies: [u32; 2]) {
+        let kind = RowKind::Record;
+        self.keys.push(RowKey { slot, bodies, kind });
+    }
+
+    /// Fills joint `slot`'s place in the schedule (between `bodies`) from `r` and `p`, its
+    /// numbers for this step: its lane of a batch, or its point row.
+    fn fill(&mut self, place: Place, slot: u32, bodies: [u32; 2], r: &RevoluteJoint, p: &Prepared) {
         match place {
             Place::Servo(lane) => {
-                if let Some((p, k)) = lane.get()
-                    && let Some(batch) = self.servo_batches.get_mut(p)
+                if let Some((b, k)) = lane.get()
+                    && let Some(batch) = self.servo_batches.get_mut(b)
                 {
-                    batch.set_lane(k, r);
+                    batch.set_lane(k, r, p);
                 }
             }
             Place::Point(lane) => {
-                if let Some((p, k)) = lane.get()
-                    && let Some(batch) = self.point_batches.get_mut(p)
+                if let Some((b, k)) = lane.get()
+                    && let Some(batch) = self.point_batches.get_mut(b)
                 {
-                    batch.set_lane(k, r);
+                    batch.set_lane(k, r, p);
                 }
             }
             Place::Single(k) => {
                 if let Some(row) = self.points.get_mut(k as usize) {
-                    *row = r.point_row(slot, bodies[0], bodies[1]);
+                    *row = r.point_row(slot, bodies[0], bodies[1], p);
                 }
             }
             Place::None => {}
@@ -361,7 +362,13 @@ impl JointRows {
     /// their bodies, their kinds or the fixed bodies changed since the last step; otherwise
     /// `push_prepared` has refilled them. Not batching, every step orders the joints anew, plain
     /// ones in point rows and the others from their records.
-    fn schedule(&mut self, joints: &[JointRecord], fixed: &[bool]) {
+    fn schedule(
+        &mut self,
+        joints: &[JointRecord],
+        bodies: &[Body],
+        fixed: &[bool],
+        ctx: &StepContext,
+    ) {
         if !self.batching {
             let JointRows {
                 points,
@@ -374,7 +381,7 @@ impl JointRows {
                 let RowKey { slot, bodies, kind } = keys[i as usize];
                 let row = match &joints[slot as usize].kind {
                     JointKind::Revolute(r) if kind == RowKind::Plain => {
-                        points.push(r.point_row(slot, bodies[0], bodies[1]));
+                        points.push(r.point_row(slot, bodies[0], bodies[1], r.step()));
                         JointRow::Point(points.len() as u32 - 1)
                     }
                     _ => JointRow::Record(slot),
@@ -391,13 +398,14 @@ impl JointRows {
             return;
         }
         self.plan.make(&self.keys, fixed, &mut self.colours);
-        self.pack(joints, fixed);
+        self.pack(joints, bodies, fixed, ctx);
     }
 
-    /// Packs the plan's batches and point rows from the prepared joints.
-    fn pack(&mut self, joints: &[JointRecord], fixed: &[bool]) {
+    /// Packs the plan's batches and point rows, preparing their joints (between `bodies`,
+    /// with `ctx`) into them.
+    fn pack(&mut self, joints: &[JointRecord], bodies: &[Body], fixed: &[bool], ctx: &StepContext) {
         // The body slots of each joint of a batch, lane by lane (lanes past it unused).
-        let bodies = |m: &Members| {
+        let members = |m: &Members| {
             let mut bodies = [[0; 2]; WIDTH];
             for (b, &j) in bodies.iter_mut().zip(m.slots()) {
                 let r = &joints[j as usize];
@@ -410,21 +418,25 @@ impl JointRows {
         self.servo_batches.extend(
             plan.servo_batches
                 .iter()
-                .map(|&m| ServoBatch::empty(m, &bodies(&m)[..m.slots().len()], fixed)),
+                .map(|&m| ServoBatch::empty(m, &members(&m)[..m.slots().len()], fixed)),
         );
         self.point_batches.clear();
         self.point_batches.extend(
             plan.point_batches
                 .iter()
-                .map(|&m| PointBatch::empty(m, &bodies(&m)[..m.slots().len()], fixed)),
+                .map(|&m| PointBatch::empty(m, &members(&m)[..m.slots().len()], fixed)),
         );
         self.points.clear();
         self.points.resize(plan.singles.len(), PointRow::default());
         // Only revolute joints have places.
+        let frame = |i: u32| BodyFrame::of(&bodies[i as usize]);
         for (slot, joint) in joints.iter().enumerate().take(self.plan.places.len()) {
             let place = self.plan.places[slot];
-            if let JointKind::Revolute(r) = &joint.kind {
-                self.fill(place, slot as u32, [joint.body_a, joint.body_b], r);
+            if place != Place::None
+                && let JointKind::Revolute(r) = &joint.kind
+            {
+                let p = r.prepared(&frame(joint.body_a), &frame(joint.body_b), ctx);
+                self.fill(place, slot as u32, [joint.body_a, joint.body_b], r, &p);
             }
         }
     }
@@ -622,9 +634,19 @@ impl World {
             if !j.alive {
                 continue;
             }
-            let a = (j.body_a != NO_BODY).then(|| frame(j.body_a));
-            j.prepare(a.as_ref(), &frame(j.body_b), &ctx);
-            rows.push_prepared(i as u32, j);
+            let slots = [j.body_a, j.body_b];
+            match &mut j.kind {
+                JointKind::Revolute(r) if j.body_a != NO_BODY => {
+                    r.begin_step(&ctx);
+                    let p = r.prepared(&frame(j.body_a), &frame(j.body_b), &ctx);
+                    rows.push_revolute(i as u32, slots, r, p);
+                }
+                _ => {
+                    let a = (j.body_a != NO_BODY).then(|| frame(j.body_a));
+                    j.prepare(a.as_ref(), &frame(j.body_b), &ctx);
+                    rows.push_record(i as u32, slots);
+                }
+            }
         }
 
         // (The contacts were prepared with their manifolds, in the collide stage.)
@@ -635,7 +657,9 @@ impl World {
         solver
             .fixed
             .extend(solver.motions.iter().map(|m| m.kind == 0));
-        solver.joint_rows.schedule(joints, &solver.fixed);
+        solver
+            .joint_rows
+            .schedule(joints, bodies, &solver.fixed, &ctx);
         solver.contact_rows.schedule(&solver.fixed);
 
         let Solver {

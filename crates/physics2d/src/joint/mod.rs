@@ -8,7 +8,7 @@ use glam::DVec2;
 
 pub(crate) use drag::DragJoint;
 pub use revolute::Servo;
-pub(crate) use revolute::{BodyFrame, PointBatch, PointRow, RevoluteJoint, ServoBatch};
+pub(crate) use revolute::{BodyFrame, PointBatch, PointRow, Prepared, RevoluteJoint, ServoBatch};
 
 use crate::error::{PhysicsError, check_finite, check_non_negative, check_vec};
 use crate::id::{BodyId, JointId};

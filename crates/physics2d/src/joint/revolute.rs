@@ -86,17 +86,46 @@ pub(crate) struct RevoluteJoint {
     pub max_motor_torque: f64,
     pub servo: Option<Servo>,
     pub impulses: Impulses,
-    // Solver scratch, set by prepare.
+    /// This step's numbers, for the joints solved from their records (and the point rows of
+    /// the reference solve in sequence): a joint solved in a batch's lane is prepared straight
+    /// into the lane, and this is stale.
+    step: Prepared,
+}
+
+/// What a step's rows of a revolute joint need besides its settings and impulses, from the two
+/// bodies at the start of the step ([`RevoluteJoint::prepared`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Prepared {
+    /// Anchors relative to the centres of mass (m).
     anchor_a: DVec2,
     anchor_b: DVec2,
+    /// `c_b - c_a` (m).
     delta_center: DVec2,
+    /// The joint angle (rad).
     delta_angle: f64,
+    /// The axial rows' effective mass (kg m^2).
     axial_mass: f64,
     servo_softness: Softness,
+    /// Inverse masses (1/kg) and inertias (1/(kg m^2)).
     inv_mass_a: f64,
     inv_mass_b: f64,
     inv_i_a: f64,
     inv_i_b: f64,
+}
+
+impl Prepared {
+    const NONE: Prepared = Prepared {
+        anchor_a: DVec2::ZERO,
+        anchor_b: DVec2::ZERO,
+        delta_center: DVec2::ZERO,
+        delta_angle: 0.0,
+        axial_mass: 0.0,
+        servo_softness: Softness::RIGID,
+        inv_mass_a: 0.0,
+        inv_mass_b: 0.0,
+        inv_i_a: 0.0,
+        inv_i_b: 0.0,
+    };
 }
 
 /// The rows of a revolute joint with no servo, motor or limit, for one step: the point
@@ -174,16 +203,7 @@ impl RevoluteJoint {
             max_motor_torque,
             servo,
             impulses: Impulses::default(),
-            anchor_a: DVec2::ZERO,
-            anchor_b: DVec2::ZERO,
-            delta_center: DVec2::ZERO,
-            delta_angle: 0.0,
-            axial_mass: 0.0,
-            servo_softness: Softness::RIGID,
-            inv_mass_a: 0.0,
-            inv_mass_b: 0.0,
-            inv_i_a: 0.0,
-            inv_i_b: 0.0,
+            step: Prepared::NONE,
         }
     }
 
@@ -194,59 +214,84 @@ impl RevoluteJoint {
 
     /// The compact rows of a plain joint (see [`RevoluteJoint::is_plain`]) between bodies
     /// `body_a` and `body_b` (slots), from what [`RevoluteJoint::prepare`] computed this step.
-    pub(crate) fn point_row(&self, joint: u32, body_a: u32, body_b: u32) -> PointRow {
+    pub(crate) fn point_row(&self, joint: u32, body_a: u32, body_b: u32, p: &Prepared) -> PointRow {
         let i = &self.impulses;
         PointRow {
             joint,
             body_a,
             body_b,
-            anchor_a: self.anchor_a,
-            anchor_b: self.anchor_b,
-            delta_center: self.delta_center,
-            inv_mass_a: self.inv_mass_a,
-            inv_mass_b: self.inv_mass_b,
-            inv_i_a: self.inv_i_a,
-            inv_i_b: self.inv_i_b,
+            anchor_a: p.anchor_a,
+            anchor_b: p.anchor_b,
+            delta_center: p.delta_center,
+            inv_mass_a: p.inv_mass_a,
+            inv_mass_b: p.inv_mass_b,
+            inv_i_a: p.inv_i_a,
+            inv_i_b: p.inv_i_b,
             axial: i.axial(),
             linear: i.linear,
         }
     }
 
-    pub(crate) fn prepare(&mut self, a: &BodyFrame, b: &BodyFrame, ctx: &StepContext) {
-        self.anchor_a = a.rot.rotate(self.local_anchor_a - a.local_center);
-        self.anchor_b = b.rot.rotate(self.local_anchor_b - b.local_center);
-        self.delta_center = b.center - a.center;
-        self.delta_angle = b.angle - a.angle - self.reference_angle;
-        self.inv_mass_a = a.inv_mass;
-        self.inv_mass_b = b.inv_mass;
-        self.inv_i_a = a.inv_inertia;
-        self.inv_i_b = b.inv_inertia;
-        let k = a.inv_inertia + b.inv_inertia;
-        self.axial_mass = if k > 0.0 { 1.0 / k } else { 0.0 };
-        self.servo_softness = match self.servo {
-            Some(s) => Softness::servo(s.stiffness, s.damping, ctx.h, self.axial_mass),
-            None => Softness::RIGID,
-        };
+    /// Starts a step with `ctx`: clears the impulses when warm starting is off.
+    pub(crate) fn begin_step(&mut self, ctx: &StepContext) {
         if !ctx.warm_starting {
             self.impulses = Impulses::default();
         }
     }
 
+    /// This step's numbers of the joint between bodies `a` and `b`, with `ctx`.
+    pub(crate) fn prepared(&self, a: &BodyFrame, b: &BodyFrame, ctx: &StepContext) -> Prepared {
+        let k = a.inv_inertia + b.inv_inertia;
+        let axial_mass = if k > 0.0 { 1.0 / k } else { 0.0 };
+        Prepared {
+            anchor_a: a.rot.rotate(self.local_anchor_a - a.local_center),
+            anchor_b: b.rot.rotate(self.local_anchor_b - b.local_center),
+            delta_center: b.center - a.center,
+            delta_angle: b.angle - a.angle - self.reference_angle,
+            axial_mass,
+            servo_softness: match self.servo {
+                Some(s) => Softness::servo(s.stiffness, s.damping, ctx.h, axial_mass),
+                None => Softness::RIGID,
+            },
+            inv_mass_a: a.inv_mass,
+            inv_mass_b: b.inv_mass,
+            inv_i_a: a.inv_inertia,
+            inv_i_b: b.inv_inertia,
+        }
+    }
+
+    /// Prepares the joint to be solved from its record (see [`RevoluteJoint::prepared`]).
+    pub(crate) fn prepare(&mut self, a: &BodyFrame, b: &BodyFrame, ctx: &StepContext) {
+        self.begin_step(ctx);
+        self.step = self.prepared(a, b, ctx);
+    }
+
+    /// This step's numbers, as [`RevoluteJoint::prepare`] left them.
+    pub(crate) fn step(&self) -> &Prepared {
+        &self.step
+    }
+
+    /// Keeps `p`, this step's numbers, for the rows solved from the record.
+    pub(crate) fn keep(&mut self, p: Prepared) {
+        self.step = p;
+    }
+
     pub(crate) fn warm_start(&self, sa: &mut BodyState, sb: &mut BodyState) {
-        let ra = sa.dq.rotate(self.anchor_a);
-        let rb = sb.dq.rotate(self.anchor_b);
+        let p = &self.step;
+        let ra = sa.dq.rotate(p.anchor_a);
+        let rb = sb.dq.rotate(p.anchor_b);
         let i = &self.impulses;
         let axial = i.axial();
-        sa.v -= self.inv_mass_a * i.linear;
-        sa.w -= self.inv_i_a * (cross(ra, i.linear) + axial);
-        sb.v += self.inv_mass_b * i.linear;
-        sb.w += self.inv_i_b * (cross(rb, i.linear) + axial);
+        sa.v -= p.inv_mass_a * i.linear;
+        sa.w -= p.inv_i_a * (cross(ra, i.linear) + axial);
+        sb.v += p.inv_mass_b * i.linear;
+        sb.w += p.inv_i_b * (cross(rb, i.linear) + axial);
     }
 
     /// Current joint angle (rad) from the angles turned since the step began.
     #[inline]
     fn angle(&self, sa: &BodyState, sb: &BodyState) -> f64 {
-        self.delta_angle + (sb.da - sa.da)
+        self.step.delta_angle + (sb.da - sa.da)
     }
 
     pub(crate) fn solve(
@@ -256,7 +301,8 @@ impl RevoluteJoint {
         ctx: &StepContext,
         use_bias: bool,
     ) {
-        let (ma, mb, ia, ib) = (self.inv_mass_a, self.inv_mass_b, self.inv_i_a, self.inv_i_b);
+        let p = &self.step;
+        let (ma, mb, ia, ib) = (p.inv_mass_a, p.inv_mass_b, p.inv_i_a, p.inv_i_b);
         let (va, mut wa, vb, mut wb) = (sa.v, sa.w, sb.v, sb.w);
         let fixed_rotation = ia + ib == 0.0;
         let angle = self.angle(sa, sb);
@@ -265,9 +311,9 @@ impl RevoluteJoint {
             && !fixed_rotation
         {
             let c = angle - servo.target_angle;
-            let s = self.servo_softness;
+            let s = self.step.servo_softness;
             let cdot = wb - wa - servo.target_rate;
-            let impulse = -s.mass_scale * self.axial_mass * (cdot + s.bias_rate * c)
+            let impulse = -s.mass_scale * self.step.axial_mass * (cdot + s.bias_rate * c)
                 - s.impulse_scale * self.impulses.servo;
             let max = ctx.h * servo.max_torque;
             let old = self.impulses.servo;
@@ -279,7 +325,7 @@ impl RevoluteJoint {
 
         if self.enable_motor && !fixed_rotation {
             let cdot = wb - wa - self.motor_speed;
-            let impulse = -self.axial_mass * cdot;
+            let impulse = -self.step.axial_mass * cdot;
             let max = ctx.h * self.max_motor_torque;
             let old = self.impulses.motor;
             self.impulses.motor = (old + impulse).clamp(-max, max);
@@ -298,8 +344,8 @@ impl RevoluteJoint {
                 } else {
                     (0.0, 1.0, 0.0)
                 };
-                let impulse =
-                    -self.axial_mass * mass_scale * (cdot + bias) - impulse_scale * *accumulated;
+                let impulse = -self.step.axial_mass * mass_scale * (cdot + bias)
+                    - impulse_scale * *accumulated;
                 let new = (*accumulated + impulse).max(0.0);
                 let applied = new - *accumulated;
                 *accumulated = new;
@@ -323,7 +369,11 @@ impl RevoluteJoint {
 
         point_constraint(
             (sa, sb),
-            (self.anchor_a, self.anchor_b, self.delta_center),
+            (
+                self.step.anchor_a,
+                self.step.anchor_b,
+                self.step.delta_center,
+            ),
             (ma, mb, ia, ib),
             (va, wa, vb, wb),
             &mut self.impulses.linear,
@@ -430,16 +480,16 @@ impl PointLanes {
     }
 
     /// Refills lane `k` from joint `j`, prepared this step (the bodies stay).
-    fn set_lane(&mut self, k: usize, j: &RevoluteJoint) {
+    fn set_lane(&mut self, k: usize, j: &RevoluteJoint, p: &Prepared) {
         let set = |lanes: &mut [Wide; 2], v: DVec2| {
             lanes[0].as_mut_array()[k] = v.x;
             lanes[1].as_mut_array()[k] = v.y;
         };
-        set(&mut self.anchor_a, j.anchor_a);
-        set(&mut self.anchor_b, j.anchor_b);
-        set(&mut self.delta_center, j.delta_center);
+        set(&mut self.anchor_a, p.anchor_a);
+        set(&mut self.anchor_b, p.anchor_b);
+        set(&mut self.delta_center, p.delta_center);
         set(&mut self.linear, j.impulses.linear);
-        let masses = [j.inv_mass_a, j.inv_i_a, j.inv_mass_b, j.inv_i_b];
+        let masses = [p.inv_mass_a, p.inv_i_a, p.inv_mass_b, p.inv_i_b];
         for (lane, m) in self.masses.iter_mut().zip(masses) {
             lane.as_mut_array()[k] = m;
         }
@@ -548,8 +598,8 @@ impl PointBatch {
 
     /// Fills lane `k` from joint `j` (the batch's joint `k`, plain), prepared this step: for a
     /// new batch, and for a batch kept from the last step.
-    pub(crate) fn set_lane(&mut self, k: usize, j: &RevoluteJoint) {
-        self.point.set_lane(k, j);
+    pub(crate) fn set_lane(&mut self, k: usize, j: &RevoluteJoint, p: &Prepared) {
+        self.point.set_lane(k, j, p);
         self.axial.as_mut_array()[k] = j.impulses.axial();
     }
 
@@ -598,11 +648,11 @@ pub(crate) struct ServoBatch {
 impl RevoluteJoint {
     /// Whether [`ServoBatch`] can solve this joint: a servo and limits, no motor, and a body
     /// free to rotate (the scalar rows skip the angular rows otherwise).
-    pub(crate) fn is_batchable(&self) -> bool {
+    pub(crate) fn is_batchable(&self, p: &Prepared) -> bool {
         self.servo.is_some()
             && self.enable_limit
             && !self.enable_motor
-            && self.inv_i_a + self.inv_i_b != 0.0
+            && p.inv_i_a + p.inv_i_b != 0.0
     }
 }
 
@@ -631,14 +681,14 @@ impl ServoBatch {
 
     /// Fills lane `k` from joint `j` (the batch's joint `k`, [`RevoluteJoint::is_batchable`]),
     /// prepared this step: for a new batch, and for a batch kept from the last step.
-    pub(crate) fn set_lane(&mut self, k: usize, j: &RevoluteJoint) {
-        self.point.set_lane(k, j);
+    pub(crate) fn set_lane(&mut self, k: usize, j: &RevoluteJoint, p: &Prepared) {
+        self.point.set_lane(k, j, p);
         let servo = j.servo.unwrap_or_default();
-        let s = j.servo_softness;
+        let s = p.servo_softness;
         let [bias_rate, mass_scale, impulse_scale] = &mut self.servo_softness;
         for (lane, v) in [
-            (&mut self.delta_angle, j.delta_angle),
-            (&mut self.axial_mass, j.axial_mass),
+            (&mut self.delta_angle, p.delta_angle),
+            (&mut self.axial_mass, p.axial_mass),
             (bias_rate, s.bias_rate),
             (mass_scale, s.mass_scale),
             (impulse_scale, s.impulse_scale),
