@@ -10,27 +10,29 @@ use crate::id::{BodyId, ShapeId};
 use crate::math::cross;
 use crate::world::World;
 
-/// A shape's bookkeeping. `repr(C)`, in this order: what the collide stage reads of every
-/// shape every step (liveness, body, boxes, then the placed core) comes first, in the record's
-/// first cache lines; the user's geometry and settings come last. (In the compiler's own
-/// order the boxes ended up 900 bytes from the liveness flag: three cache misses per shape.)
+/// A shape's bookkeeping. `repr(C)` and aligned to a cache line, in this order: what the
+/// collide stage reads of every shape every step (liveness, body, boxes, then the placed
+/// core) comes first, so that a capsule's or a circle's part of it is the record's first two
+/// cache lines (a box reaches into the third); the user's geometry and settings come last. (In
+/// the compiler's own order the boxes ended up 900 bytes from the liveness flag: three cache
+/// misses per shape.)
 #[derive(Clone, Debug)]
-#[repr(C)]
+#[repr(C, align(64))]
 pub(crate) struct ShapeRecord {
     pub alive: bool,
     /// Whether `world` is up to date with the body's transform.
     pub placed: bool,
     pub body: u32,
-    /// World bounding box, grown by the speculative distance (m).
-    pub aabb: Aabb,
     /// The broad phase's box (m): `aabb` grown by [`crate::AABB_MARGIN`], and ahead along the
     /// shape's motion ([`crate::AABB_PREDICTION`]), when it was last refreshed (equal to `aabb`
     /// for static shapes); it contains `aabb`.
     pub fat_aabb: Aabb,
-    /// How far the shape reaches from its body's origin (m), for manifold reuse.
-    pub reach: f64,
+    /// World bounding box, grown by the speculative distance (m).
+    pub aabb: Aabb,
     /// The collision form, in the body frame.
     pub core: Core,
+    /// How far the shape reaches from its body's origin (m), for manifold reuse.
+    pub reach: f64,
     /// `core` placed by the body's transform, for the manifolds: static shapes when made or
     /// moved, the others by the collide stage when a manifold first needs it (`placed`).
     pub world: Core,
