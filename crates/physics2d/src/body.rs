@@ -60,38 +60,39 @@ impl Default for BodyDef {
 }
 
 /// A body's bookkeeping. The solver copies what it needs into compact arrays each step.
+///
+/// `repr(C)` and aligned to a cache line, in the order the step reads it: the pose (what the
+/// collide stage and the joints' prepare read) in the first line; mass, velocity and torque in
+/// the second; force, damping and extents in the third; the start pose the solve keeps for
+/// the sweeps and the shape list in the fourth; then what no step reads. (In the compiler's
+/// own order a 328-byte record, every step touched five or six lines of each body.)
 #[derive(Clone, Debug)]
+#[repr(C, align(64))]
 pub(crate) struct Body {
-    pub generation: u32,
     pub alive: bool,
     pub body_type: BodyType,
+    pub generation: u32,
     /// Body origin (m).
     pub origin: DVec2,
-    /// Continuous world angle (rad): not wrapped, so joint angles stay continuous.
-    pub angle: f64,
     pub rot: Rot,
     /// World centre of mass (m).
     pub center: DVec2,
+    /// Continuous world angle (rad): not wrapped, so joint angles stay continuous.
+    pub angle: f64,
     /// Centre of mass in the body frame (m).
     pub local_center: DVec2,
+    pub inv_mass: f64,
+    pub inv_inertia: f64,
     /// Velocity of the centre of mass (m/s).
     pub linear_velocity: DVec2,
     pub angular_velocity: f64,
-    /// Accumulated force (N) and torque (N m), cleared after each step.
-    pub force: DVec2,
+    /// Accumulated torque (N m), cleared after each step.
     pub torque: f64,
-    pub mass: f64,
-    pub inv_mass: f64,
-    pub inertia: f64,
-    pub inv_inertia: f64,
+    /// Accumulated force (N), cleared after each step.
+    pub force: DVec2,
     pub linear_damping: f64,
     pub angular_damping: f64,
     pub gravity_scale: f64,
-    /// Mass set by the user, overriding the shapes' densities.
-    pub mass_override: Option<MassData>,
-    pub shapes: Vec<u32>,
-    pub joints: Vec<u32>,
-    pub user_data: u64,
     /// Smallest shape extent (m), for continuous collision.
     pub min_extent: f64,
     /// Largest distance from the centre of mass to a shape point (m).
@@ -99,6 +100,13 @@ pub(crate) struct Body {
     /// Centre of mass and rotation at the start of the last step, for continuous collision.
     pub center0: DVec2,
     pub rot0: Rot,
+    pub shapes: Vec<u32>,
+    pub joints: Vec<u32>,
+    pub mass: f64,
+    pub inertia: f64,
+    /// Mass set by the user, overriding the shapes' densities.
+    pub mass_override: Option<MassData>,
+    pub user_data: u64,
 }
 
 impl Body {
