@@ -73,19 +73,24 @@ impl Impulses {
     }
 }
 
+/// A revolute joint's settings, impulses and step numbers. `repr(C)`, in this order: what
+/// preparing a joint for a batch's lane reads every step (anchors, reference angle, impulses,
+/// switches, limits, servo) comes first, in the record's first three cache lines; the step's
+/// numbers, which only the joints solved from their records use, come last.
 #[derive(Clone, Debug)]
+#[repr(C)]
 pub(crate) struct RevoluteJoint {
     pub local_anchor_a: DVec2,
     pub local_anchor_b: DVec2,
     pub reference_angle: f64,
+    pub impulses: Impulses,
     pub enable_limit: bool,
+    pub enable_motor: bool,
     pub lower_angle: f64,
     pub upper_angle: f64,
-    pub enable_motor: bool,
+    pub servo: Option<Servo>,
     pub motor_speed: f64,
     pub max_motor_torque: f64,
-    pub servo: Option<Servo>,
-    pub impulses: Impulses,
     /// This step's numbers, for the joints solved from their records (and the point rows of
     /// the reference solve in sequence): a joint solved in a batch's lane is prepared straight
     /// into the lane, and this is stale.
