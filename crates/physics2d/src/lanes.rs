@@ -110,6 +110,9 @@ pub(crate) struct BatchBodies {
     moves: [[bool; WIDTH]; 2],
     /// The lanes without a constraint, one bit each (lane k: bit k).
     idle: u32,
+    /// Whether every lane has a constraint and both its bodies move (the common case, written
+    /// back without a test per body).
+    all_move: bool,
 }
 
 impl BatchBodies {
@@ -119,14 +122,16 @@ impl BatchBodies {
         debug_assert!((1..=WIDTH).contains(&bodies.len()));
         let slot = |k: usize, i: usize| bodies.get(k).unwrap_or(&bodies[0])[i];
         let moves = |k: usize, i: usize| k < bodies.len() && !fixed[slot(k, i) as usize];
+        let moves = [
+            std::array::from_fn(|k| moves(k, 0)),
+            std::array::from_fn(|k| moves(k, 1)),
+        ];
         BatchBodies {
             a: std::array::from_fn(|k| slot(k, 0)),
             b: std::array::from_fn(|k| slot(k, 1)),
-            moves: [
-                std::array::from_fn(|k| moves(k, 0)),
-                std::array::from_fn(|k| moves(k, 1)),
-            ],
+            moves,
             idle: ALL_LANES & !((1 << bodies.len()) - 1),
+            all_move: moves.iter().flatten().all(|&m| m),
         }
     }
 
@@ -213,6 +218,16 @@ impl BatchBodies {
     pub(crate) fn store(&self, states: &mut [BodyState], v: [Wide; 6], dpx: [Wide; 2]) {
         let [vax, vay, wa, vbx, vby, wb] = v;
         let rows = [rows([vax, vay, wa, dpx[0]]), rows([vbx, vby, wb, dpx[1]])];
+        if self.all_move {
+            // (No two lanes share a moving body: the order of the writes does not matter.)
+            for (side, slots) in [self.a, self.b].iter().enumerate() {
+                for (&slot, [vx, vy, w, dpx]) in slots.iter().zip(rows[side]) {
+                    let s = &mut states[slot as usize];
+                    (s.v.x, s.v.y, s.w, s.dp.x) = (vx, vy, w, dpx);
+                }
+            }
+            return;
+        }
         for (side, slots) in [self.a, self.b].iter().enumerate() {
             for (k, &slot) in slots.iter().enumerate() {
                 if self.moves[side][k] {
