@@ -63,9 +63,10 @@ impl Default for BodyDef {
 ///
 /// `repr(C)` and aligned to a cache line, in the order the step reads it: the pose (what the
 /// collide stage and the joints' prepare read) in the first line; mass, velocity and torque in
-/// the second; force, damping and extents in the third; the start pose the solve keeps for
-/// the sweeps and the shape list in the fourth; then what no step reads. (In the compiler's
-/// own order a 328-byte record, every step touched five or six lines of each body.)
+/// the second; force, damping and extents in the third; in the fourth the start pose and the
+/// shape list, which only a body fast enough for a sweep needs; then what no step reads. (In
+/// the compiler's own order a 328-byte record, every step touched five or six lines of each
+/// body; now three.)
 #[derive(Clone, Debug)]
 #[repr(C, align(64))]
 pub(crate) struct Body {

@@ -76,6 +76,28 @@ pub(crate) struct Integration {
     kind: u8,
 }
 
+impl Integration {
+    /// One sub-step's velocity change of a dynamic body's state `s`, its speeds capped at
+    /// `max_linear_speed` (m/s) and `max_angular_speed` (rad/s); other bodies' states stay.
+    #[inline(always)]
+    fn integrate(&self, s: &mut BodyState, max_linear_speed: f64, max_angular_speed: f64) {
+        if self.kind != 2 {
+            return;
+        }
+        let mut v = self.linear_factor * (s.v + self.dv);
+        let mut w = self.angular_factor * (s.w + self.dw);
+        let speed2 = v.length_squared();
+        if speed2 > max_linear_speed * max_linear_speed {
+            v = capped(v, speed2, max_linear_speed);
+        }
+        if w.abs() > max_angular_speed {
+            w = w.signum() * max_angular_speed;
+        }
+        s.v = v;
+        s.w = w;
+    }
+}
+
 /// The velocity factor `1 / (1 + h damping)` of a sub-step `h` (s) for `damping` (1/s): exactly
 /// 1 without damping, the common case, without the division.
 #[inline]
@@ -586,12 +608,9 @@ impl World {
         // Body states and integration constants.
         solver.states.clear();
         solver.motions.clear();
-        for b in bodies.iter_mut() {
-            // The start pose, for the sweeps after the step.
-            b.center0 = b.center;
-            b.rot0 = b.rot;
+        for b in bodies.iter() {
             let moving = b.alive && b.body_type != BodyType::Static;
-            solver.states.push(if moving {
+            let mut state = if moving {
                 BodyState {
                     v: b.linear_velocity,
                     w: b.angular_velocity,
@@ -599,9 +618,9 @@ impl World {
                 }
             } else {
                 BodyState::REST
-            });
+            };
             let dynamic = b.alive && b.is_dynamic();
-            solver.motions.push(Integration {
+            let motion = Integration {
                 dv: if dynamic {
                     h * (b.inv_mass * b.force + b.gravity_scale * def.gravity)
                 } else {
@@ -621,7 +640,11 @@ impl World {
                 } else {
                     1
                 },
-            });
+            };
+            // The first sub-step's velocity integration, while the body is at hand.
+            motion.integrate(&mut state, max_linear_speed, max_angular_speed);
+            solver.states.push(state);
+            solver.motions.push(motion);
         }
 
         let batching = solver.batching();
@@ -670,23 +693,12 @@ impl World {
             ..
         } = solver;
         // A drag joint's missing body A is never read; the joint solves on B alone.
-        for _ in 0..substeps {
-            // Integrate velocities.
-            for (s, m) in states.iter_mut().zip(motions.iter()) {
-                if m.kind != 2 {
-                    continue;
+        for substep in 0..substeps {
+            // Integrate velocities (the first sub-step's came with the states).
+            if substep > 0 {
+                for (s, m) in states.iter_mut().zip(motions.iter()) {
+                    m.integrate(s, max_linear_speed, max_angular_speed);
                 }
-                let mut v = m.linear_factor * (s.v + m.dv);
-                let mut w = m.angular_factor * (s.w + m.dw);
-                let speed2 = v.length_squared();
-                if speed2 > max_linear_speed * max_linear_speed {
-                    v = capped(v, speed2, max_linear_speed);
-                }
-                if w.abs() > max_angular_speed {
-                    w = w.signum() * max_angular_speed;
-                }
-                s.v = v;
-                s.w = w;
             }
             // Warm start.
             joint_rows.warm_start(joints, states);

@@ -207,7 +207,6 @@ impl World {
         }
         let ctx = self.step_context(dt);
         self.update_contacts(&ctx);
-        // (The solve keeps each body's start pose for the sweeps, `center0` and `rot0`.)
         self.solve(&ctx);
         self.finalize_bodies(dt);
         if self.def.enable_continuous {
@@ -227,6 +226,17 @@ impl World {
             }
             b.linear_velocity = s.v;
             b.angular_velocity = s.w;
+            if continuous && b.is_dynamic() {
+                let max_motion =
+                    b.linear_velocity.length() * dt + b.angular_velocity.abs() * dt * b.max_extent;
+                // (The shape list, in the record's fourth line, only for a body this fast.)
+                if max_motion > 0.5 * b.min_extent && !b.shapes.is_empty() {
+                    // The start pose, for the sweep (the solve moved only the states).
+                    b.center0 = b.center;
+                    b.rot0 = b.rot;
+                    self.fast_bodies.push(index as u32);
+                }
+            }
             b.center += s.dp;
             b.angle += s.da;
             // The sub-steps' rotation is exactly the rotation by `da` (see `Rot::integrate`):
@@ -235,13 +245,6 @@ impl World {
             b.origin = b.center - b.rot.rotate(b.local_center);
             b.force = DVec2::ZERO;
             b.torque = 0.0;
-            if continuous && b.is_dynamic() && !b.shapes.is_empty() {
-                let max_motion =
-                    b.linear_velocity.length() * dt + b.angular_velocity.abs() * dt * b.max_extent;
-                if max_motion > 0.5 * b.min_extent {
-                    self.fast_bodies.push(index as u32);
-                }
-            }
         }
     }
 
