@@ -690,6 +690,7 @@ impl World {
             motions,
             contact_rows,
             joint_rows,
+            fixed,
             ..
         } = solver;
         // A drag joint's missing body A is never read; the joint solves on B alone.
@@ -706,9 +707,10 @@ impl World {
             // Solve with bias.
             joint_rows.solve(joints, states, &ctx, true);
             contact_rows.solve(states, &ctx, true);
-            // Integrate positions.
-            for (s, m) in states.iter_mut().zip(motions.iter()) {
-                if m.kind == 0 {
+            // Integrate positions (of the bodies that move: `fixed`, a byte a body, is a
+            // sixth of the integration constants to read).
+            for (s, &fixed) in states.iter_mut().zip(fixed.iter()) {
+                if fixed {
                     continue;
                 }
                 s.dp += h * s.v;
