@@ -340,8 +340,11 @@ impl JointRows {
             return;
         }
         // (If the plan turns out stale, `schedule` makes and packs a new one over this.)
-        let place = self.plan.place(slot);
-        self.fill(place, slot, bodies, r, &p);
+        match self.plan.place(slot) {
+            // Solved from its record: a servoed joint alone in its colour (or no plan yet).
+            Place::None => r.keep(p),
+            place => self.fill(place, slot, bodies, r, &p),
+        }
     }
 
     /// Adds joint `slot` (prepared this step), solved from its record, to the rows.
@@ -386,7 +389,7 @@ impl JointRows {
     /// ones in point rows and the others from their records.
     fn schedule(
         &mut self,
-        joints: &[JointRecord],
+        joints: &mut [JointRecord],
         bodies: &[Body],
         fixed: &[bool],
         ctx: &StepContext,
@@ -425,7 +428,13 @@ impl JointRows {
 
     /// Packs the plan's batches and point rows, preparing their joints (between `bodies`,
     /// with `ctx`) into them.
-    fn pack(&mut self, joints: &[JointRecord], bodies: &[Body], fixed: &[bool], ctx: &StepContext) {
+    fn pack(
+        &mut self,
+        joints: &mut [JointRecord],
+        bodies: &[Body],
+        fixed: &[bool],
+        ctx: &StepContext,
+    ) {
         // The body slots of each joint of a batch, lane by lane (lanes past it unused).
         let members = |m: &Members| {
             let mut bodies = [[0; 2]; WIDTH];
@@ -450,15 +459,28 @@ impl JointRows {
         );
         self.points.clear();
         self.points.resize(plan.singles.len(), PointRow::default());
-        // Only revolute joints have places.
+        // The joints prepared into last step's places (`push_revolute`) are prepared again
+        // into their new ones; a servoed joint the new plan solves alone, from its record,
+        // gets its numbers there. (Joints solved from their records by kind kept theirs.)
         let frame = |i: u32| BodyFrame::of(&bodies[i as usize]);
-        for (slot, joint) in joints.iter().enumerate().take(self.plan.places.len()) {
-            let place = self.plan.places[slot];
-            if place != Place::None
-                && let JointKind::Revolute(r) = &joint.kind
-            {
-                let p = r.prepared(&frame(joint.body_a), &frame(joint.body_b), ctx);
-                self.fill(place, slot as u32, [joint.body_a, joint.body_b], r, &p);
+        for i in 0..self.keys.len() {
+            let key = self.keys[i];
+            let JointRecord {
+                body_a,
+                body_b,
+                kind,
+                ..
+            } = &mut joints[key.slot as usize];
+            let JointKind::Revolute(r) = kind else {
+                continue;
+            };
+            if key.kind == RowKind::Record {
+                continue;
+            }
+            let p = r.prepared(&frame(*body_a), &frame(*body_b), ctx);
+            match self.plan.place(key.slot) {
+                Place::None => r.keep(p),
+                place => self.fill(place, key.slot, [*body_a, *body_b], r, &p),
             }
         }
     }
@@ -809,6 +831,38 @@ mod tests {
         }
         // Every kind of batch was exercised.
         assert!(formed.iter().all(|&f| f > 0), "batches formed: {formed:?}");
+    }
+
+    #[test]
+    fn a_servoed_joint_alone_in_its_colour_is_solved_from_its_record_as_in_the_sequence() {
+        // Ten ragdolls' 150 servoed joints leave a joint alone in one of their colours: it is
+        // solved from its record, whose numbers must be this step's (the joints in batches are
+        // prepared straight into their lanes), both the step the plan is made and the steps
+        // that keep it.
+        let mut ragdolls = Scene::default();
+        ragdolls.ragdoll_row(10, 1.5);
+        let mut world = World::new(WorldDef::default()).expect("world");
+        ragdolls.build(&mut world).expect("scene");
+        world.step(1.0 / 60.0).expect("step");
+        let rows = &world.solver.joint_rows;
+        let alone = rows
+            .plan
+            .order
+            .iter()
+            .filter(|row| matches!(row, super::JointRow::Record(_)))
+            .count();
+        assert!(
+            alone > 0,
+            "no servoed joint alone: the case is not exercised"
+        );
+        for (hz, substeps) in [(60.0, 4), (2000.0, 1)] {
+            let (batched, sequential, most) = both_ways(&ragdolls, hz, substeps, 120);
+            assert!(most[2] > 0, "servo batches formed");
+            assert_eq!(
+                batched, sequential,
+                "{hz} Hz x {substeps}: lanes and records differ from the sequence"
+            );
+        }
     }
 
     #[test]
