@@ -380,12 +380,13 @@ impl JointRows {
         }
     }
 
-    /// Orders the joints (keyed in joint order by [`JointRows::push_prepared`]) by colour;
-    /// `fixed` as for [`Colours::order`]. While batching, batches within each colour the servoed
-    /// joints [`ServoBatch`] can solve and the plain ones ([`PointBatch`]). The order and
-    /// batching are redone, and the batches and point rows packed anew, only when the joints,
+    /// Orders the joints (keyed in joint order by [`JointRows::push_revolute`] and
+    /// [`JointRows::push_record`]) by colour; `fixed` as for [`Colours::order`]. While batching,
+    /// batches within each colour the servoed joints [`ServoBatch`] can solve and the plain ones
+    /// ([`PointBatch`]). The order and batching are redone, and the batches and point rows
+    /// packed anew (their joints prepared again from `bodies` with `ctx`), only when the joints,
     /// their bodies, their kinds or the fixed bodies changed since the last step; otherwise
-    /// `push_prepared` has refilled them. Not batching, every step orders the joints anew, plain
+    /// `push_revolute` has refilled them. Not batching, every step orders the joints anew, plain
     /// ones in point rows and the others from their records.
     fn schedule(
         &mut self,
