@@ -687,11 +687,12 @@ impl World {
                     let p = r.prepared(&frame(j.body_a), &frame(j.body_b), &ctx);
                     rows.push_revolute(i as u32, slots, r, p);
                 }
-                _ => {
-                    let a = (j.body_a != NO_BODY).then(|| frame(j.body_a));
-                    j.prepare(a.as_ref(), &frame(j.body_b), &ctx);
+                JointKind::Drag(d) => {
+                    d.prepare(&frame(j.body_b), &ctx);
                     rows.push_record(i as u32, slots);
                 }
+                // (Every revolute joint has its body A: creation checks both bodies.)
+                JointKind::Revolute(_) => rows.push_record(i as u32, slots),
             }
         }
 

@@ -140,14 +140,6 @@ pub(crate) struct JointRecord {
 pub(crate) const NO_BODY: u32 = u32::MAX;
 
 impl JointRecord {
-    pub(crate) fn prepare(&mut self, a: Option<&BodyFrame>, b: &BodyFrame, ctx: &StepContext) {
-        match (&mut self.kind, a) {
-            (JointKind::Revolute(j), Some(a)) => j.prepare(a, b, ctx),
-            (JointKind::Drag(j), _) => j.prepare(b, ctx),
-            (JointKind::Revolute(_), None) => {}
-        }
-    }
-
     #[inline(always)]
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
         match &self.kind {

@@ -265,13 +265,7 @@ impl RevoluteJoint {
         }
     }
 
-    /// Prepares the joint to be solved from its record (see [`RevoluteJoint::prepared`]).
-    pub(crate) fn prepare(&mut self, a: &BodyFrame, b: &BodyFrame, ctx: &StepContext) {
-        self.begin_step(ctx);
-        self.step = self.prepared(a, b, ctx);
-    }
-
-    /// This step's numbers, as [`RevoluteJoint::prepare`] left them.
+    /// This step's numbers, as [`RevoluteJoint::keep`] left them.
     pub(crate) fn step(&self) -> &Prepared {
         &self.step
     }
