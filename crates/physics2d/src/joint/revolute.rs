@@ -218,7 +218,7 @@ impl RevoluteJoint {
     }
 
     /// The compact rows of a plain joint (see [`RevoluteJoint::is_plain`]) between bodies
-    /// `body_a` and `body_b` (slots), from what [`RevoluteJoint::prepare`] computed this step.
+    /// `body_a` and `body_b` (slots), from `p`, its numbers for this step.
     pub(crate) fn point_row(&self, joint: u32, body_a: u32, body_b: u32, p: &Prepared) -> PointRow {
         let i = &self.impulses;
         PointRow {
@@ -310,9 +310,9 @@ impl RevoluteJoint {
             && !fixed_rotation
         {
             let c = angle - servo.target_angle;
-            let s = self.step.servo_softness;
+            let s = p.servo_softness;
             let cdot = wb - wa - servo.target_rate;
-            let impulse = -s.mass_scale * self.step.axial_mass * (cdot + s.bias_rate * c)
+            let impulse = -s.mass_scale * p.axial_mass * (cdot + s.bias_rate * c)
                 - s.impulse_scale * self.impulses.servo;
             let max = ctx.h * servo.max_torque;
             let old = self.impulses.servo;
@@ -324,7 +324,7 @@ impl RevoluteJoint {
 
         if self.enable_motor && !fixed_rotation {
             let cdot = wb - wa - self.motor_speed;
-            let impulse = -self.step.axial_mass * cdot;
+            let impulse = -p.axial_mass * cdot;
             let max = ctx.h * self.max_motor_torque;
             let old = self.impulses.motor;
             self.impulses.motor = (old + impulse).clamp(-max, max);
@@ -343,8 +343,8 @@ impl RevoluteJoint {
                 } else {
                     (0.0, 1.0, 0.0)
                 };
-                let impulse = -self.step.axial_mass * mass_scale * (cdot + bias)
-                    - impulse_scale * *accumulated;
+                let impulse =
+                    -p.axial_mass * mass_scale * (cdot + bias) - impulse_scale * *accumulated;
                 let new = (*accumulated + impulse).max(0.0);
                 let applied = new - *accumulated;
                 *accumulated = new;
@@ -368,11 +368,7 @@ impl RevoluteJoint {
 
         point_constraint(
             (sa, sb),
-            (
-                self.step.anchor_a,
-                self.step.anchor_b,
-                self.step.delta_center,
-            ),
+            (p.anchor_a, p.anchor_b, p.delta_center),
             (ma, mb, ia, ib),
             (va, wa, vb, wb),
             &mut self.impulses.linear,
