@@ -10,6 +10,7 @@
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Sub};
 
+use crate::body::Body;
 use crate::solver::BodyState;
 
 /// The lanes: [`WIDTH`] f64 in one register.
@@ -98,6 +99,17 @@ pub(crate) struct Gathered {
     pub dda: Wide,
 }
 
+/// The poses of one side's bodies (A or B) of a batch at the start of a step.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Poses {
+    /// Centres of mass (m).
+    pub center: [Wide; 2],
+    /// Rotations `(c, s)`.
+    pub q: [Wide; 2],
+    /// Angles (rad).
+    pub angle: Wide,
+}
+
 /// The body slots of a batch of constraints: A and B of each lane. Lanes past the batch's
 /// constraints (a level's last, short batch) repeat lane 0's bodies and write nothing back.
 #[derive(Clone, Copy, Debug)]
@@ -179,6 +191,22 @@ impl BatchBodies {
             self.a.map(|i| &states[i as usize]),
             self.b.map(|i| &states[i as usize]),
         )
+    }
+
+    /// The poses of the lanes' bodies at the start of the step, A then B (rotation and centre
+    /// are one half of a body record's first line).
+    #[inline(always)]
+    pub(crate) fn poses(&self, bodies: &[Body]) -> [Poses; 2] {
+        [self.a, self.b].map(|slots| {
+            let side = slots.map(|i| &bodies[i as usize]);
+            let [qc, qs, cx, cy] =
+                columns(side.map(|b| [b.rot.c, b.rot.s, b.center.x, b.center.y]));
+            Poses {
+                center: [cx, cy],
+                q: [qc, qs],
+                angle: Wide::new(side.map(|b| b.angle)),
+            }
+        })
     }
 
     /// The lanes' bodies' states, gathered.

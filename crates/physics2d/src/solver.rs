@@ -302,17 +302,70 @@ pub(crate) struct JointRows {
     colours: Colours,
     keys: Vec<RowKey>,
     plan: JointPlan,
+    /// Whether the batches and point rows hold every joint's settings (servo, limits, masses,
+    /// anchors in the bodies' frames, impulses) as the records do, for a plan made for these
+    /// joints: none was changed, created or destroyed, and no body's mass, centre of mass or
+    /// type changed, since they were filled (the world's setters call
+    /// [`JointRows::settings_changed`]). Then a step only refreshes their geometry.
+    settings_kept: bool,
+    /// The sub-step (s) the rows were prepared for (a servo's softness depends on it).
+    prepared_h: f64,
     /// How many steps reused the plan (for the test that checks the reuse).
     #[cfg(test)]
     pub(crate) reused: usize,
+    /// How many of them only refreshed the kept rows (for the test that checks it).
+    #[cfg(test)]
+    pub(crate) refreshed: usize,
 }
 
 impl JointRows {
+    /// Notes that a joint was changed, created or destroyed, or a body's mass, centre of mass
+    /// or type changed: the next step prepares every joint from its record.
+    pub(crate) fn settings_changed(&mut self) {
+        self.settings_kept = false;
+    }
+
+    /// Whether a step with `ctx`, batching, can keep the rows' settings and plan and only
+    /// [`refresh`](JointRows::refresh) them: nothing changed since they were filled, for the
+    /// same sub-step, and warm starting keeps the impulses.
+    fn can_refresh(&self, batching: bool, ctx: &StepContext) -> bool {
+        batching && self.settings_kept && self.prepared_h == ctx.h && ctx.warm_starting
+    }
+
+    /// Prepares a step's rows with the last step's plan and settings (see
+    /// [`JointRows::can_refresh`]): the batches' geometry is computed from `bodies` in the
+    /// lanes, and the joints solved from their records, and the plain ones alone, are
+    /// prepared as in a full step.
+    fn refresh(&mut self, joints: &mut [JointRecord], bodies: &[Body], ctx: &StepContext) {
+        #[cfg(test)]
+        {
+            self.reused += 1;
+            self.refreshed += 1;
+        }
+        let frame = |i: u32| BodyFrame::of(&bodies[i as usize]);
+        for row in &self.plan.order {
+            match *row {
+                JointRow::ServoBatch(p) => self.servo_batches[p as usize].refresh(bodies),
+                JointRow::PointBatch(p) => self.point_batches[p as usize].refresh(bodies),
+                JointRow::Point(k) => {
+                    let row = &mut self.points[k as usize];
+                    let j = &joints[row.joint as usize];
+                    if let JointKind::Revolute(r) = &j.kind {
+                        let p = r.prepared(&frame(j.body_a), &frame(j.body_b), ctx);
+                        *row = r.point_row(row.joint, j.body_a, j.body_b, &p);
+                    }
+                }
+                JointRow::Record(slot) => joints[slot as usize].prepare_alone(bodies, ctx),
+            }
+        }
+    }
+
     /// Starts a step's rows: scheduled by colour and batched when `batching`, else one by one.
     fn begin(&mut self, batching: bool) {
         self.batching = batching;
         self.keys.clear();
         if !batching {
+            self.settings_kept = false;
             self.points.clear();
             self.servo_batches.clear();
             self.point_batches.clear();
@@ -416,6 +469,9 @@ impl JointRows {
             }
             return;
         }
+        // The rows now hold the records' settings, for this sub-step.
+        self.settings_kept = true;
+        self.prepared_h = ctx.h;
         if self.keys == self.plan.keys && fixed == self.plan.fixed.as_slice() {
             #[cfg(test)]
             {
@@ -672,27 +728,32 @@ impl World {
 
         let batching = solver.batching();
 
-        // Prepare joints, in joint order.
+        // Prepare joints: while nothing changed them, only the batches' geometry (with the
+        // joints solved from their records); otherwise every joint, in joint order, and the
+        // schedule checked against the joints (see below).
         let rows = &mut solver.joint_rows;
-        rows.begin(batching);
-        let frame = |i: u32| BodyFrame::of(&bodies[i as usize]);
-        for (i, j) in joints.iter_mut().enumerate() {
-            if !j.alive {
-                continue;
-            }
-            let slots = [j.body_a, j.body_b];
-            match &mut j.kind {
-                JointKind::Revolute(r) if j.body_a != NO_BODY => {
-                    r.begin_step(&ctx);
-                    let p = r.prepared(&frame(j.body_a), &frame(j.body_b), &ctx);
-                    rows.push_revolute(i as u32, slots, r, p);
+        let refresh = rows.can_refresh(batching, &ctx);
+        if refresh {
+            rows.refresh(joints, bodies, &ctx);
+        } else {
+            rows.begin(batching);
+            let frame = |i: u32| BodyFrame::of(&bodies[i as usize]);
+            for (i, j) in joints.iter_mut().enumerate() {
+                if !j.alive {
+                    continue;
                 }
-                JointKind::Drag(d) => {
-                    d.prepare(&frame(j.body_b), &ctx);
-                    rows.push_record(i as u32, slots);
+                let slots = [j.body_a, j.body_b];
+                match &mut j.kind {
+                    JointKind::Revolute(r) if j.body_a != NO_BODY => {
+                        r.begin_step(&ctx);
+                        let p = r.prepared(&frame(j.body_a), &frame(j.body_b), &ctx);
+                        rows.push_revolute(i as u32, slots, r, p);
+                    }
+                    _ => {
+                        j.prepare_alone(bodies, &ctx);
+                        rows.push_record(i as u32, slots);
+                    }
                 }
-                // (Every revolute joint has its body A: creation checks both bodies.)
-                JointKind::Revolute(_) => rows.push_record(i as u32, slots),
             }
         }
 
@@ -704,9 +765,11 @@ impl World {
         solver
             .fixed
             .extend(solver.motions.iter().map(|m| m.kind == 0));
-        solver
-            .joint_rows
-            .schedule(joints, bodies, &solver.fixed, &ctx);
+        if !refresh {
+            solver
+                .joint_rows
+                .schedule(joints, bodies, &solver.fixed, &ctx);
+        }
         solver.contact_rows.schedule(&solver.fixed);
 
         let Solver {
@@ -965,6 +1028,100 @@ mod tests {
             hashes[0], hashes[1],
             "reused schedules differ from the sequence"
         );
+    }
+
+    #[test]
+    fn every_change_to_a_joint_or_a_body_s_mass_reaches_the_kept_rows() {
+        // Between steps that only refresh the kept rows' geometry, the setters change what the
+        // rows hold: servo targets and gains, limits, a body's mass and centre, a shape added
+        // to a body, the time step, the sub-steps, a motor turned on (the joint then solved
+        // from its record) and off, a joint created. The step after each prepares every joint
+        // from its record, and the results are the sequence's bit for bit.
+        use crate::{Circle, MassData, Servo, Shape, ShapeDef};
+        let mut scene = Scene::default();
+        let parts = scene.ragdoll_row(3, 1.5);
+        let steps = 200;
+        let changes = 9;
+        let mut hashes = [0; 2];
+        for (k, sequential) in [false, true].into_iter().enumerate() {
+            let mut world = World::new(WorldDef {
+                substeps: 2,
+                ..WorldDef::default()
+            })
+            .expect("world");
+            let built = scene.build(&mut world).expect("scene");
+            let ragdoll = parts[1].resolve(&built);
+            let neighbour = parts[2].resolve(&built);
+            world.solver.sequential = sequential;
+            let mut dt = 1.0 / 480.0;
+            for step in 0..steps {
+                match step {
+                    20 => {
+                        for &j in &ragdoll.joints {
+                            let s = world.servo(j).expect("joint").expect("servo");
+                            let servo = Servo {
+                                target_angle: s.target_angle + 0.3,
+                                stiffness: 2.0 * s.stiffness,
+                                damping: 0.5 * s.damping,
+                                ..s
+                            };
+                            world.set_servo(j, Some(servo)).expect("servo");
+                        }
+                    }
+                    40 => {
+                        for &j in &ragdoll.joints {
+                            world.set_limits(j, true, -0.2, 0.1).expect("limits");
+                        }
+                    }
+                    60 => {
+                        let data = MassData {
+                            mass: 3.0,
+                            center: DVec2::new(0.02, -0.01),
+                            inertia: 0.05,
+                        };
+                        world.set_mass_data(ragdoll.bodies[4], data).expect("mass");
+                    }
+                    80 => {
+                        let def = ShapeDef {
+                            density: 4000.0,
+                            ..ShapeDef::default()
+                        };
+                        let circle = Shape::Circle(Circle {
+                            center: DVec2::new(0.05, 0.0),
+                            radius: 0.05,
+                        });
+                        world
+                            .create_shape(ragdoll.bodies[6], &def, circle)
+                            .expect("shape");
+                    }
+                    100 => dt = 1.0 / 400.0,
+                    120 => world.set_substeps(3).expect("substeps"),
+                    140 => world
+                        .set_motor(ragdoll.joints[2], true, 1.0, 5.0)
+                        .expect("motor"),
+                    160 => world
+                        .set_motor(ragdoll.joints[2], false, 0.0, 0.0)
+                        .expect("motor"),
+                    180 => {
+                        // The two ragdolls' roots held together at the point between them.
+                        let (a, b) = (ragdoll.bodies[0], neighbour.bodies[0]);
+                        let between = 0.5
+                            * (world.body_center(a).expect("a") + world.body_center(b).expect("b"));
+                        let def = world.revolute_def_at(a, b, between).expect("def");
+                        world.create_revolute_joint(&def).expect("joint");
+                    }
+                    _ => {}
+                }
+                world.step(dt).expect("step");
+                assert!(!world.has_non_finite(), "step {step}");
+            }
+            hashes[k] = world.state_hash();
+            if !sequential {
+                // Every step refreshed the kept rows but the first and those after a change.
+                assert_eq!(world.solver.joint_rows.refreshed, steps - 1 - changes);
+            }
+        }
+        assert_eq!(hashes[0], hashes[1], "kept rows differ from the sequence");
     }
 
     #[test]

@@ -140,6 +140,22 @@ pub(crate) struct JointRecord {
 pub(crate) const NO_BODY: u32 = u32::MAX;
 
 impl JointRecord {
+    /// Prepares a joint solved from its record for a step with `ctx`, between `bodies` (its
+    /// numbers for the step kept in the record).
+    pub(crate) fn prepare_alone(&mut self, bodies: &[crate::body::Body], ctx: &StepContext) {
+        let frame = |i: u32| BodyFrame::of(&bodies[i as usize]);
+        match &mut self.kind {
+            JointKind::Revolute(r) if self.body_a != NO_BODY => {
+                r.begin_step(ctx);
+                let p = r.prepared(&frame(self.body_a), &frame(self.body_b), ctx);
+                r.keep(p);
+            }
+            JointKind::Drag(d) => d.prepare(&frame(self.body_b), ctx),
+            // (Every revolute joint has its body A: creation checks both bodies.)
+            JointKind::Revolute(_) => {}
+        }
+    }
+
     #[inline(always)]
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
         match &self.kind {
@@ -289,6 +305,7 @@ impl World {
         self.bodies[b as usize].joints.push(index);
         // Contacts between the joined bodies may have to go.
         self.broad_phase.dirty = true;
+        self.solver.joint_rows.settings_changed();
         JointId {
             index,
             generation: self.joints[index as usize].generation,
@@ -308,6 +325,7 @@ impl World {
         }
         self.joints[i].alive = false;
         self.free_joints.push(i as u32);
+        self.solver.joint_rows.settings_changed();
         // The two bodies may collide again.
         self.broad_phase.dirty = true;
         Ok(())
@@ -334,8 +352,10 @@ impl World {
         }
     }
 
+    /// The revolute joint, to change: the solver's rows prepare it anew next step.
     fn revolute_mut(&mut self, id: JointId) -> Result<&mut RevoluteJoint, PhysicsError> {
         let i = self.joint_index(id)?;
+        self.solver.joint_rows.settings_changed();
         match &mut self.joints[i].kind {
             JointKind::Revolute(r) => Ok(r),
             JointKind::Drag(_) => Err(PhysicsError::WrongKind("not a revolute joint")),

@@ -101,6 +101,10 @@ pub(crate) struct RevoluteJoint {
 /// bodies at the start of the step ([`RevoluteJoint::prepared`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Prepared {
+    /// Anchors relative to the centres of mass, in the bodies' frames (m): what a kept batch
+    /// rotates anew each step ([`ServoBatch::refresh`]).
+    local_a: DVec2,
+    local_b: DVec2,
     /// Anchors relative to the centres of mass (m).
     anchor_a: DVec2,
     anchor_b: DVec2,
@@ -120,6 +124,8 @@ pub(crate) struct Prepared {
 
 impl Prepared {
     const NONE: Prepared = Prepared {
+        local_a: DVec2::ZERO,
+        local_b: DVec2::ZERO,
         anchor_a: DVec2::ZERO,
         anchor_b: DVec2::ZERO,
         delta_center: DVec2::ZERO,
@@ -248,9 +254,13 @@ impl RevoluteJoint {
     pub(crate) fn prepared(&self, a: &BodyFrame, b: &BodyFrame, ctx: &StepContext) -> Prepared {
         let k = a.inv_inertia + b.inv_inertia;
         let axial_mass = if k > 0.0 { 1.0 / k } else { 0.0 };
+        let local_a = self.local_anchor_a - a.local_center;
+        let local_b = self.local_anchor_b - b.local_center;
         Prepared {
-            anchor_a: a.rot.rotate(self.local_anchor_a - a.local_center),
-            anchor_b: b.rot.rotate(self.local_anchor_b - b.local_center),
+            local_a,
+            local_b,
+            anchor_a: a.rot.rotate(local_a),
+            anchor_b: b.rot.rotate(local_b),
             delta_center: b.center - a.center,
             delta_angle: b.angle - a.angle - self.reference_angle,
             axial_mass,
@@ -450,6 +460,10 @@ fn point_constraint(
 #[derive(Clone, Copy, Debug)]
 struct PointLanes {
     bodies: BatchBodies,
+    /// Anchors relative to the centres of mass, in the bodies' frames (m).
+    local_a: [Wide; 2],
+    local_b: [Wide; 2],
+    /// Anchors relative to the centres of mass at the start of the step (m).
     anchor_a: [Wide; 2],
     anchor_b: [Wide; 2],
     delta_center: [Wide; 2],
@@ -466,6 +480,8 @@ impl PointLanes {
         let zero = Wide::ZERO;
         PointLanes {
             bodies: BatchBodies::new(bodies, fixed),
+            local_a: [zero; 2],
+            local_b: [zero; 2],
             anchor_a: [zero; 2],
             anchor_b: [zero; 2],
             delta_center: [zero; 2],
@@ -480,6 +496,8 @@ impl PointLanes {
             lanes[0].as_mut_array()[k] = v.x;
             lanes[1].as_mut_array()[k] = v.y;
         };
+        set(&mut self.local_a, p.local_a);
+        set(&mut self.local_b, p.local_b);
         set(&mut self.anchor_a, p.anchor_a);
         set(&mut self.anchor_b, p.anchor_b);
         set(&mut self.delta_center, p.delta_center);
@@ -492,6 +510,20 @@ impl PointLanes {
 
     fn linear(&self, k: usize) -> DVec2 {
         DVec2::new(self.linear[0].to_array()[k], self.linear[1].to_array()[k])
+    }
+
+    /// Recomputes the lanes' anchors and centre offsets from `bodies` at the start of the step,
+    /// as [`RevoluteJoint::prepared`] does for one joint, operation for operation; the rest
+    /// stays. Returns `(angle_a, angle_b)` (rad), the bodies' angles.
+    #[inline(always)]
+    fn refresh(&mut self, bodies: &[Body]) -> [Wide; 2] {
+        let [a, b] = self.bodies.poses(bodies);
+        let (rax, ray) = rotate(a.q, self.local_a);
+        let (rbx, rby) = rotate(b.q, self.local_b);
+        self.anchor_a = [rax, ray];
+        self.anchor_b = [rbx, rby];
+        self.delta_center = [b.center[0] - a.center[0], b.center[1] - a.center[1]];
+        [a.angle, b.angle]
     }
 
     /// The warm start with angular impulse `axial` (N m s) from the joint's other rows.
@@ -598,6 +630,12 @@ impl PointBatch {
         self.axial.as_mut_array()[k] = j.impulses.axial();
     }
 
+    /// Prepares a kept batch for a step whose joints' settings are those its lanes were filled
+    /// with: only the geometry is new (see `PointLanes::refresh`).
+    pub(crate) fn refresh(&mut self, bodies: &[Body]) {
+        self.point.refresh(bodies);
+    }
+
     /// Lane `k`'s accumulated linear impulse (N s).
     pub(crate) fn linear(&self, k: usize) -> DVec2 {
         self.point.linear(k)
@@ -625,6 +663,9 @@ pub(crate) struct ServoBatch {
     /// The joints' slots, lane by lane.
     joints: Members,
     point: PointLanes,
+    /// The joints' reference angles (rad).
+    reference: Wide,
+    /// The joint angles at the start of the step (rad).
     delta_angle: Wide,
     axial_mass: Wide,
     servo_softness: [Wide; 3],
@@ -659,6 +700,7 @@ impl ServoBatch {
         ServoBatch {
             joints,
             point: PointLanes::empty(bodies, fixed),
+            reference: zero,
             delta_angle: zero,
             axial_mass: zero,
             servo_softness: [zero; 3],
@@ -682,6 +724,7 @@ impl ServoBatch {
         let s = p.servo_softness;
         let [bias_rate, mass_scale, impulse_scale] = &mut self.servo_softness;
         for (lane, v) in [
+            (&mut self.reference, j.reference_angle),
             (&mut self.delta_angle, p.delta_angle),
             (&mut self.axial_mass, p.axial_mass),
             (bias_rate, s.bias_rate),
@@ -699,6 +742,13 @@ impl ServoBatch {
         ] {
             lane.as_mut_array()[k] = v;
         }
+    }
+
+    /// Prepares a kept batch for a step whose joints' settings are those its lanes were filled
+    /// with: only the geometry is new, computed as [`RevoluteJoint::prepared`] does.
+    pub(crate) fn refresh(&mut self, bodies: &[Body]) {
+        let [angle_a, angle_b] = self.point.refresh(bodies);
+        self.delta_angle = angle_b - angle_a - self.reference;
     }
 
     /// The joints' slots, lane by lane.
