@@ -503,7 +503,7 @@ impl World {
     /// Recomputes mass, centre of mass and extents from the shapes (or the override).
     pub(crate) fn update_mass(&mut self, index: usize) {
         // The joints' rows hold the bodies' masses and centres.
-        self.solver.joint_rows.settings_changed();
+        self.joints_changed();
         let shapes = &self.shapes;
         let b = &mut self.bodies[index];
         let mut total = MassData::default();

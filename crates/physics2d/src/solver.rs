@@ -7,8 +7,8 @@ use glam::DVec2;
 use crate::body::{Body, BodyType};
 use crate::contact_batches::ContactRows;
 use crate::joint::{
-    BodyFrame, JointKind, JointRecord, NO_BODY, PointBatch, PointRow, Prepared, RevoluteJoint,
-    ServoBatch,
+    BodyFrame, Impulses, JointKind, JointRecord, NO_BODY, PointBatch, PointRow, Prepared,
+    RevoluteJoint, ServoBatch,
 };
 use crate::lanes::{LaneSlot, Members, WIDTH};
 use crate::levels::Colours;
@@ -310,6 +310,11 @@ pub(crate) struct JointRows {
     settings_kept: bool,
     /// The sub-step (s) the rows were prepared for (a servo's softness depends on it).
     prepared_h: f64,
+    /// Whether the batches and point rows hold impulses that their joint records do not have
+    /// yet: a batching step leaves them there (the next step warm starts from them), and
+    /// [`JointRows::sync`] writes them into the records when those are read to prepare the
+    /// joints or changed; [`JointRows::impulses`] reads them where they are.
+    unstored: bool,
     /// How many steps reused the plan (for the test that checks the reuse).
     #[cfg(test)]
     pub(crate) reused: usize,
@@ -319,10 +324,53 @@ pub(crate) struct JointRows {
 }
 
 impl JointRows {
-    /// Notes that a joint was changed, created or destroyed, or a body's mass, centre of mass
-    /// or type changed: the next step prepares every joint from its record.
-    pub(crate) fn settings_changed(&mut self) {
+    /// Before a joint is changed, created or destroyed, or a body's mass, centre of mass or
+    /// type changes: the records get the rows' impulses ([`JointRows::sync`]), and the next
+    /// step prepares every joint from its record.
+    pub(crate) fn settings_changed(&mut self, joints: &mut [JointRecord]) {
+        self.sync(joints);
         self.settings_kept = false;
+    }
+
+    /// Writes the batches' and point rows' impulses into their joints' records, if these do
+    /// not hold them yet.
+    fn sync(&mut self, joints: &mut [JointRecord]) {
+        if self.unstored {
+            self.store(joints);
+            self.unstored = false;
+        }
+    }
+
+    /// The last step's impulses of revolute joint `slot`, whose record is `r`: from its lane
+    /// or point row while the record does not hold them yet.
+    pub(crate) fn impulses(&self, slot: u32, r: &RevoluteJoint) -> Impulses {
+        let mut i = r.impulses;
+        if !self.unstored {
+            return i;
+        }
+        match self.plan.place(slot) {
+            Place::Servo(lane) => {
+                if let Some((b, k)) = lane.get()
+                    && let Some(batch) = self.servo_batches.get(b)
+                {
+                    batch.unpack(k, &mut i);
+                }
+            }
+            Place::Point(lane) => {
+                if let Some((b, k)) = lane.get()
+                    && let Some(batch) = self.point_batches.get(b)
+                {
+                    i.linear = batch.linear(k);
+                }
+            }
+            Place::Single(k) => {
+                if let Some(row) = self.points.get(k as usize) {
+                    i.linear = row.linear;
+                }
+            }
+            Place::None => {}
+        }
+        i
     }
 
     /// Whether a step with `ctx`, batching, can keep the rows' settings and plan and only
@@ -351,8 +399,7 @@ impl JointRows {
                     let row = &mut self.points[k as usize];
                     let j = &joints[row.joint as usize];
                     if let JointKind::Revolute(r) = &j.kind {
-                        let p = r.prepared(&frame(j.body_a), &frame(j.body_b), ctx);
-                        *row = r.point_row(row.joint, j.body_a, j.body_b, &p);
+                        row.refresh(&r.prepared(&frame(j.body_a), &frame(j.body_b), ctx));
                     }
                 }
                 JointRow::Record(slot) => joints[slot as usize].prepare_alone(bodies, ctx),
@@ -585,8 +632,18 @@ impl JointRows {
         }
     }
 
-    /// Writes the point rows' and batches' impulses back into their joints, for reports and warm
-    /// starting.
+    /// Ends a step's rows: batching, their impulses stay in the batches and point rows until
+    /// the records are read or changed ([`JointRows::sync`]); otherwise they go straight into
+    /// the records.
+    fn finish(&mut self, joints: &mut [JointRecord]) {
+        if self.batching {
+            self.unstored = true;
+        } else {
+            self.store(joints);
+        }
+    }
+
+    /// Writes the point rows' and batches' impulses into their joints.
     fn store(&self, joints: &mut [JointRecord]) {
         for p in &self.points {
             if let JointKind::Revolute(r) = &mut joints[p.joint as usize].kind {
@@ -603,7 +660,7 @@ impl JointRows {
         for batch in &self.servo_batches {
             for (k, &j) in batch.joints().iter().enumerate() {
                 if let JointKind::Revolute(r) = &mut joints[j as usize].kind {
-                    batch.unpack(k, r);
+                    batch.unpack(k, &mut r.impulses);
                 }
             }
         }
@@ -736,6 +793,8 @@ impl World {
         if refresh {
             rows.refresh(joints, bodies, &ctx);
         } else {
+            // (The records are read: they take last step's impulses from the rows first.)
+            rows.sync(joints);
             rows.begin(batching);
             let frame = |i: u32| BodyFrame::of(&bodies[i as usize]);
             for (i, j) in joints.iter_mut().enumerate() {
@@ -809,7 +868,7 @@ impl World {
             contact_rows.solve(states, &ctx, false);
         }
         contact_rows.finish(states, &ctx, contacts);
-        joint_rows.store(joints);
+        joint_rows.finish(joints);
         self.last_inv_h = inv_h;
     }
 }
@@ -1036,13 +1095,15 @@ mod tests {
         // rows hold: servo targets and gains, limits, a body's mass and centre, a shape added
         // to a body, the time step, the sub-steps, a motor turned on (the joint then solved
         // from its record) and off, a joint created. The step after each prepares every joint
-        // from its record, and the results are the sequence's bit for bit.
+        // from its record, and the results are the sequence's bit for bit, and so are the
+        // joints' torques and forces read after every step (from the rows that hold them).
         use crate::{Circle, MassData, Servo, Shape, ShapeDef};
         let mut scene = Scene::default();
         let parts = scene.ragdoll_row(3, 1.5);
         let steps = 200;
         let changes = 9;
         let mut hashes = [0; 2];
+        let mut readings: [Vec<_>; 2] = Default::default();
         for (k, sequential) in [false, true].into_iter().enumerate() {
             let mut world = World::new(WorldDef {
                 substeps: 2,
@@ -1114,6 +1175,11 @@ mod tests {
                 }
                 world.step(dt).expect("step");
                 assert!(!world.has_non_finite(), "step {step}");
+                for &j in ragdoll.joints.iter().chain(&neighbour.joints) {
+                    let torques = world.joint_torques(j).expect("torques");
+                    let force = world.joint_force(j).expect("force");
+                    readings[k].push((torques, force));
+                }
             }
             hashes[k] = world.state_hash();
             if !sequential {
@@ -1122,6 +1188,10 @@ mod tests {
             }
         }
         assert_eq!(hashes[0], hashes[1], "kept rows differ from the sequence");
+        assert!(
+            readings[0] == readings[1],
+            "torques or forces differ from the sequence"
+        );
     }
 
     #[test]

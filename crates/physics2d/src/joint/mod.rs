@@ -8,7 +8,9 @@ use glam::DVec2;
 
 pub(crate) use drag::DragJoint;
 pub use revolute::Servo;
-pub(crate) use revolute::{BodyFrame, PointBatch, PointRow, Prepared, RevoluteJoint, ServoBatch};
+pub(crate) use revolute::{
+    BodyFrame, Impulses, PointBatch, PointRow, Prepared, RevoluteJoint, ServoBatch,
+};
 
 use crate::error::{PhysicsError, check_finite, check_non_negative, check_vec};
 use crate::id::{BodyId, JointId};
@@ -305,7 +307,7 @@ impl World {
         self.bodies[b as usize].joints.push(index);
         // Contacts between the joined bodies may have to go.
         self.broad_phase.dirty = true;
-        self.solver.joint_rows.settings_changed();
+        self.joints_changed();
         JointId {
             index,
             generation: self.joints[index as usize].generation,
@@ -325,7 +327,7 @@ impl World {
         }
         self.joints[i].alive = false;
         self.free_joints.push(i as u32);
-        self.solver.joint_rows.settings_changed();
+        self.joints_changed();
         // The two bodies may collide again.
         self.broad_phase.dirty = true;
         Ok(())
@@ -352,10 +354,17 @@ impl World {
         }
     }
 
+    /// Before a joint, or a body's mass, changes: the joint records take the last step's
+    /// impulses from the solver's rows, which prepare every joint anew next step.
+    pub(crate) fn joints_changed(&mut self) {
+        let World { solver, joints, .. } = self;
+        solver.joint_rows.settings_changed(joints);
+    }
+
     /// The revolute joint, to change: the solver's rows prepare it anew next step.
     fn revolute_mut(&mut self, id: JointId) -> Result<&mut RevoluteJoint, PhysicsError> {
         let i = self.joint_index(id)?;
-        self.solver.joint_rows.settings_changed();
+        self.joints_changed();
         match &mut self.joints[i].kind {
             JointKind::Revolute(r) => Ok(r),
             JointKind::Drag(_) => Err(PhysicsError::WrongKind("not a revolute joint")),
@@ -400,7 +409,7 @@ impl World {
         Ok(RevoluteState {
             angle: b.angle - a.angle - r.reference_angle,
             speed: b.angular_velocity - a.angular_velocity,
-            torques: self.torques_of(r),
+            torques: self.torques_of(id.index as usize, r),
         })
     }
 
@@ -424,20 +433,21 @@ impl World {
         Ok(self.revolute_state(id)?.torques)
     }
 
-    fn torques_of(&self, r: &RevoluteJoint) -> JointTorques {
+    fn torques_of(&self, slot: usize, r: &RevoluteJoint) -> JointTorques {
         let inv_h = self.last_inv_h;
+        let i = self.solver.joint_rows.impulses(slot as u32, r);
         JointTorques {
-            servo: r.impulses.servo * inv_h,
-            motor: r.impulses.motor * inv_h,
-            limit: (r.impulses.lower - r.impulses.upper) * inv_h,
+            servo: i.servo * inv_h,
+            motor: i.motor * inv_h,
+            limit: (i.lower - i.upper) * inv_h,
         }
     }
 
     /// Linear constraint force of the last sub-step (N), on body B.
     pub fn joint_force(&self, id: JointId) -> Result<DVec2, PhysicsError> {
-        let rec = &self.joints[self.joint_index(id)?];
-        let impulse = match &rec.kind {
-            JointKind::Revolute(r) => r.impulses.linear,
+        let slot = self.joint_index(id)?;
+        let impulse = match &self.joints[slot].kind {
+            JointKind::Revolute(r) => self.solver.joint_rows.impulses(slot as u32, r).linear,
             JointKind::Drag(d) => d.linear_impulse,
         };
         Ok(impulse * self.last_inv_h)

@@ -389,6 +389,14 @@ impl RevoluteJoint {
 }
 
 impl PointRow {
+    /// Refreshes the row's anchors and centre offset from `p`, its joint's numbers for this
+    /// step; its masses and impulse stay (see `ServoBatch::refresh`).
+    pub(crate) fn refresh(&mut self, p: &Prepared) {
+        self.anchor_a = p.anchor_a;
+        self.anchor_b = p.anchor_b;
+        self.delta_center = p.delta_center;
+    }
+
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
         let (sa, sb) = state_pair(states, self.body_a, self.body_b);
         let ra = sa.dq.rotate(self.anchor_a);
@@ -756,9 +764,8 @@ impl ServoBatch {
         self.joints.slots()
     }
 
-    /// Writes lane `k`'s impulses back into its joint.
-    pub(crate) fn unpack(&self, k: usize, joint: &mut RevoluteJoint) {
-        let i = &mut joint.impulses;
+    /// Writes lane `k`'s impulses into `i`, its joint's (the motor's is not solved here).
+    pub(crate) fn unpack(&self, k: usize, i: &mut Impulses) {
         i.linear = self.point.linear(k);
         i.servo = self.servo.to_array()[k];
         i.lower = self.lower.to_array()[k];
