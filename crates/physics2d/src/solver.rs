@@ -310,8 +310,12 @@ pub(crate) struct JointRows {
     settings_kept: bool,
     /// The sub-step (s) the rows were prepared for (a servo's softness depends on it).
     prepared_h: f64,
+    /// Joints (slots) whose servo got new settings since the rows were filled
+    /// ([`JointRows::servo_changed`]), for the next refresh to take.
+    servo_edits: Vec<u32>,
     /// Whether the batches and point rows hold impulses that their joint records do not have
-    /// yet: a batching step leaves them there (the next step warm starts from them), and
+    /// yet: a step that only refreshed them leaves them there (the next one warm starts from
+    /// them), and
     /// [`JointRows::sync`] writes them into the records when those are read to prepare the
     /// joints or changed; [`JointRows::impulses`] reads them where they are.
     unstored: bool,
@@ -332,6 +336,22 @@ impl JointRows {
         self.settings_kept = false;
     }
 
+    /// Notes that joint `slot`'s servo, which it had and keeps, has new settings (and nothing
+    /// else changed): a step that refreshes the rows takes them into its lane, if it has one
+    /// (the other joints are prepared from their records anyway).
+    pub(crate) fn servo_changed(&mut self, slot: u32) {
+        if !self.settings_kept {
+            return;
+        }
+        if self.servo_edits.len() >= self.plan.places.len() {
+            // More edits than joints: set over and over between steps. Prepare them all.
+            self.settings_kept = false;
+            self.servo_edits.clear();
+            return;
+        }
+        self.servo_edits.push(slot);
+    }
+
     /// Writes the batches' and point rows' impulses into their joints' records, if these do
     /// not hold them yet.
     fn sync(&mut self, joints: &mut [JointRecord]) {
@@ -343,6 +363,7 @@ impl JointRows {
 
     /// The last step's impulses of revolute joint `slot`, whose record is `r`: from its lane
     /// or point row while the record does not hold them yet.
+    #[inline]
     pub(crate) fn impulses(&self, slot: u32, r: &RevoluteJoint) -> Impulses {
         let mut i = r.impulses;
         if !self.unstored {
@@ -405,12 +426,24 @@ impl JointRows {
                 JointRow::Record(slot) => joints[slot as usize].prepare_alone(bodies, ctx),
             }
         }
+        for slot in self.servo_edits.drain(..) {
+            if let Place::Servo(lane) = self.plan.place(slot)
+                && let Some((b, k)) = lane.get()
+                && let Some(batch) = self.servo_batches.get_mut(b)
+                && let JointKind::Revolute(r) = &joints[slot as usize].kind
+                && let Some(servo) = &r.servo
+            {
+                batch.set_servo(k, servo, ctx.h);
+            }
+        }
     }
 
     /// Starts a step's rows: scheduled by colour and batched when `batching`, else one by one.
     fn begin(&mut self, batching: bool) {
         self.batching = batching;
         self.keys.clear();
+        // (Every joint is prepared from its record: the servos' new settings with it.)
+        self.servo_edits.clear();
         if !batching {
             self.settings_kept = false;
             self.points.clear();
@@ -632,11 +665,13 @@ impl JointRows {
         }
     }
 
-    /// Ends a step's rows: batching, their impulses stay in the batches and point rows until
-    /// the records are read or changed ([`JointRows::sync`]); otherwise they go straight into
-    /// the records.
-    fn finish(&mut self, joints: &mut [JointRecord]) {
-        if self.batching {
+    /// Ends a step's rows. After a step that only refreshed them, their impulses stay in the
+    /// batches and point rows until the records are read or changed ([`JointRows::sync`]).
+    /// After a step that prepared every joint from its record (something had changed, as it
+    /// does every step for a controller that sets its servos), they go straight into the
+    /// records, which the next step will most likely read and change again.
+    fn finish(&mut self, joints: &mut [JointRecord], refreshed: bool) {
+        if refreshed {
             self.unstored = true;
         } else {
             self.store(joints);
@@ -868,7 +903,7 @@ impl World {
             contact_rows.solve(states, &ctx, false);
         }
         contact_rows.finish(states, &ctx, contacts);
-        joint_rows.finish(joints);
+        joint_rows.finish(joints, refresh);
         self.last_inv_h = inv_h;
     }
 }
@@ -1092,16 +1127,17 @@ mod tests {
     #[test]
     fn every_change_to_a_joint_or_a_body_s_mass_reaches_the_kept_rows() {
         // Between steps that only refresh the kept rows' geometry, the setters change what the
-        // rows hold: servo targets and gains, limits, a body's mass and centre, a shape added
-        // to a body, the time step, the sub-steps, a motor turned on (the joint then solved
-        // from its record) and off, a joint created. The step after each prepares every joint
-        // from its record, and the results are the sequence's bit for bit, and so are the
-        // joints' torques and forces read after every step (from the rows that hold them).
+        // rows hold: servo targets and gains (which a refresh takes into the lanes), limits, a
+        // body's mass and centre, a shape added to a body, the time step, the sub-steps, a
+        // motor turned on (the joint then solved from its record) and off, a servo removed and
+        // put back, a joint created. The step after each but the servos' new settings prepares
+        // every joint from its record; the results are the sequence's bit for bit, and so are
+        // the joints' torques and forces read after every step (from the rows that hold them).
         use crate::{Circle, MassData, Servo, Shape, ShapeDef};
         let mut scene = Scene::default();
         let parts = scene.ragdoll_row(3, 1.5);
         let steps = 200;
-        let changes = 9;
+        let changes = 10;
         let mut hashes = [0; 2];
         let mut readings: [Vec<_>; 2] = Default::default();
         for (k, sequential) in [false, true].into_iter().enumerate() {
@@ -1163,6 +1199,18 @@ mod tests {
                     160 => world
                         .set_motor(ragdoll.joints[2], false, 0.0, 0.0)
                         .expect("motor"),
+                    170 => world.set_servo(ragdoll.joints[5], None).expect("servo"),
+                    175 => {
+                        let servo = Servo {
+                            stiffness: 300.0,
+                            damping: 30.0,
+                            max_torque: 200.0,
+                            ..Servo::default()
+                        };
+                        world
+                            .set_servo(ragdoll.joints[5], Some(servo))
+                            .expect("servo");
+                    }
                     180 => {
                         // The two ragdolls' roots held together at the point between them.
                         let (a, b) = (ragdoll.bodies[0], neighbour.bodies[0]);

@@ -458,6 +458,22 @@ impl World {
         if let Some(s) = &servo {
             validate_servo(s)?;
         }
+        let slot = self.joint_index(id)?;
+        let JointKind::Revolute(r) = &mut self.joints[slot].kind else {
+            return Err(PhysicsError::WrongKind("not a revolute joint"));
+        };
+        match (r.servo.is_some(), servo.is_some()) {
+            // New settings for the servo it has (a controller's every step): the solver's rows
+            // take them as they are, without preparing every joint anew.
+            (true, true) => {
+                r.servo = servo;
+                self.solver.joint_rows.servo_changed(slot as u32);
+                return Ok(());
+            }
+            // No servo before or after: nothing changes.
+            (false, false) => return Ok(()),
+            _ => {}
+        }
         let r = self.revolute_mut(id)?;
         if servo.is_none() {
             r.impulses.servo = 0.0;

@@ -759,6 +759,24 @@ impl ServoBatch {
         self.delta_angle = angle_b - angle_a - self.reference;
     }
 
+    /// Refills lane `k`'s servo settings from `servo`, its joint's new ones, for sub-steps of
+    /// `h` (s), as [`RevoluteJoint::prepared`] and [`ServoBatch::set_lane`] give them.
+    pub(crate) fn set_servo(&mut self, k: usize, servo: &Servo, h: f64) {
+        let axial_mass = self.axial_mass.to_array()[k];
+        let s = Softness::servo(servo.stiffness, servo.damping, h, axial_mass);
+        let [bias_rate, mass_scale, impulse_scale] = &mut self.servo_softness;
+        for (lane, v) in [
+            (bias_rate, s.bias_rate),
+            (mass_scale, s.mass_scale),
+            (impulse_scale, s.impulse_scale),
+            (&mut self.target_angle, servo.target_angle),
+            (&mut self.target_rate, servo.target_rate),
+            (&mut self.max_torque, servo.max_torque),
+        ] {
+            lane.as_mut_array()[k] = v;
+        }
+    }
+
     /// The joints' slots, lane by lane.
     pub(crate) fn joints(&self) -> &[u32] {
         self.joints.slots()
