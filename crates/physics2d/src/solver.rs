@@ -912,8 +912,21 @@ impl World {
 mod tests {
     use glam::DVec2;
 
-    use crate::samples::{Scene, SceneBody, SceneShape};
+    use crate::samples::{Scene, SceneBody, SceneHandles, SceneShape};
     use crate::{BodyType, World, WorldDef};
+
+    /// A world of `substeps` sub-steps with `scene` built in it, solving batched or (`sequential`)
+    /// every constraint alone in sequence.
+    fn world_with(scene: &Scene, substeps: u32, sequential: bool) -> (World, SceneHandles) {
+        let mut world = World::new(WorldDef {
+            substeps,
+            ..WorldDef::default()
+        })
+        .expect("world");
+        let built = scene.build(&mut world).expect("scene");
+        world.solver.sequential = sequential;
+        (world, built)
+    }
 
     /// Steps `scene` with the batched lanes and strictly in sequence; returns both state hashes
     /// and the most batches (one-point contacts, two-point contacts, servoed joints, plain joints)
@@ -1090,14 +1103,8 @@ mod tests {
         let steps = 240;
         let mut hashes = [0; 2];
         for (k, sequential) in [false, true].into_iter().enumerate() {
-            let mut world = World::new(WorldDef {
-                substeps: 2,
-                ..WorldDef::default()
-            })
-            .expect("world");
-            let built = scene.build(&mut world).expect("scene");
+            let (mut world, built) = world_with(&scene, 2, sequential);
             let ragdoll = parts[1].resolve(&built);
-            world.solver.sequential = sequential;
             for step in 0..steps {
                 // Three changes to what the schedule depends on: a joint that can no longer be
                 // batched, a body that becomes static, a joint that goes.
@@ -1141,15 +1148,9 @@ mod tests {
         let mut hashes = [0; 2];
         let mut readings: [Vec<_>; 2] = Default::default();
         for (k, sequential) in [false, true].into_iter().enumerate() {
-            let mut world = World::new(WorldDef {
-                substeps: 2,
-                ..WorldDef::default()
-            })
-            .expect("world");
-            let built = scene.build(&mut world).expect("scene");
+            let (mut world, built) = world_with(&scene, 2, sequential);
             let ragdoll = parts[1].resolve(&built);
             let neighbour = parts[2].resolve(&built);
-            world.solver.sequential = sequential;
             let mut dt = 1.0 / 480.0;
             for step in 0..steps {
                 match step {

@@ -728,19 +728,11 @@ impl ServoBatch {
     /// prepared this step: for a new batch, and for a batch kept from the last step.
     pub(crate) fn set_lane(&mut self, k: usize, j: &RevoluteJoint, p: &Prepared) {
         self.point.set_lane(k, j, p);
-        let servo = j.servo.unwrap_or_default();
-        let s = p.servo_softness;
-        let [bias_rate, mass_scale, impulse_scale] = &mut self.servo_softness;
+        self.set_servo_lanes(k, &j.servo.unwrap_or_default(), p.servo_softness);
         for (lane, v) in [
             (&mut self.reference, j.reference_angle),
             (&mut self.delta_angle, p.delta_angle),
             (&mut self.axial_mass, p.axial_mass),
-            (bias_rate, s.bias_rate),
-            (mass_scale, s.mass_scale),
-            (impulse_scale, s.impulse_scale),
-            (&mut self.target_angle, servo.target_angle),
-            (&mut self.target_rate, servo.target_rate),
-            (&mut self.max_torque, servo.max_torque),
             (&mut self.lower_angle, j.lower_angle),
             (&mut self.upper_angle, j.upper_angle),
             (&mut self.servo, j.impulses.servo),
@@ -763,7 +755,12 @@ impl ServoBatch {
     /// `h` (s), as [`RevoluteJoint::prepared`] and [`ServoBatch::set_lane`] give them.
     pub(crate) fn set_servo(&mut self, k: usize, servo: &Servo, h: f64) {
         let axial_mass = self.axial_mass.to_array()[k];
-        let s = Softness::servo(servo.stiffness, servo.damping, h, axial_mass);
+        let softness = Softness::servo(servo.stiffness, servo.damping, h, axial_mass);
+        self.set_servo_lanes(k, servo, softness);
+    }
+
+    /// Lane `k`'s servo targets and torque limit from `servo`, and its softness `s`.
+    fn set_servo_lanes(&mut self, k: usize, servo: &Servo, s: Softness) {
         let [bias_rate, mass_scale, impulse_scale] = &mut self.servo_softness;
         for (lane, v) in [
             (bias_rate, s.bias_rate),
