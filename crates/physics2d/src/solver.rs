@@ -315,9 +315,8 @@ pub(crate) struct JointRows {
     servo_edits: Vec<u32>,
     /// Whether the batches and point rows hold impulses that their joint records do not have
     /// yet: a step that only refreshed them leaves them there (the next one warm starts from
-    /// them), and
-    /// [`JointRows::sync`] writes them into the records when those are read to prepare the
-    /// joints or changed; [`JointRows::impulses`] reads them where they are.
+    /// them), [`JointRows::sync`] writes them into the records when those are read to prepare
+    /// the joints or are about to change, and [`JointRows::impulses`] reads them where they are.
     unstored: bool,
     /// How many steps reused the plan (for the test that checks the reuse).
     #[cfg(test)]
@@ -403,8 +402,9 @@ impl JointRows {
 
     /// Prepares a step's rows with the last step's plan and settings (see
     /// [`JointRows::can_refresh`]): the batches' geometry is computed from `bodies` in the
-    /// lanes, and the joints solved from their records, and the plain ones alone, are
-    /// prepared as in a full step.
+    /// lanes, the joints solved from their records and the plain ones alone are prepared as in
+    /// a full step, and the servos' new settings ([`JointRows::servo_changed`]) go into their
+    /// lanes.
     fn refresh(&mut self, joints: &mut [JointRecord], bodies: &[Body], ctx: &StepContext) {
         #[cfg(test)]
         {
