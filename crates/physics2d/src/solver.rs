@@ -473,8 +473,14 @@ impl JointRows {
             return;
         }
         // (If the plan turns out stale, `schedule` makes and packs a new one over this.)
+        self.place_prepared(slot, bodies, r, p);
+    }
+
+    /// Puts `p`, this step's numbers of revolute joint `slot` (between `bodies`), where the
+    /// plan solves it: into its lane or point row, or, solved from its record (a servoed joint
+    /// alone in its colour, or no plan yet), into the record.
+    fn place_prepared(&mut self, slot: u32, bodies: [u32; 2], r: &mut RevoluteJoint, p: Prepared) {
         match self.plan.place(slot) {
-            // Solved from its record: a servoed joint alone in its colour (or no plan yet).
             Place::None => r.keep(p),
             place => self.fill(place, slot, bodies, r, &p),
         }
@@ -615,10 +621,7 @@ impl JointRows {
                 continue;
             }
             let p = r.prepared(&frame(*body_a), &frame(*body_b), ctx);
-            match self.plan.place(key.slot) {
-                Place::None => r.keep(p),
-                place => self.fill(place, key.slot, [*body_a, *body_b], r, &p),
-            }
+            self.place_prepared(key.slot, [*body_a, *body_b], r, p);
         }
     }
 

@@ -125,8 +125,8 @@ pub(crate) enum JointKind {
 }
 
 /// A joint's bookkeeping. `repr(C)`: the header, then the joint's settings in the order a step
-/// reads them (see [`RevoluteJoint`]). (Aligned to a cache line, the 336-byte record grew to
-/// 384 and the joint grid's step took 5 % longer.)
+/// reads them (see [`RevoluteJoint`]). (Aligned to a cache line, the record, then 336 bytes,
+/// grew to 384 and the joint grid's step took 5 % longer; it is 344 bytes now.)
 #[derive(Clone, Debug)]
 #[repr(C)]
 pub(crate) struct JointRecord {

@@ -141,7 +141,8 @@ impl Prepared {
 
 /// The rows of a revolute joint with no servo, motor or limit, for one step: the point
 /// constraint alone (the joints of chains and grids). The solver iterates a compact array of
-/// these (120 bytes; a joint record is 336) and stores the impulse back after the sub-steps.
+/// these (120 bytes; a joint record is 344), whose impulses go back into the records when
+/// those are read or changed (`JointRows::sync`).
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct PointRow {
     /// The joint's slot, for storing the impulse back.
