@@ -12,7 +12,7 @@ use crate::contact_solver::{ContactBody, ContactConstraint};
 use crate::id::{BodyId, ShapeId};
 use crate::joint::JointRecord;
 use crate::shape::store::ShapeRecord;
-use crate::solver::StepContext;
+use crate::step::StepContext;
 use crate::world::World;
 
 /// A pair of shapes whose boxes overlap, with the manifold of the last collide stage.

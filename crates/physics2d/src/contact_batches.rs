@@ -18,7 +18,7 @@ use crate::contact_solver::{ConstraintPoint, ContactConstraint, pair_impulses};
 use crate::lanes::{BatchBodies, LaneSlot, Members, WIDTH, Wide, apply_impulse, clamp};
 use crate::levels::Levels;
 use crate::softness::Softness;
-use crate::solver::{BodyState, StepContext};
+use crate::step::{BodyState, StepContext};
 
 /// One point of a [`ContactBatch`], lane k from constraint k.
 #[derive(Clone, Copy, Debug, Default)]

@@ -27,7 +27,7 @@ use crate::contact::Contact;
 use crate::lanes::Real;
 use crate::math::{cross, cross_sv, right_perp};
 use crate::softness::Softness;
-use crate::solver::{BodyState, StepContext, state_pair};
+use crate::step::{BodyState, StepContext, state_pair};
 
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct ConstraintPoint {

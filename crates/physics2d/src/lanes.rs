@@ -11,7 +11,7 @@
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Sub};
 
 use crate::body::Body;
-use crate::solver::BodyState;
+use crate::step::BodyState;
 
 /// The lanes: [`WIDTH`] f64 in one register.
 #[cfg(target_feature = "avx")]

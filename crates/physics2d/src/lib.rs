@@ -63,6 +63,7 @@ mod query;
 mod shape;
 mod softness;
 mod solver;
+mod step;
 mod world;
 
 pub mod samples;

@@ -247,6 +247,18 @@ pub fn solve22(k11: f64, k12: f64, k22: f64, b: DVec2) -> DVec2 {
     DVec2::new(inv * (k22 * b.x - k12 * b.y), inv * (k11 * b.y - k12 * b.x))
 }
 
+/// Closest point on segment `a`-`b` to `p`.
+#[inline]
+pub(crate) fn closest_on_segment(p: DVec2, a: DVec2, b: DVec2) -> DVec2 {
+    let e = b - a;
+    let ee = e.dot(e);
+    if ee <= 0.0 {
+        return a;
+    }
+    let t = ((p - a).dot(e) / ee).clamp(0.0, 1.0);
+    a + t * e
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,7 +2,8 @@
 
 use glam::DVec2;
 
-use crate::shape::{Core, Polygon};
+use crate::math::closest_on_segment;
+use crate::shape::Core;
 
 /// Closest points of two segments `p1`-`q1` and `p2`-`q2`.
 #[derive(Clone, Copy, Debug)]
@@ -59,42 +60,6 @@ pub(crate) fn segment_distance(p1: DVec2, q1: DVec2, p2: DVec2, q2: DVec2) -> Se
         fraction2: f2,
         distance_squared: closest1.distance_squared(closest2),
     }
-}
-
-/// Closest point on segment `a`-`b` to `p`.
-#[inline]
-pub(crate) fn closest_on_segment(p: DVec2, a: DVec2, b: DVec2) -> DVec2 {
-    let e = b - a;
-    let ee = e.dot(e);
-    if ee <= 0.0 {
-        return a;
-    }
-    let t = ((p - a).dot(e) / ee).clamp(0.0, 1.0);
-    a + t * e
-}
-
-/// Distance (m) from a point to the core of a polygon (0 inside). Ignores the radius.
-pub(crate) fn point_polygon_distance(p: DVec2, poly: &Polygon) -> f64 {
-    let n = poly.count;
-    if n >= 3 {
-        let mut inside = true;
-        for i in 0..n {
-            if poly.normals[i].dot(p - poly.vertices[i]) > 0.0 {
-                inside = false;
-                break;
-            }
-        }
-        if inside {
-            return 0.0;
-        }
-    }
-    let mut best = f64::MAX;
-    for i in 0..n {
-        let a = poly.vertices[i];
-        let b = poly.vertices[if i + 1 < n { i + 1 } else { 0 }];
-        best = best.min((p - closest_on_segment(p, a, b)).length());
-    }
-    best
 }
 
 /// Witness points and distance between two cores (world frame), radii included.
@@ -211,6 +176,7 @@ pub(crate) fn core_distance(a: &Core, b: &Core) -> CoreDistance {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::shape::Polygon;
 
     #[test]
     fn parallel_segments() {

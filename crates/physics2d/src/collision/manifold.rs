@@ -21,7 +21,7 @@ pub(crate) fn collide(a: &Core, b: &Core) -> Manifold {
     m
 }
 
-/// [`collide`] written into `m` in place. (A manifold built on the stack and then copied into
+/// `collide` written into `m` in place. (A manifold built on the stack and then copied into
 /// its contact was written field by field and read back in 16-byte moves, which the store
 /// buffer cannot forward: 7 % of a lying ragdoll's step. `Manifold::clear` writes only the
 /// count and the normal.)

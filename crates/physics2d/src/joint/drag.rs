@@ -9,7 +9,7 @@ use glam::DVec2;
 
 use crate::math::{cross, cross_sv, solve22};
 use crate::softness::Softness;
-use crate::solver::{BodyState, StepContext};
+use crate::step::{BodyState, StepContext};
 
 use super::revolute::BodyFrame;
 

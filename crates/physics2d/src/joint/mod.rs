@@ -1,20 +1,23 @@
-//! Joints: definitions, bookkeeping, the joint half of the world's API, and one dispatch into
-//! each joint kind's prepare / warm start / solve.
+//! Joints: their definitions and the joint half of the world's API. The records live in
+//! `record`, each kind's rows in `revolute` and `drag`, the batched forms in `batch`, and the
+//! solver's plan of them all in `rows`.
 
+mod batch;
 mod drag;
+mod record;
 mod revolute;
+mod rows;
 
 use glam::DVec2;
 
 pub(crate) use drag::DragJoint;
+pub(crate) use record::{JointKind, JointRecord, NO_BODY, joined_without_collision};
+pub(crate) use revolute::RevoluteJoint;
 pub use revolute::Servo;
-pub(crate) use revolute::{
-    BodyFrame, Impulses, PointBatch, PointRow, Prepared, RevoluteJoint, ServoBatch,
-};
+pub(crate) use rows::JointRows;
 
 use crate::error::{PhysicsError, check_finite, check_non_negative, check_vec};
 use crate::id::{BodyId, JointId};
-use crate::solver::{BodyState, StepContext, state_pair};
 use crate::world::World;
 
 /// Everything needed to create a revolute joint.
@@ -116,68 +119,6 @@ pub struct RevoluteState {
     pub speed: f64,
     /// Torques applied by the servo, motor and limits in the last sub-step (N m).
     pub torques: JointTorques,
-}
-
-#[derive(Clone, Debug)]
-pub(crate) enum JointKind {
-    Revolute(RevoluteJoint),
-    Drag(DragJoint),
-}
-
-/// A joint's bookkeeping. `repr(C)`: the header, then the joint's settings in the order a step
-/// reads them (see [`RevoluteJoint`]). (Aligned to a cache line, the record, then 336 bytes,
-/// grew to 384 and the joint grid's step took 5 % longer; it is 344 bytes now.)
-#[derive(Clone, Debug)]
-#[repr(C)]
-pub(crate) struct JointRecord {
-    pub alive: bool,
-    pub collide_connected: bool,
-    pub generation: u32,
-    /// Body A's slot; `NO_BODY` for a drag joint.
-    pub body_a: u32,
-    pub body_b: u32,
-    pub kind: JointKind,
-}
-
-pub(crate) const NO_BODY: u32 = u32::MAX;
-
-impl JointRecord {
-    /// Prepares a joint solved from its record for a step with `ctx`, between `bodies` (its
-    /// numbers for the step kept in the record).
-    pub(crate) fn prepare_alone(&mut self, bodies: &[crate::body::Body], ctx: &StepContext) {
-        let frame = |i: u32| BodyFrame::of(&bodies[i as usize]);
-        match &mut self.kind {
-            JointKind::Revolute(r) if self.body_a != NO_BODY => {
-                r.begin_step(ctx);
-                let p = r.prepared(&frame(self.body_a), &frame(self.body_b), ctx);
-                r.keep(p);
-            }
-            JointKind::Drag(d) => d.prepare(&frame(self.body_b), ctx),
-            // (Every revolute joint has its body A: creation checks both bodies.)
-            JointKind::Revolute(_) => {}
-        }
-    }
-
-    #[inline(always)]
-    pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
-        match &self.kind {
-            JointKind::Revolute(j) => {
-                let (sa, sb) = state_pair(states, self.body_a, self.body_b);
-                j.warm_start(sa, sb);
-            }
-            JointKind::Drag(j) => j.warm_start(&mut states[self.body_b as usize]),
-        }
-    }
-
-    pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext, use_bias: bool) {
-        match &mut self.kind {
-            JointKind::Revolute(j) => {
-                let (sa, sb) = state_pair(states, self.body_a, self.body_b);
-                j.solve(sa, sb, ctx, use_bias);
-            }
-            JointKind::Drag(j) => j.solve(&mut states[self.body_b as usize], ctx),
-        }
-    }
 }
 
 fn validate_servo(s: &Servo) -> Result<(), PhysicsError> {
@@ -560,23 +501,4 @@ impl World {
             JointKind::Revolute(_) => Err(PhysicsError::WrongKind("not a drag joint")),
         }
     }
-}
-
-/// Whether two bodies are joined by a joint that keeps their shapes from colliding.
-pub(crate) fn joined_without_collision(
-    bodies: &[crate::body::Body],
-    joints: &[JointRecord],
-    a: u32,
-    b: u32,
-) -> bool {
-    let (ba, bb) = (&bodies[a as usize], &bodies[b as usize]);
-    let (small, other) = if ba.joints.len() <= bb.joints.len() {
-        (ba, b)
-    } else {
-        (bb, a)
-    };
-    small.joints.iter().any(|&j| {
-        let rec = &joints[j as usize];
-        !rec.collide_connected && (rec.body_a == other || rec.body_b == other)
-    })
 }

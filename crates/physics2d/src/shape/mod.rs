@@ -289,7 +289,7 @@ impl Shape {
                 if poly.count == 2 && poly.radius == 0.0 {
                     return false;
                 }
-                crate::collision::distance::point_polygon_distance(p, &poly) <= poly.radius
+                poly.core_distance_to(p) <= poly.radius
             }
         }
     }

@@ -3,7 +3,7 @@
 use glam::DVec2;
 
 use crate::error::PhysicsError;
-use crate::math::{Rot, cross, right_perp};
+use crate::math::{Rot, closest_on_segment, cross, right_perp};
 
 /// The largest number of vertices a polygon may have.
 pub const MAX_POLYGON_VERTICES: usize = 8;
@@ -209,6 +209,21 @@ impl Polygon {
         let mut out = *self;
         self.transform_into(&mut out, p, q);
         out
+    }
+
+    /// Distance (m) from a point (polygon frame) to the core (0 inside). Ignores the radius.
+    pub(crate) fn core_distance_to(&self, p: DVec2) -> f64 {
+        let n = self.count;
+        if n >= 3 && (0..n).all(|i| self.normals[i].dot(p - self.vertices[i]) <= 0.0) {
+            return 0.0;
+        }
+        let mut best = f64::MAX;
+        for i in 0..n {
+            let a = self.vertices[i];
+            let b = self.vertices[if i + 1 < n { i + 1 } else { 0 }];
+            best = best.min((p - closest_on_segment(p, a, b)).length());
+        }
+        best
     }
 }
 
