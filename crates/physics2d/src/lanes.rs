@@ -1,4 +1,4 @@
-//! SIMD lanes of f64 for the batched rows of `contact_batches.rs` and `joint/revolute.rs`:
+//! SIMD lanes of f64 for the batched rows of `contact::rows` and `joint::batch`:
 //! gathering the body states of up to [`WIDTH`] constraints into lanes and scattering the
 //! velocities back; where a kept schedule put a row. Lane k always belongs to constraint k (its
 //! numbers are filled by each batch type's `set_lane`).
@@ -347,7 +347,7 @@ pub(crate) fn apply_impulse(
 }
 
 /// One f64, or the lanes: the arithmetic of a computation written once for a constraint solved
-/// alone and for a batch (`contact_solver::pair_impulses`), so that both run the same
+/// alone and for a batch (`contact::constraint::pair_impulses`), so that both run the same
 /// expression tree and the results agree bit for bit.
 pub(crate) trait Real:
     Copy

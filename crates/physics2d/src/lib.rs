@@ -49,10 +49,9 @@
 #![forbid(unsafe_code)]
 
 mod body;
+mod collide;
 mod collision;
 mod contact;
-mod contact_batches;
-mod contact_solver;
 mod error;
 mod id;
 mod joint;

@@ -5,7 +5,7 @@
 use glam::DVec2;
 
 use crate::body::BodyType;
-use crate::contact_batches::ContactRows;
+use crate::contact::rows::ContactRows;
 use crate::joint::JointRows;
 use crate::softness::Softness;
 use crate::step::{BodyState, StepContext};

@@ -226,7 +226,7 @@ impl World {
         for &slot in contact_order.iter() {
             let c = &mut contacts[slot as usize];
             if c.shape_a as usize == i || c.shape_b as usize == i {
-                c.friction = crate::contact::mixed_friction(shapes, c.shape_a, c.shape_b);
+                c.friction = mixed_friction(shapes, c.shape_a, c.shape_b);
             }
         }
         Ok(())
@@ -249,4 +249,9 @@ impl World {
             self.broad_phase.set_aabb(s, shape.aabb);
         }
     }
+}
+
+/// A contact's friction from its shapes' (Box2D's rule: the geometric mean).
+pub(crate) fn mixed_friction(shapes: &[ShapeRecord], a: u32, b: u32) -> f64 {
+    (shapes[a as usize].friction * shapes[b as usize].friction).sqrt()
 }

@@ -1,83 +1,21 @@
-//! Contacts: persistent shape pairs with their manifolds, the collide stage of the step, and
-//! contact reports for the user.
+//! The collide stage of a step: refresh the shapes' boxes, find the overlapping pairs, keep
+//! the contacts that persist (with their impulses, for warm starting), compute or reuse every
+//! manifold, and hand each touching contact to the solver's contact rows
+//! ([`ContactRows::prepare`](crate::contact::rows::ContactRows::prepare)).
 
 use glam::DVec2;
 
 use crate::body::Body;
 use crate::collision::Manifold;
+use crate::collision::broad_phase::BroadPhase;
 use crate::collision::manifold::collide_into;
 use crate::collision::reuse::PairCache;
 use crate::collision::toi::place_into;
-use crate::contact_solver::{ContactBody, ContactConstraint};
-use crate::id::{BodyId, ShapeId};
-use crate::joint::JointRecord;
-use crate::shape::store::ShapeRecord;
+use crate::contact::Contact;
+use crate::joint::{JointRecord, joined_without_collision};
+use crate::shape::store::{ShapeRecord, mixed_friction};
 use crate::step::StepContext;
 use crate::world::World;
-
-/// A pair of shapes whose boxes overlap, with the manifold of the last collide stage.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Contact {
-    /// `shape_a << 32 | shape_b`: contacts are kept sorted by it.
-    pub key: u64,
-    pub shape_a: u32,
-    pub shape_b: u32,
-    pub body_a: u32,
-    pub body_b: u32,
-    /// Mixed friction (geometric mean) and restitution (maximum).
-    pub friction: f64,
-    pub restitution: f64,
-    pub manifold: Manifold,
-    /// The manifold's geometry for reuse while the bodies hardly move relative to each other.
-    pub cache: PairCache,
-}
-
-/// One point of a contact report.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ContactPoint {
-    /// World point midway between the two surfaces (m).
-    pub point: DVec2,
-    /// Signed gap between the surfaces (m): negative while overlapping.
-    pub separation: f64,
-    /// Normal impulse applied in the last sub-step (N s); divide by the sub-step for a force.
-    pub normal_impulse: f64,
-    /// Friction impulse applied in the last sub-step (N s), along the right perpendicular of the
-    /// normal.
-    pub tangent_impulse: f64,
-}
-
-/// A touching pair of shapes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ContactInfo {
-    /// First shape.
-    pub shape_a: ShapeId,
-    /// Second shape.
-    pub shape_b: ShapeId,
-    /// Body of the first shape.
-    pub body_a: BodyId,
-    /// Body of the second shape.
-    pub body_b: BodyId,
-    /// Unit normal pointing from A to B.
-    pub normal: DVec2,
-    /// The contact points; only the first `point_count` are meaningful.
-    pub points: [ContactPoint; 2],
-    /// How many points (1 or 2).
-    pub point_count: usize,
-}
-
-impl ContactInfo {
-    /// The meaningful points.
-    #[must_use]
-    pub fn points(&self) -> &[ContactPoint] {
-        &self.points[..self.point_count]
-    }
-
-    /// Sum of the normal impulses of the last sub-step (N s).
-    #[must_use]
-    pub fn normal_impulse(&self) -> f64 {
-        self.points().iter().map(|p| p.normal_impulse).sum()
-    }
-}
 
 #[inline]
 fn pair_key(a: u32, b: u32) -> u64 {
@@ -100,12 +38,7 @@ fn should_collide(
     if !ba.is_dynamic() && !bb.is_dynamic() {
         return false;
     }
-    !crate::joint::joined_without_collision(bodies, joints, sa.body, sb.body)
-}
-
-/// A contact's friction from its shapes' (Box2D's rule: the geometric mean).
-pub(crate) fn mixed_friction(shapes: &[ShapeRecord], a: u32, b: u32) -> f64 {
-    (shapes[a as usize].friction * shapes[b as usize].friction).sqrt()
+    !joined_without_collision(bodies, joints, sa.body, sb.body)
 }
 
 /// The world's contact slots and their order, lent to the pair update.
@@ -180,7 +113,6 @@ impl World {
         let reuse_distance = def.contact_reuse_distance;
         #[cfg(test)]
         let reused = &mut solver.reused_manifolds;
-        let contact_body = |i: u32| ContactBody::of(&bodies[i as usize]);
         for &i in contact_order.iter() {
             let c = &mut contacts[i as usize];
             let (a, b) = (c.shape_a as usize, c.shape_b as usize);
@@ -232,10 +164,7 @@ impl World {
                 c.cache.record(m, xa, xb, pose);
             }
             if c.manifold.count > 0 {
-                let (a, b) = (contact_body(c.body_a), contact_body(c.body_b));
-                solver
-                    .contact_rows
-                    .push(ContactConstraint::prepare(i, c, &a, &b, ctx));
+                solver.contact_rows.prepare(i, c, bodies, ctx);
             }
         }
     }
@@ -248,7 +177,7 @@ impl World {
         shapes: &[ShapeRecord],
         bodies: &[Body],
         joints: &[JointRecord],
-        broad_phase: &mut crate::collision::broad_phase::BroadPhase,
+        broad_phase: &mut BroadPhase,
         slots: ContactSlots<'_>,
         pair_buffer: &mut Vec<u64>,
     ) {
@@ -321,30 +250,6 @@ impl World {
         broad_phase.finish_update();
     }
 
-    /// The live contacts, in key order.
-    pub(crate) fn live_contacts(&self) -> impl Iterator<Item = &Contact> + '_ {
-        self.contact_order
-            .iter()
-            .map(|&slot| &self.contacts[slot as usize])
-    }
-
-    /// Drops the contacts `drop` picks (their slots are freed; the others keep their order).
-    pub(crate) fn drop_contacts(&mut self, drop: impl Fn(&Contact) -> bool) {
-        let World {
-            contacts,
-            contact_order,
-            free_contacts,
-            ..
-        } = self;
-        contact_order.retain(|&slot| {
-            let gone = drop(&contacts[slot as usize]);
-            if gone {
-                free_contacts.push(slot);
-            }
-            !gone
-        });
-    }
-
     fn new_contact(shapes: &[ShapeRecord], key: u64) -> Contact {
         let (a, b) = ((key >> 32) as u32, key as u32);
         let (sa, sb) = (&shapes[a as usize], &shapes[b as usize]);
@@ -359,58 +264,6 @@ impl World {
             manifold: Manifold::default(),
             cache: PairCache::default(),
         }
-    }
-
-    /// Touching shape pairs (a manifold point within the linear slop, 0.005 m), as of the last
-    /// step, in a deterministic order.
-    pub fn contacts(&self) -> impl Iterator<Item = ContactInfo> + '_ {
-        self.live_contacts()
-            .filter(|c| {
-                c.manifold
-                    .points()
-                    .iter()
-                    .any(|p| p.separation <= crate::LINEAR_SLOP)
-            })
-            .map(|c| self.contact_info(c))
-    }
-
-    /// Touching contacts of one body.
-    pub fn body_contacts(&self, body: BodyId) -> impl Iterator<Item = ContactInfo> + '_ {
-        self.contacts()
-            .filter(move |c| c.body_a == body || c.body_b == body)
-    }
-
-    fn contact_info(&self, c: &Contact) -> ContactInfo {
-        let mut points = [ContactPoint::default(); 2];
-        for (out, p) in points.iter_mut().zip(c.manifold.points()) {
-            *out = ContactPoint {
-                point: p.point,
-                separation: p.separation,
-                normal_impulse: p.normal_impulse,
-                tangent_impulse: p.tangent_impulse,
-            };
-        }
-        let body_id = |i: u32| BodyId {
-            index: i,
-            generation: self.bodies[i as usize].generation,
-        };
-        ContactInfo {
-            shape_a: self.shape_id(c.shape_a),
-            shape_b: self.shape_id(c.shape_b),
-            body_a: body_id(c.body_a),
-            body_b: body_id(c.body_b),
-            normal: c.manifold.normal,
-            points,
-            point_count: c.manifold.count,
-        }
-    }
-
-    /// Deepest overlap among all contacts (m, >= 0).
-    #[must_use]
-    pub fn max_penetration(&self) -> f64 {
-        self.live_contacts()
-            .flat_map(|c| c.manifold.points().iter().map(|p| -p.separation))
-            .fold(0.0, f64::max)
     }
 }
 

@@ -15,15 +15,15 @@
 //! one orientation and 0.0226 m mirrored. Together, both orientations settle 0.0223 m deep
 //! (BENCHMARKS.md).
 //!
-//! `contact_batches.rs` runs the same warm start and rows for several constraints at a time,
+//! `contact::rows` runs the same warm start and rows for several constraints at a time,
 //! one per SIMD lane, operation for operation (the two-point normal rows through the same
 //! generic [`pair_impulses`]): a change to the other arithmetic here must be made there too
 //! (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
 
 use glam::DVec2;
 
+use super::Contact;
 use crate::body::{Body, BodyType};
-use crate::contact::Contact;
 use crate::lanes::Real;
 use crate::math::{cross, cross_sv, right_perp};
 use crate::softness::Softness;

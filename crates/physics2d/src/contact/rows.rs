@@ -6,15 +6,16 @@
 //! those of equal point count within each level. The lanes do exactly the scalar
 //! [`ContactConstraint`] rows' arithmetic, operation for operation (no fused multiply-add, the
 //! same expression trees, selects where the scalar code branches; a two-point manifold's normal
-//! rows run the very same generic `contact_solver::pair_impulses`), so a batch's results are
+//! rows run the very same generic `constraint::pair_impulses`), so a batch's results are
 //! those of its constraints solved alone, and the whole solve's those of the sequence.
 //! Maxima are `fast_max` (`maxpd` alone: wide's `max` adds a NaN test and a select, and no NaN
 //! reaches the solver: the world rejects non-finite input).
 
 use glam::DVec2;
 
-use crate::contact::Contact;
-use crate::contact_solver::{ConstraintPoint, ContactConstraint, pair_impulses};
+use super::Contact;
+use super::constraint::{ConstraintPoint, ContactBody, ContactConstraint, pair_impulses};
+use crate::body::Body;
 use crate::lanes::{BatchBodies, LaneSlot, Members, WIDTH, Wide, apply_impulse, clamp};
 use crate::levels::Levels;
 use crate::softness::Softness;
@@ -384,6 +385,17 @@ impl ContactRows {
         self.keys.clear();
         self.batching = batching;
         self.on_plan = batching && !self.plan.keys.is_empty();
+    }
+
+    /// Prepares the constraint of contact slot `index`, touching, between `bodies` for a step
+    /// with `ctx` and adds it (see [`push`](ContactRows::push)): how the collide stage hands
+    /// each contact over, while it is at hand (nothing the solve does before the constraints
+    /// changes what they read).
+    #[inline]
+    pub(crate) fn prepare(&mut self, index: u32, c: &Contact, bodies: &[Body], ctx: &StepContext) {
+        let a = ContactBody::of(&bodies[c.body_a as usize]);
+        let b = ContactBody::of(&bodies[c.body_b as usize]);
+        self.push(ContactConstraint::prepare(index, c, &a, &b, ctx));
     }
 
     /// Adds the next constraint, just prepared: into its lane of last step's plan while the
