@@ -175,12 +175,12 @@ pub(crate) enum Failure {
 
 impl Failure {
     /// A failure while drawing a frame, as the error the run reports.
-    pub(crate) fn into_frame_error(self) -> simbicon::Error {
+    pub(crate) fn into_frame_error(self) -> scenario::Error {
         let message = match self {
             Failure::Invalid(m) | Failure::Other(m) => m,
             Failure::Closed => "standard output closed".to_string(),
         };
-        simbicon::Error::Load(simbicon::LoadError::new("render", "(frame)", message))
+        scenario::Error::Output(message)
     }
 }
 
@@ -190,6 +190,16 @@ pub(crate) fn output(written: std::io::Result<()>) -> Result<(), Failure> {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(Failure::Closed),
         Err(e) => Err(Failure::Other(format!("cannot write the output: {e}"))),
+    }
+}
+
+impl From<scenario::Error> for Failure {
+    fn from(e: scenario::Error) -> Failure {
+        match e {
+            scenario::Error::Load(l) => Failure::Invalid(l.to_string()),
+            scenario::Error::Physics(p) => Failure::Other(p.to_string()),
+            scenario::Error::Output(o) => Failure::Other(o),
+        }
     }
 }
 

@@ -145,8 +145,6 @@ fn animation(s: &Scenario, out: &Path, width: u32) -> Result<(), Failure> {
     let mut count = 0;
     let mut pixmap =
         Pixmap::new(width, height).ok_or_else(|| Failure::Invalid("bad image size".into()))?;
-    let to_err =
-        |m: String| simbicon::Error::Load(simbicon::LoadError::new("render", "(frame)", m));
     run_observed(
         s,
         RunOptions {
@@ -173,7 +171,7 @@ fn animation(s: &Scenario, out: &Path, width: u32) -> Result<(), Failure> {
             frame.delay = (100.0 / fps) as u16;
             encoder
                 .write_frame(&frame)
-                .map_err(|e| to_err(e.to_string()))?;
+                .map_err(|e| scenario::Error::Output(format!("{}: {e}", out.display())))?;
             count += 1;
             Ok(())
         },

@@ -70,7 +70,7 @@ impl World {
             def,
             ..
         } = self;
-        let prediction = crate::AABB_PREDICTION * ctx.inv_dt;
+        let prediction = crate::constants::AABB_PREDICTION * ctx.inv_dt;
         for (index, shape) in shapes.iter_mut().enumerate() {
             if !shape.alive {
                 continue;
@@ -81,14 +81,14 @@ impl World {
                 shape.aabb = shape
                     .core
                     .aabb(body.transform())
-                    .expanded(crate::SPECULATIVE_DISTANCE);
+                    .expanded(crate::constants::SPECULATIVE_DISTANCE);
                 // Placed on demand below, once, if a manifold needs it.
                 shape.placed = false;
                 if !shape.fat_aabb.contains(&shape.aabb) {
                     // Ahead along the last step's motion (see `AABB_PREDICTION`).
-                    let limit = DVec2::splat(crate::AABB_PREDICTION_LIMIT);
+                    let limit = DVec2::splat(crate::constants::AABB_PREDICTION_LIMIT);
                     let ahead = ((shape.aabb.center() - before) * prediction).clamp(-limit, limit);
-                    shape.fat_aabb = shape.aabb.enlarged(crate::AABB_MARGIN, ahead);
+                    shape.fat_aabb = shape.aabb.enlarged(crate::constants::AABB_MARGIN, ahead);
                     broad_phase.set_aabb(index as u32, shape.fat_aabb);
                 }
             }
@@ -447,7 +447,7 @@ mod tests {
         // leaves it every fifth step.
         let (mut world, _) = flying_ball(3.0);
         let before = world.broad_phase.boxes_moved;
-        let margin = crate::AABB_MARGIN;
+        let margin = crate::constants::AABB_MARGIN;
         for step in 0..60 {
             let moved = world.broad_phase.boxes_moved;
             world.step(1.0 / 60.0).expect("step");
@@ -473,7 +473,7 @@ mod tests {
         let s = &world.shapes[0];
         assert!(s.fat_aabb.contains(&s.aabb));
         let size = (s.fat_aabb.max - s.fat_aabb.min) - (s.aabb.max - s.aabb.min);
-        let most = 2.0 * crate::AABB_MARGIN + crate::AABB_PREDICTION_LIMIT;
+        let most = 2.0 * crate::constants::AABB_MARGIN + crate::constants::AABB_PREDICTION_LIMIT;
         assert!(size.x <= most + 1e-9 && size.y <= most + 1e-9, "{size}");
     }
 

@@ -12,7 +12,7 @@
 //!
 //! ## A first world
 //! ```
-//! use glam::DVec2;
+//! use physics2d::glam::DVec2;
 //! use physics2d::{BodyDef, BodyType, Circle, Segment, Shape, ShapeDef, World, WorldDef};
 //!
 //! let mut world = World::new(WorldDef::default())?;
@@ -51,6 +51,7 @@
 mod body;
 mod collide;
 mod collision;
+mod constants;
 mod contact;
 mod error;
 mod id;
@@ -67,6 +68,10 @@ mod world;
 
 pub mod samples;
 
+/// The vector math physics2d is written in: `physics2d::glam::DVec2` is the type every
+/// position, velocity and force takes, whatever version of `glam` the caller adds.
+pub use glam;
+
 pub use body::{BodyDef, BodyMotion, BodyType};
 pub use collision::Aabb;
 pub use contact::{ContactInfo, ContactPoint};
@@ -79,24 +84,3 @@ pub use shape::{
     Capsule, Circle, Filter, MAX_POLYGON_VERTICES, MassData, Polygon, Segment, Shape, ShapeDef,
 };
 pub use world::{World, WorldDef};
-
-/// Tolerance for collision and constraint position errors (m), as Box2D.
-pub const LINEAR_SLOP: f64 = 0.005;
-
-/// Contact points are kept while the gap is below this (m): speculative contacts.
-pub const SPECULATIVE_DISTANCE: f64 = 4.0 * LINEAR_SLOP;
-
-/// How far the broad phase's box of a moving shape reaches beyond its tight box (m), as
-/// Box2D's `B2_AABB_MARGIN`: pairs are searched again only when a shape leaves its enlarged
-/// box.
-pub const AABB_MARGIN: f64 = 0.1;
-
-/// How far ahead (s) a moving shape's enlarged box reaches along the way it moved in the last
-/// step, beyond [`AABB_MARGIN`] (Box2D v2's predictive enlargement, `b2_aabbMultiplier`, which
-/// is four 60 Hz steps of travel, as a time). A shape moving at a steady speed leaves its box
-/// less often; a settled one gets the margin alone.
-pub const AABB_PREDICTION: f64 = 0.05;
-
-/// The most the prediction adds on a side (m): a shape moved far in one step (set to a new
-/// place) gets a box of ordinary size.
-pub const AABB_PREDICTION_LIMIT: f64 = 4.0 * AABB_MARGIN;

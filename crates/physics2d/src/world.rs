@@ -65,7 +65,7 @@ impl Default for WorldDef {
             max_linear_speed: 400.0,
             enable_warm_starting: true,
             enable_continuous: true,
-            contact_reuse_distance: 0.2 * crate::LINEAR_SLOP,
+            contact_reuse_distance: 0.2 * crate::constants::LINEAR_SLOP,
         }
     }
 }
@@ -286,9 +286,13 @@ impl World {
                     if !mine.filter.should_collide(&o.filter) {
                         continue;
                     }
-                    if let Some(t) =
-                        time_of_impact(fixed, &mine.core, &sweep, b.max_extent, crate::LINEAR_SLOP)
-                        && t < fraction
+                    if let Some(t) = time_of_impact(
+                        fixed,
+                        &mine.core,
+                        &sweep,
+                        b.max_extent,
+                        crate::constants::LINEAR_SLOP,
+                    ) && t < fraction
                     {
                         fraction = t;
                     }

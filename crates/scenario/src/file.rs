@@ -4,9 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
+use datafile::{Checker, LoadError, MAX_FILE_BYTES, read_text};
 use glam::DVec2;
 use serde::Deserialize;
-use simbicon::{Character, Checker, ControlMode, Gait, LoadError, MAX_FILE_BYTES, read_text};
+use simbicon::{Character, ControlMode, Gait};
 
 use crate::terrain::Terrain;
 
@@ -196,7 +197,7 @@ impl Scenario {
 
     /// Parses and checks scenario text; `file` names it in errors, `base` resolves paths.
     pub fn from_toml(file: &str, text: &str, base: &Path) -> Result<Scenario, LoadError> {
-        let value: toml::Table = simbicon::parse_toml(file, text)?;
+        let value: toml::Table = datafile::parse_toml(file, text)?;
         Scenario::from_table(file, value, base)
     }
 

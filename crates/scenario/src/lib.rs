@@ -16,17 +16,19 @@
 //! let s = scenario::Scenario::from_toml("demo.toml", text, std::path::Path::new("."))?;
 //! let report = scenario::run(&s, scenario::RunOptions::default())?;
 //! assert!(!report.fell && report.distance > 1.0);
-//! # Ok::<(), simbicon::Error>(())
+//! # Ok::<(), scenario::Error>(())
 //! ```
 
 #![forbid(unsafe_code)]
 
+mod error;
 mod file;
 mod pushmap;
 mod run;
 mod sweep;
 mod terrain;
 
+pub use error::Error;
 pub use file::{Ball, Command, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, Push, Scenario};
 pub use pushmap::{Cell, PushMap, PushMapOptions, push_map};
 pub use run::{Report, RunOptions, Sample, run, run_observed};

@@ -3,7 +3,9 @@
 
 use rayon::prelude::*;
 use serde::Serialize;
-use simbicon::{EndCondition, Error};
+use simbicon::EndCondition;
+
+use crate::Error;
 
 use crate::file::{Push, Scenario};
 use crate::run::{RunOptions, run};

@@ -3,7 +3,9 @@
 use glam::DVec2;
 use physics2d::{BodyDef, Circle, Shape, World, WorldDef, samples};
 use serde::Serialize;
-use simbicon::{Error, Event, SpawnOptions, Walker};
+use simbicon::{Event, SpawnOptions, Walker};
+
+use crate::Error;
 
 use crate::file::Scenario;
 use crate::terrain::height_at;

@@ -2,9 +2,11 @@
 
 use std::path::Path;
 
+use datafile::LoadError;
 use rayon::prelude::*;
 use serde::Serialize;
-use simbicon::{Error, LoadError};
+
+use crate::Error;
 
 use crate::file::Scenario;
 use crate::run::{RunOptions, run};
@@ -89,8 +91,8 @@ pub fn sweep(file: &Path, param: &str, from: f64, to: f64, step: f64) -> Result<
         )
         .into());
     }
-    let text = simbicon::read_text(file, simbicon::MAX_FILE_BYTES)?;
-    let table: toml::Table = simbicon::parse_toml(&name, &text)?;
+    let text = datafile::read_text(file, datafile::MAX_FILE_BYTES)?;
+    let table: toml::Table = datafile::parse_toml(&name, &text)?;
     let base = file.parent().map(Path::to_path_buf).unwrap_or_default();
     let count = ((to - from) / step + 1e-9).floor() as usize + 1;
     let values: Vec<f64> = (0..count).map(|i| from + i as f64 * step).collect();

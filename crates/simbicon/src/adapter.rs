@@ -8,8 +8,9 @@ use physics2d::{
 };
 
 use crate::character::{Character, Side};
-use crate::controller::{ControlMode, Controller, JointCommand, Observation};
+use crate::controller::Controller;
 use crate::gait::Gait;
+use crate::signals::{ControlMode, JointCommand, Observation};
 
 /// How to place a character.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -10,7 +10,7 @@ use std::path::Path;
 use glam::DVec2;
 use serde::Deserialize;
 
-use crate::error::{Checker, LoadError, MAX_FILE_BYTES, parse_toml, read_text};
+use datafile::{Checker, LoadError, MAX_FILE_BYTES, parse_toml, read_text};
 
 /// Left or right.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Deserialize)]

@@ -12,7 +12,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use crate::character::Side;
-use crate::error::{Checker, LoadError, MAX_FILE_BYTES, parse_toml, read_text};
+use datafile::{Checker, LoadError, MAX_FILE_BYTES, parse_toml, read_text};
 
 /// When a state ends.
 #[derive(Clone, Copy, Debug, PartialEq)]

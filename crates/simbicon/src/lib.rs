@@ -40,15 +40,16 @@
 mod adapter;
 mod character;
 mod controller;
-mod error;
 mod gait;
+mod signals;
 mod stand;
 
 pub use adapter::{Biped, Event, GroundContacts, SpawnOptions, Walker};
 pub use character::{Character, Gains, Joint, Link, LinkShape, Side};
-pub use controller::{ControlMode, Controller, Feedback, JointCommand, Observation, ServoCommand};
-pub use error::{Checker, LoadError, MAX_FILE_BYTES, MAX_MAGNITUDE, parse_toml, read_text};
+pub use controller::Controller;
+pub use datafile::LoadError;
 pub use gait::{DoubleSupport, EndCondition, GainOverride, Gait, GaitState, SpeedTracking};
+pub use signals::{ControlMode, Feedback, JointCommand, Observation, ServoCommand};
 
 /// Any error of this crate: a bad file, or the physics engine refusing a call.
 #[derive(Debug, thiserror::Error)]

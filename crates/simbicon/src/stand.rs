@@ -24,8 +24,8 @@
 use glam::DVec2;
 
 use crate::character::{Character, LinkShape, Side};
-use crate::controller::Observation;
 use crate::gait::DoubleSupport;
+use crate::signals::Observation;
 
 /// Gravity the law assumes, for the weight and the capture point (m/s^2).
 const GRAVITY: f64 = 9.81;

@@ -106,10 +106,10 @@ impl Settings {
     pub fn from_scenario_file(path: &std::path::Path) -> Result<Settings, simbicon::LoadError> {
         // Read once; the `character` and `gait` keys say how the user named them.
         let file = path.display().to_string();
-        let text = simbicon::read_text(path, simbicon::MAX_FILE_BYTES)?;
+        let text = datafile::read_text(path, datafile::MAX_FILE_BYTES)?;
         let base = path.parent().unwrap_or(std::path::Path::new("."));
         let s = Scenario::from_toml(&file, &text, base)?;
-        let table: toml::Table = simbicon::parse_toml(&file, &text)?;
+        let table: toml::Table = datafile::parse_toml(&file, &text)?;
         let named = |k: &str| {
             let n = table.get(k).and_then(|v| v.as_str()).unwrap_or_default();
             if n.ends_with(".toml") {

@@ -9,9 +9,9 @@ use wide::f64x2;
 
 use super::distance::segment_distance;
 use super::{Manifold, make_id};
+use crate::constants::{LINEAR_SLOP, SPECULATIVE_DISTANCE};
 use crate::math::left_perp;
 use crate::shape::{Core, Polygon};
-use crate::{LINEAR_SLOP, SPECULATIVE_DISTANCE};
 
 /// The manifold of two cores in world space, normal from A to B.
 #[cfg(test)]
@@ -131,8 +131,14 @@ fn find_max_separation(p1: &Polygon, p2: &Polygon) -> (usize, f64) {
     while i < p1.count {
         let (n0, n1) = (p1.normals[i], p1.normals[i + 1]);
         let (v0, v1) = (p1.vertices[i], p1.vertices[i + 1]);
-        let (nx, ny) = (f64x2::new([n0.x, n1.x]), f64x2::new([n0.y, n1.y]));
-        let (vx, vy) = (f64x2::new([v0.x, v1.x]), f64x2::new([v0.y, v1.y]));
+        let (nx, ny) = (
+            f64x2::from_array([n0.x, n1.x]),
+            f64x2::from_array([n0.y, n1.y]),
+        );
+        let (vx, vy) = (
+            f64x2::from_array([v0.x, v1.x]),
+            f64x2::from_array([v0.y, v1.y]),
+        );
         let mut si = f64x2::splat(f64::MAX);
         for v in vertices {
             let d = nx * (f64x2::splat(v.x) - vx) + ny * (f64x2::splat(v.y) - vy);

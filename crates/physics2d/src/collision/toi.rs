@@ -43,7 +43,7 @@ pub(crate) fn time_of_impact(
     max_extent: f64,
     target: f64,
 ) -> Option<f64> {
-    let tolerance = 0.25 * crate::LINEAR_SLOP;
+    let tolerance = 0.25 * crate::constants::LINEAR_SLOP;
     let translation = sweep.c2 - sweep.c1;
     let rotation = sweep.q2.relative_angle(sweep.q1).abs();
     let mut t = 0.0;

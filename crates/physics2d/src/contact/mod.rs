@@ -109,7 +109,7 @@ impl World {
                 c.manifold
                     .points()
                     .iter()
-                    .any(|p| p.separation <= crate::LINEAR_SLOP)
+                    .any(|p| p.separation <= crate::constants::LINEAR_SLOP)
             })
             .map(|c| self.contact_info(c))
     }

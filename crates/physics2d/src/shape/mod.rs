@@ -199,7 +199,7 @@ impl Shape {
                         c.radius
                     )));
                 }
-                if (c.center2 - c.center1).length() < crate::LINEAR_SLOP {
+                if (c.center2 - c.center1).length() < crate::constants::LINEAR_SLOP {
                     return Err(PhysicsError::DegenerateShape(
                         "capsule centres coincide: use a circle".into(),
                     ));
@@ -211,7 +211,7 @@ impl Shape {
                         "segment points must be finite".into(),
                     ));
                 }
-                if (s.point2 - s.point1).length() < crate::LINEAR_SLOP {
+                if (s.point2 - s.point1).length() < crate::constants::LINEAR_SLOP {
                     return Err(PhysicsError::DegenerateShape(
                         "segment is shorter than the linear slop (0.005 m)".into(),
                     ));

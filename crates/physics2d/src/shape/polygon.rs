@@ -25,7 +25,7 @@ pub struct Polygon {
 }
 
 /// Points closer than this are one point (m).
-const WELD_DISTANCE: f64 = 0.5 * crate::LINEAR_SLOP;
+const WELD_DISTANCE: f64 = 0.5 * crate::constants::LINEAR_SLOP;
 
 impl Polygon {
     /// A convex polygon from 3 to 8 points (m, body frame) given in order around the boundary

@@ -23,8 +23,8 @@ pub(crate) struct ShapeRecord {
     /// Whether `world` is up to date with the body's transform.
     pub placed: bool,
     pub body: u32,
-    /// The broad phase's box (m): `aabb` grown by [`crate::AABB_MARGIN`], and ahead along the
-    /// shape's motion ([`crate::AABB_PREDICTION`]), when it was last refreshed (equal to `aabb`
+    /// The broad phase's box (m): `aabb` grown by [`crate::constants::AABB_MARGIN`], and ahead along the
+    /// shape's motion ([`crate::constants::AABB_PREDICTION`]), when it was last refreshed (equal to `aabb`
     /// for static shapes); it contains `aabb`.
     pub fat_aabb: Aabb,
     /// World bounding box, grown by the speculative distance (m).
@@ -63,11 +63,13 @@ impl World {
         let xf = b.transform();
         let core = shape.core();
         let world = crate::collision::toi::place(&core, xf.p, xf.q);
-        let aabb = shape.aabb(xf).expanded(crate::SPECULATIVE_DISTANCE);
+        let aabb = shape
+            .aabb(xf)
+            .expanded(crate::constants::SPECULATIVE_DISTANCE);
         let fat_aabb = if is_static {
             aabb
         } else {
-            aabb.expanded(crate::AABB_MARGIN)
+            aabb.expanded(crate::constants::AABB_MARGIN)
         };
         let record = |generation| ShapeRecord {
             generation,
@@ -126,7 +128,7 @@ impl World {
         for &p in points {
             crate::error::check_vec("polyline point", p)?;
             if let Some(&last) = kept.last()
-                && (p - last).length() < crate::LINEAR_SLOP
+                && (p - last).length() < crate::constants::LINEAR_SLOP
             {
                 continue;
             }
@@ -244,7 +246,10 @@ impl World {
             let shape = &mut self.shapes[s as usize];
             shape.world = crate::collision::toi::place(&shape.core, xf.p, xf.q);
             shape.placed = true;
-            shape.aabb = shape.core.aabb(xf).expanded(crate::SPECULATIVE_DISTANCE);
+            shape.aabb = shape
+                .core
+                .aabb(xf)
+                .expanded(crate::constants::SPECULATIVE_DISTANCE);
             shape.fat_aabb = shape.aabb;
             self.broad_phase.set_aabb(s, shape.aabb);
         }

@@ -1,8 +1,13 @@
-//! Errors from loading character and gait files.
+//! Loading biped2d's data files (characters, gaits, scenarios): [`read_text`] reads a file with
+//! a size cap, [`parse_toml`] parses it and names the key of the first problem, [`Checker`]
+//! checks the numbers, and every failure is a [`LoadError`] naming the file, the key and what
+//! was wrong, e.g. `biped.toml: links[2].mass: must be > 0 kg, got -1`.
+
+#![forbid(unsafe_code)]
 
 use thiserror::Error;
 
-/// A character or gait file that could not be used. The message names the file, the key and
+/// A data file that could not be used. The message names the file, the key and
 /// what was wrong, e.g. `biped.toml: links[2].mass: must be > 0 kg, got -1`.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error("{file}: {key}: {message}")]
