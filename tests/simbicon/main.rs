@@ -5,6 +5,7 @@
 //! the measured values.
 
 mod files;
+mod human16;
 mod walking;
 
 use glam::DVec2;

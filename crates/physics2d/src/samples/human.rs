@@ -3,7 +3,8 @@
 //!
 //! The description is in *model* coordinates: the character stands upright facing +x, feet on
 //! y = 0, hips at x = 0. Every link is at angle 0 in that pose, so joint angles are 0 there.
-//! Benchmarks against other engines build the same character from the same description.
+//! Benchmarks against other engines build the same character from the same description, and
+//! simbicon's `human16.toml` is the same body (`tests/simbicon/human16.rs` checks they agree).
 
 use glam::DVec2;
 
