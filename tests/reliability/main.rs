@@ -3,4 +3,5 @@
 
 mod abuse;
 mod files;
+mod fuzz_replay;
 mod properties;
