@@ -4,9 +4,11 @@
 use std::path::Path;
 
 use glam::DVec2;
-use physics2d::{BodyType, World, WorldDef};
-use render::{Camera, Color, Item, Palette, Pixmap, draw_ground, draw_items, snapshot_bodies};
-use scenario::{RunOptions, Scenario, run_observed, terrain_reach};
+use physics2d::{BodyType, World};
+use render::{
+    Camera, Color, GifWriter, Item, Palette, Pixmap, draw_ground, draw_items, snapshot_bodies,
+};
+use scenario::{RunOptions, Scenario, run_observed};
 use simbicon::Walker;
 
 use crate::Failure;
@@ -39,22 +41,6 @@ fn items(world: &World, walker: &Walker, fade: f32) -> Result<Vec<Item>, Failure
         }
     }
     Ok(snap.items)
-}
-
-/// A world holding only the scenario's terrain, to draw the ground from.
-fn terrain_world(s: &Scenario) -> Result<World, Failure> {
-    let mut w = World::new(WorldDef::default()).map_err(|e| Failure::Other(e.to_string()))?;
-    let reach = terrain_reach(s.duration);
-    s.terrain
-        .build(
-            &mut w,
-            s.start_x - reach,
-            s.start_x + reach,
-            s.seed,
-            s.friction,
-        )
-        .map_err(|e| Failure::Other(e.to_string()))?;
-    Ok(w)
 }
 
 /// Renders a run of the scenario at `path` into `out` (`.png` filmstrip or `.gif`).
@@ -109,7 +95,7 @@ fn filmstrip(s: &Scenario, out: &Path, every: f64, width: u32) -> Result<(), Fai
     let mut pixmap = Pixmap::new(width, height)
         .ok_or_else(|| Failure::Invalid(format!("cannot make a {width} x {height} image")))?;
     let palette = Palette::default();
-    draw_ground(&mut pixmap, &terrain_world(s)?, &camera, &palette)
+    draw_ground(&mut pixmap, &s.stage()?.world, &camera, &palette)
         .map_err(|e| Failure::Other(e.to_string()))?;
     for f in &frames {
         draw_items(&mut pixmap, f, &camera, &palette);
@@ -133,12 +119,9 @@ fn animation(s: &Scenario, out: &Path, width: u32) -> Result<(), Failure> {
     let height = (width * 9 / 16).max(90);
     let file = std::fs::File::create(out)
         .map_err(|e| Failure::Other(format!("cannot write {}: {e}", out.display())))?;
-    let mut encoder = gif::Encoder::new(file, width as u16, height as u16, &[])
-        .map_err(|e| Failure::Other(e.to_string()))?;
-    encoder
-        .set_repeat(gif::Repeat::Infinite)
-        .map_err(|e| Failure::Other(e.to_string()))?;
-    let ground = terrain_world(s)?;
+    let mut gif = GifWriter::new(std::io::BufWriter::new(file), width, height)
+        .map_err(|e| Failure::Invalid(e.to_string()))?;
+    let ground = s.stage()?.world;
     let palette = Palette::default();
     let fps = 20.0;
     let mut next = 0.0;
@@ -166,16 +149,14 @@ fn animation(s: &Scenario, out: &Path, width: u32) -> Result<(), Failure> {
             draw_ground(&mut pixmap, &ground, &camera, &palette)?;
             let it = items(world, walker, 1.0).map_err(Failure::into_frame_error)?;
             draw_items(&mut pixmap, &it, &camera, &palette);
-            let mut rgba = pixmap.data().to_vec();
-            let mut frame = gif::Frame::from_rgba_speed(width as u16, height as u16, &mut rgba, 20);
-            frame.delay = (100.0 / fps) as u16;
-            encoder
-                .write_frame(&frame)
+            gif.add(&pixmap, 1.0 / fps)
                 .map_err(|e| scenario::Error::Output(format!("{}: {e}", out.display())))?;
             count += 1;
             Ok(())
         },
     )?;
+    gif.finish()
+        .map_err(|e| Failure::Other(format!("{}: {e}", out.display())))?;
     say!(
         "wrote {}: {count} frames at {fps} frames per second",
         out.display()

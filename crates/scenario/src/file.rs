@@ -155,8 +155,13 @@ pub struct Scenario {
     pub duration: f64,
     /// The character.
     pub character: Character,
+    /// The character as the file names it: a built-in name, or its file's path resolved
+    /// against the scenario's folder.
+    pub character_name: String,
     /// The starting gait.
     pub gait: Gait,
+    /// The gait as the file names it, the same way.
+    pub gait_name: String,
     /// Control and physics step (s).
     pub time_step: f64,
     /// Physics sub-steps per step.
@@ -345,11 +350,21 @@ fn build(file: &str, raw: RawScenario, base: &Path) -> Result<Scenario, LoadErro
         });
     }
     commands.sort_by(|a, b| a.time.total_cmp(&b.time));
+    // Names as written; a file's path made to work from anywhere.
+    let named = |n: &str| {
+        if n.ends_with(".toml") {
+            base.join(n).display().to_string()
+        } else {
+            n.to_string()
+        }
+    };
     Ok(Scenario {
         source: file.to_string(),
         duration,
         character,
+        character_name: named(&raw.character),
         gait,
+        gait_name: named(&raw.gait),
         time_step,
         substeps,
         control,

@@ -25,6 +25,7 @@ mod error;
 mod file;
 mod pushmap;
 mod run;
+mod stage;
 mod sweep;
 mod terrain;
 
@@ -32,6 +33,7 @@ pub use error::Error;
 pub use file::{Ball, Command, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, Push, Scenario};
 pub use pushmap::{Cell, PushMap, PushMapOptions, push_map};
 pub use run::{Report, RunOptions, Sample, run, run_observed};
+pub use stage::{Stage, StageDef};
 pub use sweep::{Sweep, SweepPoint, set_key, sweep};
 pub use terrain::{Rng, Terrain, height_at};
 

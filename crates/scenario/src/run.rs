@@ -1,14 +1,14 @@
 //! Runs a scenario headless and reports what happened.
 
 use glam::DVec2;
-use physics2d::{BodyDef, Circle, Shape, World, WorldDef, samples};
+use physics2d::{BodyDef, Circle, Shape, World, samples};
 use serde::Serialize;
-use simbicon::{Event, SpawnOptions, Walker};
+use simbicon::{Event, Walker};
 
 use crate::Error;
 
 use crate::file::Scenario;
-use crate::terrain::height_at;
+use crate::stage::Stage;
 
 /// One sample of the run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -84,33 +84,11 @@ pub fn run_observed(
 ) -> Result<Report, Error> {
     let start_wall = std::time::Instant::now();
     let s = scenario;
-    let mut world = World::new(WorldDef {
-        substeps: s.substeps,
-        ..WorldDef::default()
-    })?;
-    let reach = crate::terrain_reach(s.duration);
-    let outline = s
-        .terrain
-        .outline(s.start_x - reach, s.start_x + reach, s.seed);
-    s.terrain.build(
-        &mut world,
-        s.start_x - reach,
-        s.start_x + reach,
-        s.seed,
-        s.friction,
-    )?;
-    let ground_y = height_at(&outline, s.start_x);
-    let spawn = SpawnOptions {
-        position: DVec2::new(s.start_x, ground_y),
-        velocity: DVec2::new(s.initial_speed, 0.0),
-        ..SpawnOptions::default()
-    };
-    let mut walker = Walker::spawn(&mut world, &s.character, s.gait.clone(), s.control, &spawn)?;
-    if s.initial_speed == 0.0 {
-        for b in walker.biped().bodies() {
-            world.set_linear_velocity(*b, DVec2::ZERO)?;
-        }
-    }
+    let Stage {
+        mut world,
+        mut walker,
+        ..
+    } = s.stage()?;
     let total_mass = s.character.total_mass();
     let gravity = world.gravity().length();
     let (start_com, _) = walker.biped().center_of_mass(&world)?;

@@ -5,7 +5,7 @@ use eframe::egui::{
 };
 use glam::DVec2;
 use render::{
-    Camera, Palette, Pixmap, draw_arrow, draw_dot, draw_ground, draw_items, draw_ring,
+    Camera, GifWriter, Palette, Pixmap, draw_arrow, draw_dot, draw_ground, draw_items, draw_ring,
     snapshot_bodies,
 };
 use scenario::Terrain;
@@ -211,7 +211,7 @@ impl ViewerApp {
         ))
     }
 
-    fn try_do(&mut self, r: Result<(), simbicon::Error>) {
+    fn try_do(&mut self, r: Result<(), scenario::Error>) {
         if let Err(e) = r {
             self.error = Some(e.to_string());
         }
@@ -426,7 +426,7 @@ impl ViewerApp {
                     .sim
                     .world
                     .set_substeps(sub)
-                    .map_err(simbicon::Error::from);
+                    .map_err(scenario::Error::from);
                 self.try_do(r);
             }
         });
@@ -637,7 +637,7 @@ impl ViewerApp {
         });
     }
 
-    fn throw(&mut self, p: DVec2, v: DVec2) -> Result<(), simbicon::Error> {
+    fn throw(&mut self, p: DVec2, v: DVec2) -> Result<(), scenario::Error> {
         if self.controls.throw_boxes {
             self.sim
                 .throw_box(p, v, self.controls.ball_radius, self.controls.ball_mass)
@@ -824,10 +824,7 @@ impl ViewerApp {
         let (width, height) = (480u32, 300u32);
         let file = std::fs::File::create(path)
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        let mut encoder =
-            gif::Encoder::new(file, width as u16, height as u16, &[]).map_err(|e| e.to_string())?;
-        encoder
-            .set_repeat(gif::Repeat::Infinite)
+        let mut gif = GifWriter::new(std::io::BufWriter::new(file), width, height)
             .map_err(|e| e.to_string())?;
         let mut pixmap = Pixmap::new(width, height).ok_or("bad size")?;
         let palette = Palette::default();
@@ -841,11 +838,9 @@ impl ViewerApp {
             draw_ground(&mut pixmap, &self.sim.world, &camera, &palette)
                 .map_err(|e| e.to_string())?;
             draw_items(&mut pixmap, items, &camera, &palette);
-            let mut rgba = pixmap.data().to_vec();
-            let mut frame = gif::Frame::from_rgba_speed(width as u16, height as u16, &mut rgba, 20);
-            frame.delay = 5;
-            encoder.write_frame(&frame).map_err(|e| e.to_string())?;
+            gif.add(&pixmap, 0.05).map_err(|e| e.to_string())?;
         }
+        gif.finish().map_err(|e| e.to_string())?;
         Ok(self.recent.len())
     }
 
@@ -856,7 +851,7 @@ impl ViewerApp {
         ui.horizontal_wrapped(|ui| {
             if ui.button("Open scenario").clicked() {
                 let r = Settings::from_scenario_file(&path)
-                    .map_err(simbicon::Error::from)
+                    .map_err(scenario::Error::from)
                     .and_then(|settings| self.sim.apply_settings(settings));
                 self.try_do(r);
             }
@@ -1008,7 +1003,7 @@ impl ViewerApp {
             }
         });
         if apply && let Some(g) = self.edited_gait.clone() {
-            let r = self.sim.walker.set_gait(g).map_err(simbicon::Error::from);
+            let r = self.sim.walker.set_gait(g).map_err(scenario::Error::from);
             self.try_do(r);
         }
     }

@@ -4,11 +4,9 @@
 use std::collections::VecDeque;
 
 use glam::DVec2;
-use physics2d::{
-    BodyDef, BodyId, Circle, DragJointDef, JointId, Polygon, Shape, World, WorldDef, samples,
-};
-use scenario::{Scenario, Terrain, height_at, terrain_reach};
-use simbicon::{Character, ControlMode, Event, Gait, SpawnOptions, Walker};
+use physics2d::{BodyDef, BodyId, Circle, DragJointDef, JointId, Polygon, Shape, World, samples};
+use scenario::{Scenario, Stage, StageDef, Terrain, terrain_reach};
+use simbicon::{Character, ControlMode, Event, Gait, Walker};
 
 /// Everything that defines a run; changing any of it rebuilds the simulation.
 #[derive(Clone, Debug, PartialEq)]
@@ -104,25 +102,8 @@ impl Settings {
     /// resolved against the scenario's folder), terrain and stepping (its schedule of pushes
     /// and balls is not replayed).
     pub fn from_scenario_file(path: &std::path::Path) -> Result<Settings, simbicon::LoadError> {
-        // Read once; the `character` and `gait` keys say how the user named them.
-        let file = path.display().to_string();
-        let text = datafile::read_text(path, datafile::MAX_FILE_BYTES)?;
-        let base = path.parent().unwrap_or(std::path::Path::new("."));
-        let s = Scenario::from_toml(&file, &text, base)?;
-        let table: toml::Table = datafile::parse_toml(&file, &text)?;
-        let named = |k: &str| {
-            let n = table.get(k).and_then(|v| v.as_str()).unwrap_or_default();
-            if n.ends_with(".toml") {
-                base.join(n).display().to_string()
-            } else {
-                n.to_string()
-            }
-        };
-        Ok(Settings::from_scenario(
-            &s,
-            &named("character"),
-            &named("gait"),
-        ))
+        let s = Scenario::from_file(path)?;
+        Ok(Settings::from_scenario(&s, &s.character_name, &s.gait_name))
     }
 
     /// The settings of a loaded scenario, with the character and gait named as given.
@@ -205,7 +186,7 @@ pub struct Sim {
 /// How many seconds the plots keep.
 pub const HISTORY_SECONDS: f64 = 10.0;
 
-fn load(settings: &Settings) -> Result<(Character, Gait), simbicon::Error> {
+fn load(settings: &Settings) -> Result<(Character, Gait), scenario::Error> {
     let base = std::path::Path::new(".");
     let mut character = Character::load(&settings.character, base)?;
     if settings.leg_scale != 1.0 || settings.torso_mass_scale != 1.0 {
@@ -217,29 +198,26 @@ fn load(settings: &Settings) -> Result<(Character, Gait), simbicon::Error> {
 
 impl Sim {
     /// Builds a world from `settings` with the character standing at `x` (m).
-    pub fn new(settings: Settings, x: f64) -> Result<Sim, simbicon::Error> {
+    pub fn new(settings: Settings, x: f64) -> Result<Sim, scenario::Error> {
         let (character, gait) = load(&settings)?;
-        let mut world = World::new(WorldDef {
+        let speed = gait.initial_speed;
+        let Stage {
+            world,
+            mut walker,
+            ground,
+            outline,
+        } = Stage::build(StageDef {
+            character: &character,
+            gait,
+            control: settings.control,
             substeps: settings.substeps,
-            ..WorldDef::default()
+            terrain: &settings.terrain,
+            seed: settings.seed,
+            friction: settings.friction,
+            x,
+            reach: terrain_reach(600.0),
+            speed,
         })?;
-        let reach = terrain_reach(600.0);
-        let outline = settings
-            .terrain
-            .outline(x - reach, x + reach, settings.seed);
-        let ground = settings.terrain.build(
-            &mut world,
-            x - reach,
-            x + reach,
-            settings.seed,
-            settings.friction,
-        )?;
-        let spawn = SpawnOptions {
-            position: DVec2::new(x, height_at(&outline, x)),
-            velocity: DVec2::new(gait.initial_speed, 0.0),
-            ..SpawnOptions::default()
-        };
-        let mut walker = Walker::spawn(&mut world, &character, gait, settings.control, &spawn)?;
         walker
             .controller_mut()
             .set_desired_speed(settings.desired_speed);
@@ -263,13 +241,13 @@ impl Sim {
     }
 
     /// Starts again from the beginning with the same settings.
-    pub fn reset(&mut self) -> Result<(), simbicon::Error> {
+    pub fn reset(&mut self) -> Result<(), scenario::Error> {
         *self = Sim::new(self.settings.clone(), 0.0)?;
         Ok(())
     }
 
     /// Puts the character back on its feet where it is now, keeping the world's clock at zero.
-    pub fn stand_up(&mut self) -> Result<(), simbicon::Error> {
+    pub fn stand_up(&mut self) -> Result<(), scenario::Error> {
         let x = self.center_of_mass().0.x;
         let watched = self.watched_joint;
         *self = Sim::new(self.settings.clone(), x)?;
@@ -278,14 +256,14 @@ impl Sim {
     }
 
     /// Rebuilds with new settings, keeping the character's position.
-    pub fn apply_settings(&mut self, settings: Settings) -> Result<(), simbicon::Error> {
+    pub fn apply_settings(&mut self, settings: Settings) -> Result<(), scenario::Error> {
         let x = self.center_of_mass().0.x;
         *self = Sim::new(settings, x)?;
         Ok(())
     }
 
     /// Switches the gait without rebuilding (legs keep their roles).
-    pub fn set_gait(&mut self, gait: &str) -> Result<(), simbicon::Error> {
+    pub fn set_gait(&mut self, gait: &str) -> Result<(), scenario::Error> {
         let character = self.walker.biped().character().name.clone();
         let g = Gait::load(gait, &character, std::path::Path::new("."))?;
         self.walker.set_gait(g)?;
@@ -300,7 +278,7 @@ impl Sim {
     }
 
     /// Replaces the ground (the character stays where it is).
-    pub fn set_terrain(&mut self, terrain: Terrain, seed: u64) -> Result<(), simbicon::Error> {
+    pub fn set_terrain(&mut self, terrain: Terrain, seed: u64) -> Result<(), scenario::Error> {
         self.world.destroy_body(self.ground)?;
         let x = self.center_of_mass().0.x;
         let reach = terrain_reach(600.0);
@@ -344,7 +322,7 @@ impl Sim {
         velocity: DVec2,
         radius: f64,
         mass: f64,
-    ) -> Result<(), simbicon::Error> {
+    ) -> Result<(), scenario::Error> {
         self.throw(
             position,
             velocity,
@@ -363,7 +341,7 @@ impl Sim {
         velocity: DVec2,
         half: f64,
         mass: f64,
-    ) -> Result<(), simbicon::Error> {
+    ) -> Result<(), scenario::Error> {
         self.throw(
             position,
             velocity,
@@ -378,7 +356,7 @@ impl Sim {
         velocity: DVec2,
         shape: Shape,
         mass: f64,
-    ) -> Result<(), simbicon::Error> {
+    ) -> Result<(), scenario::Error> {
         let body = samples::body_with_mass(
             &mut self.world,
             &BodyDef {
@@ -451,7 +429,7 @@ impl Sim {
     }
 
     /// Advances one fixed step.
-    pub fn step(&mut self) -> Result<(), simbicon::Error> {
+    pub fn step(&mut self) -> Result<(), scenario::Error> {
         let dt = self.settings.time_step;
         for p in &mut self.pushes {
             self.world.apply_force_to_center(p.body, p.force)?;
@@ -505,7 +483,7 @@ impl Sim {
 
     /// Advances by `real_dt` (s) of wall time scaled by `rate` (1 = real time), in fixed steps,
     /// at most 0.25 s of simulated time per call. Returns the steps taken.
-    pub fn advance(&mut self, real_dt: f64, rate: f64) -> Result<usize, simbicon::Error> {
+    pub fn advance(&mut self, real_dt: f64, rate: f64) -> Result<usize, scenario::Error> {
         self.accumulator = (self.accumulator + real_dt * rate).min(0.25);
         let mut n = 0;
         while self.accumulator >= self.settings.time_step {
@@ -520,6 +498,7 @@ impl Sim {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use scenario::height_at;
 
     #[test]
     fn a_push_changes_the_velocity() {
