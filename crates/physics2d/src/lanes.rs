@@ -72,7 +72,7 @@ impl Members {
 #[cfg(not(target_feature = "avx"))]
 #[inline(always)]
 fn lanes(f: impl Fn(usize) -> f64) -> Wide {
-    Wide::from_array(std::array::from_fn(f))
+    Wide::from(std::array::from_fn(f))
 }
 
 /// A batch's constraints' body states, gathered: velocities, and the displacements, rotations
@@ -204,7 +204,7 @@ impl BatchBodies {
             Poses {
                 center: [cx, cy],
                 q: [qc, qs],
-                angle: Wide::from_array(side.map(|b| b.angle)),
+                angle: Wide::from(side.map(|b| b.angle)),
             }
         })
     }
@@ -288,7 +288,7 @@ fn back(states: [&BodyState; WIDTH]) -> [Wide; 4] {
 #[cfg(target_feature = "avx")]
 #[inline(always)]
 fn columns(rows: [[f64; 4]; WIDTH]) -> [Wide; 4] {
-    Wide::transpose(rows.map(Wide::from_array))
+    Wide::transpose(rows.map(Wide::from))
 }
 
 /// Four numbers of each lane's state, as four lanes each.

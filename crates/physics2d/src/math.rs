@@ -86,10 +86,10 @@ impl Rot {
         let (mut t, from) = if x2 < 1.0 / 256.0 {
             (one, 1)
         } else {
-            (f64x2::from_array([1.0, 1.0 - x2 * (1.0 / 132.0)]), 0)
+            (f64x2::from([1.0, 1.0 - x2 * (1.0 / 132.0)]), 0)
         };
         for inverse in &INVERSE[from..] {
-            t = one - x2s * f64x2::from_array(*inverse) * t;
+            t = one - x2s * f64x2::from(*inverse) * t;
         }
         let [s, c] = t.to_array();
         self.then(Rot { c, s: delta * s })

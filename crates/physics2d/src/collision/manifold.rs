@@ -131,14 +131,8 @@ fn find_max_separation(p1: &Polygon, p2: &Polygon) -> (usize, f64) {
     while i < p1.count {
         let (n0, n1) = (p1.normals[i], p1.normals[i + 1]);
         let (v0, v1) = (p1.vertices[i], p1.vertices[i + 1]);
-        let (nx, ny) = (
-            f64x2::from_array([n0.x, n1.x]),
-            f64x2::from_array([n0.y, n1.y]),
-        );
-        let (vx, vy) = (
-            f64x2::from_array([v0.x, v1.x]),
-            f64x2::from_array([v0.y, v1.y]),
-        );
+        let (nx, ny) = (f64x2::from([n0.x, n1.x]), f64x2::from([n0.y, n1.y]));
+        let (vx, vy) = (f64x2::from([v0.x, v1.x]), f64x2::from([v0.y, v1.y]));
         let mut si = f64x2::splat(f64::MAX);
         for v in vertices {
             let d = nx * (f64x2::splat(v.x) - vx) + ny * (f64x2::splat(v.y) - vy);

@@ -519,7 +519,7 @@ mod tests {
                 for (a, c) in a.iter_mut().zip(cases) {
                     *a = f(c);
                 }
-                Wide::from_array(a)
+                Wide::from(a)
             };
             let x = pair_impulses(
                 [lanes(&|c| c.dvel[0]), lanes(&|c| c.dvel[1])],
