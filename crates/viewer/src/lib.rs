@@ -10,14 +10,21 @@
 #![forbid(unsafe_code)]
 
 mod app;
+mod panels;
+mod recent;
 mod sim;
 mod view;
 
 use std::path::Path;
 
-pub use app::{Controls, TerrainKind, ViewerApp};
+pub use app::ViewerApp;
 /// The egui version the viewer is built with, for tests and embedders.
 pub use eframe::egui;
+pub use panels::{
+    CharacterPanel, FilesPanel, GaitEditor, Log, Overlays, Plots, PushPanel, RunPanel, StatusPanel,
+    TerrainKind, TerrainPanel, ThrowPanel,
+};
+pub use recent::{GIF_SECONDS, RecentFrames};
 pub use sim::{ActivePush, HISTORY_SECONDS, HistoryPoint, Settings, Sim};
 pub use view::{View, slingshot_velocity};
 

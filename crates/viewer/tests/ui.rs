@@ -22,11 +22,11 @@ use viewer::egui;
 fn pause_button_pauses_and_plays() {
     let mut h = harness();
     h.run_steps(2);
-    assert!(!h.state().controls.paused);
+    assert!(!h.state().run.paused);
     let t0 = h.state().sim.world.time();
     h.get_by_label("Pause").click();
     h.run_steps(3);
-    assert!(h.state().controls.paused);
+    assert!(h.state().run.paused);
     let t1 = h.state().sim.world.time();
     h.run_steps(5);
     assert_eq!(h.state().sim.world.time(), t1, "paused: time stands still");
@@ -57,7 +57,7 @@ fn arrow_key_pushes_and_space_pauses() {
     assert!(h.state().sim.center_of_mass().1.x < v0 - 0.3);
     h.key_press(egui::Key::Space);
     h.run_steps(1);
-    assert!(h.state().controls.paused);
+    assert!(h.state().run.paused);
 }
 
 #[test]
@@ -66,7 +66,7 @@ fn choosing_a_slope_changes_the_terrain() {
     h.run_steps(2);
     h.get_by_label("slope").click();
     h.run_steps(2);
-    assert_eq!(h.state().controls.terrain, TerrainKind::Slope);
+    assert_eq!(h.state().terrain.kind, TerrainKind::Slope);
     // Raise the slider with the keyboard: focus it, then arrow keys.
     h.query_all_by_label("slope deg")
         .next()
@@ -78,9 +78,9 @@ fn choosing_a_slope_changes_the_terrain() {
     }
     let app = h.state();
     assert!(
-        app.controls.slope_deg > 0.0,
+        app.terrain.slope_deg > 0.0,
         "slope {}",
-        app.controls.slope_deg
+        app.terrain.slope_deg
     );
     let ahead = scenario::height_at(&app.sim.outline, app.sim.center_of_mass().0.x + 10.0);
     assert!(ahead > 0.05, "the ground ahead rises: {ahead} m");
@@ -157,7 +157,7 @@ fn ghost_limbs_gif_export_and_files() {
     assert_eq!(ghosts.len(), links - 1);
     h.get_by_label("Joint targets (ghost limbs)").click();
     h.run_steps(2);
-    assert!(h.state().controls.show_targets);
+    assert!(h.state().overlays.show_targets);
 
     let dir = std::env::temp_dir().join(format!("viewer-files-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
@@ -169,22 +169,23 @@ fn ghost_limbs_gif_export_and_files() {
     // Save the running gait through the panel, then load a bad path: the error shows, the
     // scene stays.
     let saved = dir.join("saved_gait.toml");
-    h.state_mut().file_path = saved.display().to_string();
+    h.state_mut().files.path = saved.display().to_string();
     h.get_by_label("Save gait").click();
     h.run_steps(2);
     let text = std::fs::read_to_string(&saved).expect("saved");
     simbicon::Gait::from_toml("saved", &text).expect("the saved gait parses");
     let before = h.state().sim.settings.gait.clone();
-    h.state_mut().file_path = dir.join("missing.toml").display().to_string();
+    h.state_mut().files.path = dir.join("missing.toml").display().to_string();
     h.get_by_label("Load gait").click();
     h.run_steps(2);
     assert!(
         h.state()
+            .log
             .error
             .as_deref()
             .is_some_and(|e| e.contains("missing.toml")),
         "{:?}",
-        h.state().error
+        h.state().log.error
     );
     assert_eq!(h.state().sim.settings.gait, before);
     let _ = std::fs::remove_dir_all(&dir);
@@ -196,7 +197,12 @@ fn editing_the_gait_table_changes_the_walker() {
     h.run_steps(2);
     h.get_by_label("Edit the gait table").click();
     h.run_steps(2);
-    let edited = h.state_mut().edited_gait.as_mut().expect("editor open");
+    let edited = h
+        .state_mut()
+        .gait_editor
+        .edited
+        .as_mut()
+        .expect("editor open");
     edited.states[0].com_velocity_gain = 0.77;
     h.get_by_label("Apply to the walker").click();
     h.run_steps(2);
@@ -241,12 +247,12 @@ fn bad_files_show_an_error_and_keep_the_scene() {
         ("bad_character.toml", "Load character", "links[0].mass"),
         ("nothing_here.toml", "Load character", "cannot read"),
     ] {
-        h.state_mut().error = None;
-        h.state_mut().file_path = dir.join(file).display().to_string();
+        h.state_mut().log.error = None;
+        h.state_mut().files.path = dir.join(file).display().to_string();
         h.run_steps(1);
         h.get_by_label(button).click();
         h.run_steps(2);
-        let error = h.state().error.clone().unwrap_or_default();
+        let error = h.state().log.error.clone().unwrap_or_default();
         assert!(
             error.contains(file) && error.contains(key),
             "{file}: the error names the file and {key}: {error:?}"
@@ -281,12 +287,12 @@ fn opening_a_scenario_with_its_own_character_file_uses_that_file() {
         "duration = 5.0\ncharacter = \"my_biped.toml\"\ngait = \"walk\"\n",
     )
     .expect("write");
-    h.state_mut().error = None;
-    h.state_mut().file_path = dir.join("custom.toml").display().to_string();
+    h.state_mut().log.error = None;
+    h.state_mut().files.path = dir.join("custom.toml").display().to_string();
     h.run_steps(1);
     h.get_by_label("Open scenario").click();
     h.run_steps(2);
-    assert_eq!(h.state().error, None);
+    assert_eq!(h.state().log.error, None);
     assert_eq!(h.state().sim.walker.biped().character().name, "mine");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,0 +1,131 @@
+//! The character and its gait: which ones, the commanded speed, body proportions, the control
+//! mode and the step rate.
+
+use eframe::egui;
+use simbicon::ControlMode;
+
+use super::Log;
+use crate::sim::{Settings, Sim};
+
+/// The gaits offered, by name (each character has its own table of each).
+const GAITS: [&str; 7] = [
+    "walk",
+    "run",
+    "crouch_walk",
+    "in_place",
+    "backwards",
+    "stand",
+    "rough",
+];
+
+/// Edits the simulation's settings directly: it holds nothing of its own.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CharacterPanel;
+
+impl CharacterPanel {
+    /// Draws the section; returns whether the character was changed (a new body, so the other
+    /// panels' link choices no longer hold).
+    pub fn ui(&mut self, ui: &mut egui::Ui, sim: &mut Sim, log: &mut Log) -> bool {
+        let mut character = sim.settings.character.clone();
+        egui::ComboBox::from_label("Character")
+            .selected_text(character.as_str())
+            .show_ui(ui, |ui| {
+                for c in ["biped7", "human16"] {
+                    ui.selectable_value(&mut character, c.to_string(), c);
+                }
+            });
+        let changed = character != sim.settings.character;
+        if changed {
+            let settings = Settings {
+                character,
+                ..sim.settings.clone()
+            };
+            log.result(sim.apply_settings(settings));
+        }
+        let mut gait = sim.settings.gait.clone();
+        egui::ComboBox::from_label("Gait")
+            .selected_text(gait.as_str())
+            .show_ui(ui, |ui| {
+                for g in &GAITS {
+                    ui.selectable_value(&mut gait, (*g).to_string(), *g);
+                }
+            });
+        if gait != sim.settings.gait {
+            log.result(sim.set_gait(&gait));
+        }
+        if sim.walker.controller().gait().takes_speed {
+            let mut speed = sim.settings.desired_speed;
+            if ui
+                .add(egui::Slider::new(&mut speed, -0.5..=1.5).text("desired m/s"))
+                .changed()
+            {
+                sim.set_desired_speed(speed);
+            }
+        }
+        Self::proportions(ui, sim, log);
+        let mut torque = sim.settings.control == ControlMode::Torque;
+        if ui
+            .checkbox(&mut torque, "Explicit PD torques (needs a small step)")
+            .changed()
+        {
+            let control = if torque {
+                ControlMode::Torque
+            } else {
+                ControlMode::Servo
+            };
+            sim.walker.controller_mut().set_mode(control);
+            sim.settings.control = control;
+        }
+        Self::stepping(ui, sim, log);
+        changed
+    }
+
+    /// Leg length and torso mass, as factors of the character's own.
+    fn proportions(ui: &mut egui::Ui, sim: &mut Sim, log: &mut Log) {
+        ui.horizontal(|ui| {
+            let mut legs = sim.settings.leg_scale;
+            let mut torso = sim.settings.torso_mass_scale;
+            let a = ui.add(
+                egui::DragValue::new(&mut legs)
+                    .range(0.5..=2.0)
+                    .speed(0.01)
+                    .prefix("legs x"),
+            );
+            let b = ui.add(
+                egui::DragValue::new(&mut torso)
+                    .range(0.5..=2.0)
+                    .speed(0.01)
+                    .prefix("torso mass x"),
+            );
+            if (a.changed() || b.changed())
+                && (legs != sim.settings.leg_scale || torso != sim.settings.torso_mass_scale)
+            {
+                let settings = Settings {
+                    leg_scale: legs,
+                    torso_mass_scale: torso,
+                    ..sim.settings.clone()
+                };
+                log.result(sim.apply_settings(settings));
+            }
+        });
+    }
+
+    /// The control rate (Hz) and the physics sub-steps per control step.
+    fn stepping(ui: &mut egui::Ui, sim: &mut Sim, log: &mut Log) {
+        ui.horizontal(|ui| {
+            let mut hz = (1.0 / sim.settings.time_step).round();
+            let mut sub = sim.settings.substeps;
+            let a = ui.add(
+                egui::DragValue::new(&mut hz)
+                    .range(60.0..=4000.0)
+                    .suffix(" Hz"),
+            );
+            let b = ui.add(egui::DragValue::new(&mut sub).range(1..=16).suffix(" sub"));
+            if a.changed() || b.changed() {
+                sim.settings.time_step = 1.0 / hz;
+                sim.settings.substeps = sub;
+                log.result(sim.world.set_substeps(sub).map_err(scenario::Error::from));
+            }
+        });
+    }
+}

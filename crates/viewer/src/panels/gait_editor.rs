@@ -1,0 +1,126 @@
+//! The gait editor: the current gait's table (durations, balance gains, targets and gains by
+//! joint role), edited and applied to the walker.
+
+use eframe::egui;
+
+use super::Log;
+use crate::sim::Sim;
+
+/// The gait being edited.
+#[derive(Clone, Debug, Default)]
+pub struct GaitEditor {
+    /// The edited copy, while the editor is open.
+    pub edited: Option<simbicon::Gait>,
+}
+
+impl GaitEditor {
+    /// The toggle, and while open the table and its Apply and Revert buttons.
+    pub fn ui(&mut self, ui: &mut egui::Ui, sim: &mut Sim, log: &mut Log) {
+        let open = self.edited.is_some();
+        if ui.selectable_label(open, "Edit the gait table").clicked() {
+            self.edited = if open {
+                None
+            } else {
+                Some(sim.walker.controller().gait().clone())
+            };
+        }
+        let Some(gait) = self.edited.as_mut() else {
+            return;
+        };
+        let mut apply = false;
+        for (i, st) in gait.states.iter_mut().enumerate() {
+            ui.collapsing(
+                format!("state {i} ({:?} stance, next {})", st.stance, st.next),
+                |ui| {
+                    match &mut st.end {
+                        simbicon::EndCondition::Time(d)
+                        | simbicon::EndCondition::TimeOrContact(d) => {
+                            ui.add(
+                                egui::DragValue::new(d)
+                                    .speed(0.005)
+                                    .range(0.01..=5.0)
+                                    .prefix("duration ")
+                                    .suffix(" s"),
+                            );
+                        }
+                        simbicon::EndCondition::Contact => {
+                            ui.label("ends at swing-foot contact");
+                        }
+                        simbicon::EndCondition::Never => {
+                            ui.label("never ends");
+                        }
+                    }
+                    ui.add(
+                        egui::DragValue::new(&mut st.com_distance_gain)
+                            .speed(0.01)
+                            .prefix("c_d ")
+                            .suffix(" rad/m"),
+                    );
+                    ui.add(
+                        egui::DragValue::new(&mut st.com_velocity_gain)
+                            .speed(0.01)
+                            .prefix("c_v ")
+                            .suffix(" rad s/m"),
+                    );
+                    egui::Grid::new(format!("targets{i}")).show(ui, |ui| {
+                        for (key, value) in st.targets.iter_mut() {
+                            ui.label(key.as_str());
+                            ui.add(egui::DragValue::new(value).speed(0.005).suffix(" rad"));
+                            match st.gains.get_mut(key) {
+                                Some(g) => {
+                                    ui.add(
+                                        egui::DragValue::new(&mut g.kp)
+                                            .speed(1.0)
+                                            .range(0.0..=5000.0)
+                                            .prefix("kp "),
+                                    );
+                                    ui.add(
+                                        egui::DragValue::new(&mut g.kd)
+                                            .speed(0.1)
+                                            .range(0.0..=500.0)
+                                            .prefix("kd "),
+                                    );
+                                }
+                                None => {
+                                    ui.label("default gains");
+                                }
+                            }
+                            ui.end_row();
+                        }
+                        // Overrides of joints without a target (e.g. the torso's gains).
+                        for (key, g) in st
+                            .gains
+                            .iter_mut()
+                            .filter(|(k, _)| !st.targets.contains_key(*k))
+                        {
+                            ui.label(key.as_str());
+                            ui.label("");
+                            ui.add(
+                                egui::DragValue::new(&mut g.kp)
+                                    .speed(1.0)
+                                    .range(0.0..=5000.0)
+                                    .prefix("kp "),
+                            );
+                            ui.add(
+                                egui::DragValue::new(&mut g.kd)
+                                    .speed(0.1)
+                                    .range(0.0..=500.0)
+                                    .prefix("kd "),
+                            );
+                            ui.end_row();
+                        }
+                    });
+                },
+            );
+        }
+        ui.horizontal(|ui| {
+            apply = ui.button("Apply to the walker").clicked();
+            if ui.button("Revert").clicked() {
+                self.edited = Some(sim.walker.controller().gait().clone());
+            }
+        });
+        if apply && let Some(g) = self.edited.clone() {
+            log.result(sim.walker.set_gait(g).map_err(scenario::Error::from));
+        }
+    }
+}
