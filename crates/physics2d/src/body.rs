@@ -65,8 +65,8 @@ impl Default for BodyDef {
 /// collide stage and the joints' prepare read) in the first line; mass, velocity and torque in
 /// the second; force, damping and extents in the third; in the fourth the start pose and the
 /// shape list, which only a body fast enough for a sweep needs; then what no step reads. (In
-/// the compiler's own order a 328-byte record, every step touched five or six lines of each
-/// body; now three.)
+/// the compiler's own field order a step touches five or six lines of each body; in this one
+/// three.)
 #[derive(Clone, Debug)]
 #[repr(C, align(64))]
 pub(crate) struct Body {

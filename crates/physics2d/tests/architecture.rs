@@ -1,4 +1,5 @@
-//! The crate's layout: no import loop among its source files and no file over 800 lines.
+//! The crate's layout: no import loop among its source files (the 800-line limit on every
+//! file of the repository is `tests/layout.rs` at the root).
 //!
 //! A file imports another when it names an item of it through `crate::` or `super::` (or, for
 //! a folder's `mod.rs`, through one of its child modules). Imports of `World` are left aside:
@@ -187,14 +188,4 @@ fn no_source_file_imports_itself_through_a_loop() {
         })
         .collect();
     assert!(loops.is_empty(), "import loops:\n{}", loops.join("\n"));
-}
-
-#[test]
-fn no_source_file_is_over_800_lines() {
-    let long: Vec<String> = sources()
-        .values()
-        .filter(|(_, text)| text.lines().count() > 800)
-        .map(|(path, text)| format!("{}: {} lines", path.display(), text.lines().count()))
-        .collect();
-    assert!(long.is_empty(), "files over 800 lines: {long:?}");
 }

@@ -22,7 +22,7 @@ pub(crate) fn collide(a: &Core, b: &Core) -> Manifold {
 }
 
 /// `collide` written into `m` in place. (A manifold built on the stack and then copied into
-/// its contact was written field by field and read back in 16-byte moves, which the store
+/// its contact is written field by field and read back in 16-byte moves, which the store
 /// buffer cannot forward: 7 % of a lying ragdoll's step. `Manifold::clear` writes only the
 /// count and the normal.)
 pub(crate) fn collide_into(a: &Core, b: &Core, m: &mut Manifold) {
@@ -120,8 +120,8 @@ fn collide_polygon_circle(poly: &Polygon, c: DVec2, radius: f64, m: &mut Manifol
 ///
 /// Two edges of `p1` at a time, one per lane of `f64x2`: each lane computes the scalar
 /// `min_j n_i . (v_j - v_i)` operation for operation, and the edges are compared in order, the
-/// first of equal separations winning. (One edge at a time this was an eighth of a pyramid's
-/// step.) An odd count's last pair reads the zero padding past the last edge, and its second
+/// first of equal separations winning. (One edge at a time, this search is an eighth of a
+/// pyramid's step.) An odd count's last pair reads the zero padding past the last edge, and its second
 /// lane is not compared.
 fn find_max_separation(p1: &Polygon, p2: &Polygon) -> (usize, f64) {
     let mut best_index = 0;

@@ -8,7 +8,7 @@ use glam::DVec2;
 use proptest::prelude::*;
 
 use super::manifold::collide;
-use crate::constants::SPECULATIVE_DISTANCE;
+use crate::constants::{LINEAR_SLOP, SPECULATIVE_DISTANCE};
 use crate::math::Rot;
 use crate::shape::{Capsule, Circle, Core, Polygon, Shape};
 
@@ -90,7 +90,7 @@ proptest! {
             // The deepest point is the true distance, give or take the reference-face choice:
             // as Box2D, polygon pairs keep shape A's face unless B's axis is better by more
             // than a tenth of the linear slop, so a point may be up to that much deeper.
-            let face_tolerance = 0.1 * crate::constants::LINEAR_SLOP + 1e-6;
+            let face_tolerance = 0.1 * LINEAR_SLOP + 1e-6;
             prop_assert!(deepest >= truth - face_tolerance, "deepest {deepest} below the true {truth}");
             prop_assert!(deepest <= truth + 1e-3, "deepest {deepest} above the true {truth}");
             // The normal is (within that tolerance) the best separating direction.
@@ -115,7 +115,7 @@ proptest! {
         if ab.count > 0 {
             let deepest = |m: &super::Manifold| m.points[..m.count].iter().map(|p| p.separation).fold(f64::INFINITY, f64::min);
             // Within the reference-face tolerance of each side (see above).
-            prop_assert!((deepest(&ab) - deepest(&ba)).abs() <= 0.2 * crate::constants::LINEAR_SLOP + 1e-6, "{} vs {}", deepest(&ab), deepest(&ba));
+            prop_assert!((deepest(&ab) - deepest(&ba)).abs() <= 0.2 * LINEAR_SLOP + 1e-6, "{} vs {}", deepest(&ab), deepest(&ba));
         }
     }
 }

@@ -52,8 +52,8 @@ enum Place {
 }
 
 /// Last step's joint schedule, reused while the constraint graph is unchanged (a ragdoll's
-/// joints stay the same step after step; sorting and packing them every step had cost a tenth
-/// of a ragdoll's step, and a grid's 19 701 are now sorted once, not every step).
+/// joints stay the same step after step; sorting and packing them every step would cost a
+/// tenth of a ragdoll's step, and a grid's 19 701 are sorted once, not every step).
 #[derive(Clone, Debug, Default)]
 struct JointPlan {
     /// The joints the schedule was made for, and the fixed bodies it assumed.

@@ -23,9 +23,9 @@ pub(crate) struct ShapeRecord {
     /// Whether `world` is up to date with the body's transform.
     pub placed: bool,
     pub body: u32,
-    /// The broad phase's box (m): `aabb` grown by [`crate::constants::AABB_MARGIN`], and ahead along the
-    /// shape's motion ([`crate::constants::AABB_PREDICTION`]), when it was last refreshed (equal to `aabb`
-    /// for static shapes); it contains `aabb`.
+    /// The broad phase's box (m): `aabb` grown by `constants::AABB_MARGIN`, and ahead along the
+    /// shape's motion (`constants::AABB_PREDICTION`), when it was last refreshed (equal to
+    /// `aabb` for static shapes); it contains `aabb`.
     pub fat_aabb: Aabb,
     /// World bounding box, grown by the speculative distance (m).
     pub aabb: Aabb,
