@@ -5,6 +5,11 @@
 use glam::DVec2;
 use wide::f64x2;
 
+/// The largest turn (rad) [`Rot::integrate`] takes from its Taylor series: at pi/2 they are
+/// still within 6e-8 of sine and cosine (the step's renormalisation takes the length back to
+/// rounding); far past it they diverge.
+const MAX_SERIES_ANGLE: f64 = std::f64::consts::FRAC_PI_2;
+
 /// A rotation stored as cosine and sine of its angle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
@@ -60,7 +65,8 @@ impl Rot {
     /// sub-step). Sine and cosine come from their Taylor series to the 11th and 12th power (the
     /// 9th and 8th below 1/16 rad): to rounding for |delta| < 0.1, within 1e-11 at pi/4, and
     /// without a `sin_cos` call, so a body rotated by sub-steps h w stays the rotation by the
-    /// summed angle.
+    /// summed angle. Beyond pi/2 (the velocity integration caps a sub-step's turn at pi/4, but
+    /// a constraint may spin a body faster within the sub-step), the exact `sin_cos`.
     #[must_use]
     #[inline]
     pub fn integrate(self, delta: f64) -> Rot {
@@ -78,6 +84,13 @@ impl Rot {
             [1.0 / 6.0, 1.0 / 2.0],
         ];
         let x2 = delta * delta;
+        if x2 > MAX_SERIES_ANGLE * MAX_SERIES_ANGLE {
+            // Past the series' range: a constraint spun the body faster than the velocity
+            // integration's cap within the sub-step (a tiny shape struck hard). The series
+            // would give a rotation far from unit length, which the step's renormalisation
+            // then drives to infinity.
+            return self.then(Rot::from_angle(delta));
+        }
         let x2s = f64x2::splat(x2);
         let one = f64x2::ONE;
         // Below 1/16 rad (30 rad/s at 480 sub-steps a second), the terms past delta^9 and
@@ -289,6 +302,24 @@ mod tests {
             worst = worst.max((got.c - want.c).abs().max((got.s - want.s).abs()));
         }
         assert!(worst < 4e-16, "worst error {worst:e}");
+    }
+
+    #[test]
+    fn integrate_past_the_series_range_stays_the_rotation_by_the_angle() {
+        // A tiny shape struck hard can turn tens of radians in a sub-step: there the series
+        // alone gave a rotation some 1e29 long, which the step's renormalisation drove to
+        // infinity (`fuzz/regressions/collision_pairs/spin_past_the_rotation_series-*`).
+        for delta in [1.6, -3.0, 54.0, -1.0e4] {
+            let got = Rot::from_angle(0.4).integrate(delta);
+            let want = Rot::from_angle(0.4 + delta);
+            assert!(
+                (got.c - want.c).abs() < 1e-9 && (got.s - want.s).abs() < 1e-9,
+                "{delta} rad: {got:?} against {want:?}"
+            );
+        }
+        // Up to pi/2 the series hold to 6e-8.
+        let got = Rot::IDENTITY.integrate(std::f64::consts::FRAC_PI_2);
+        assert!(got.c.abs() < 6e-8 && (got.s - 1.0).abs() < 6e-8, "{got:?}");
     }
 
     #[test]
