@@ -6,7 +6,6 @@ use serde::Serialize;
 use simbicon::EndCondition;
 
 use crate::Error;
-
 use crate::file::{Push, Scenario};
 use crate::run::{RunOptions, run};
 

@@ -6,7 +6,6 @@ use serde::Serialize;
 use simbicon::{Event, Walker};
 
 use crate::Error;
-
 use crate::file::Scenario;
 use crate::stage::Stage;
 

@@ -7,7 +7,6 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::Error;
-
 use crate::file::Scenario;
 use crate::run::{RunOptions, run};
 
