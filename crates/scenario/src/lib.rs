@@ -35,7 +35,7 @@ pub use pushmap::{Cell, PushMap, PushMapOptions, push_map};
 pub use run::{Report, RunOptions, Sample, run, run_observed};
 pub use stage::{Stage, StageDef};
 pub use sweep::{Sweep, SweepPoint, set_key, sweep};
-pub use terrain::{Rng, Terrain, height_at};
+pub use terrain::{Rng, Terrain, build_ground, height_at};
 
 /// How far the generated terrain reaches each side of the start (m) for a run of `duration` (s).
 #[must_use]

@@ -7,7 +7,7 @@ use simbicon::{Character, ControlMode, Gait, SpawnOptions, Walker};
 
 use crate::Error;
 use crate::file::Scenario;
-use crate::terrain::{Terrain, height_at};
+use crate::terrain::{Terrain, build_ground, height_at};
 
 /// What a stage is made of.
 #[derive(Clone, Debug)]
@@ -30,6 +30,9 @@ pub struct StageDef<'a> {
     pub x: f64,
     /// How far the terrain reaches each side of `x` (m).
     pub reach: f64,
+    /// Where the terrain is laid from (m): its features begin `start` past `origin.x`, the flat
+    /// ground before them at `origin.y` (zero for a scenario file's terrain).
+    pub origin: DVec2,
     /// Forward speed of every link at the start (m/s); 0 stands still.
     pub speed: f64,
 }
@@ -54,10 +57,8 @@ impl Stage {
             ..WorldDef::default()
         })?;
         let (x0, x1) = (def.x - def.reach, def.x + def.reach);
-        let outline = def.terrain.outline(x0, x1, def.seed);
-        let ground = def
-            .terrain
-            .build(&mut world, x0, x1, def.seed, def.friction)?;
+        let outline = def.terrain.outline_from(def.origin, x0, x1, def.seed);
+        let ground = build_ground(&mut world, &outline, def.friction)?;
         let spawn = SpawnOptions {
             position: DVec2::new(def.x, height_at(&outline, def.x)),
             velocity: DVec2::new(def.speed, 0.0),
@@ -94,6 +95,7 @@ impl Scenario {
             friction: self.friction,
             x: self.start_x,
             reach: crate::terrain_reach(self.duration),
+            origin: DVec2::ZERO,
             speed: self.initial_speed,
         })
     }

@@ -136,6 +136,17 @@ impl Terrain {
         pts
     }
 
+    /// The outline from `x0` to `x1` (m) laid from `origin` (m): the feature begins `start`
+    /// past `origin.x`, and the flat ground before it is at `origin.y`.
+    #[must_use]
+    pub fn outline_from(&self, origin: DVec2, x0: f64, x1: f64, seed: u64) -> Vec<DVec2> {
+        let mut pts = self.outline(x0 - origin.x, x1 - origin.x, seed);
+        for p in &mut pts {
+            *p += origin;
+        }
+        pts
+    }
+
     /// Builds the ground as a static body from `x0` to `x1` (m) with `friction`.
     pub fn build(
         &self,
@@ -145,17 +156,26 @@ impl Terrain {
         seed: u64,
         friction: f64,
     ) -> Result<BodyId, PhysicsError> {
-        let ground = world.create_body(&BodyDef {
-            body_type: BodyType::Static,
-            ..BodyDef::default()
-        })?;
-        let def = ShapeDef {
-            friction,
-            ..ShapeDef::default()
-        };
-        world.create_polyline(ground, &def, &self.outline(x0, x1, seed))?;
-        Ok(ground)
+        build_ground(world, &self.outline(x0, x1, seed), friction)
     }
+}
+
+/// Builds `outline` (m) as a static body with `friction`.
+pub fn build_ground(
+    world: &mut World,
+    outline: &[DVec2],
+    friction: f64,
+) -> Result<BodyId, PhysicsError> {
+    let ground = world.create_body(&BodyDef {
+        body_type: BodyType::Static,
+        ..BodyDef::default()
+    })?;
+    let def = ShapeDef {
+        friction,
+        ..ShapeDef::default()
+    };
+    world.create_polyline(ground, &def, outline)?;
+    Ok(ground)
 }
 
 /// Height of an outline at `x` (m): the highest point of the outline above `x`.
@@ -179,6 +199,26 @@ pub fn height_at(outline: &[DVec2], x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_outline_laid_from_an_origin_is_the_outline_moved_there() {
+        let t = Terrain::Step {
+            start: 1.5,
+            height: 0.2,
+        };
+        let origin = DVec2::new(30.0, 0.7);
+        let o = t.outline_from(origin, 0.0, 60.0, 0);
+        assert!(
+            (height_at(&o, 31.0) - 0.7).abs() < 1e-12,
+            "flat at the origin's height"
+        );
+        assert!(
+            (height_at(&o, 32.0) - 0.9).abs() < 1e-12,
+            "the step 1.5 m past it"
+        );
+        assert_eq!(o.first().map(|p| p.x), Some(0.0));
+        assert_eq!(o.last().map(|p| p.x), Some(60.0));
+    }
 
     #[test]
     fn stairs_climb_count_times_rise() {

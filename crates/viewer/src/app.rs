@@ -161,27 +161,43 @@ impl ViewerApp {
         }
     }
 
+    /// Sets the panels that show the simulation's settings from them, after a new character,
+    /// gait or scenario replaced them: the terrain, the pushed body, the edited gait.
+    fn follow_settings(&mut self) {
+        let settings = &self.sim.settings;
+        self.terrain = TerrainPanel::showing(&settings.terrain, settings.seed);
+        self.push.link = self.sim.walker.biped().character().push_link;
+        if self.gait_editor.edited.is_some() {
+            self.gait_editor.edited = Some(self.sim.walker.controller().gait().clone());
+        }
+    }
+
     /// The control panel: the sections in order.
     fn panel(&mut self, ui: &mut egui::Ui) {
-        let (sim, log) = (&mut self.sim, &mut self.log);
         ui.heading("biped2d");
-        log.ui(ui);
+        self.log.ui(ui);
         ui.separator();
-        self.run.ui(ui, sim, &mut self.view, log);
+        self.run
+            .ui(ui, &mut self.sim, &mut self.view, &mut self.log);
         ui.separator();
-        if self.character.ui(ui, sim, log) {
-            self.push.link = sim.walker.biped().character().push_link;
+        if self.character.ui(ui, &mut self.sim, &mut self.log) {
+            self.follow_settings();
         }
         ui.separator();
-        self.push.ui(ui, sim);
+        self.push.ui(ui, &mut self.sim);
         ui.separator();
-        self.throw.ui(ui, sim, log);
+        self.throw.ui(ui, &mut self.sim, &mut self.log);
         ui.separator();
-        self.terrain.ui(ui, sim, log);
+        self.terrain.ui(ui, &mut self.sim, &mut self.log);
         ui.separator();
-        self.gait_editor.ui(ui, sim, log);
+        self.gait_editor.ui(ui, &mut self.sim, &mut self.log);
         ui.separator();
-        self.files.ui(ui, sim, &self.recent, log);
+        if self
+            .files
+            .ui(ui, &mut self.sim, &self.recent, &mut self.log)
+        {
+            self.follow_settings();
+        }
         ui.separator();
         if self.overlays.ui(ui) {
             self.screenshot();

@@ -5,7 +5,7 @@ use std::collections::VecDeque;
 
 use glam::DVec2;
 use physics2d::{BodyDef, BodyId, Circle, DragJointDef, JointId, Polygon, Shape, World, samples};
-use scenario::{Scenario, Stage, StageDef, Terrain, terrain_reach};
+use scenario::{Scenario, Stage, StageDef, Terrain, build_ground, height_at, terrain_reach};
 use simbicon::{Character, ControlMode, Event, Gait, Walker};
 
 /// Everything that defines a run; changing any of it rebuilds the simulation.
@@ -163,6 +163,9 @@ pub struct Sim {
     pub ground: BodyId,
     /// The ground's outline (m), for drawing and spawning.
     pub outline: Vec<DVec2>,
+    /// Where the terrain is laid from (m): the point the character stood on when it was
+    /// chosen (the origin for the start's terrain), so features come up ahead of it.
+    pub terrain_origin: DVec2,
     /// Pushes acting now.
     pub pushes: Vec<ActivePush>,
     /// The mouse drag, if any.
@@ -197,8 +200,15 @@ fn load(settings: &Settings) -> Result<(Character, Gait), scenario::Error> {
 }
 
 impl Sim {
-    /// Builds a world from `settings` with the character standing at `x` (m).
+    /// Builds a world from `settings` with the character standing at `x` (m), the terrain laid
+    /// from the origin as a scenario file's is.
     pub fn new(settings: Settings, x: f64) -> Result<Sim, scenario::Error> {
+        Sim::build(settings, x, DVec2::ZERO)
+    }
+
+    /// Builds a world from `settings` with the character standing at `x` (m) and the terrain
+    /// laid from `origin` (m).
+    fn build(settings: Settings, x: f64, origin: DVec2) -> Result<Sim, scenario::Error> {
         let (character, gait) = load(&settings)?;
         let speed = gait.initial_speed;
         let Stage {
@@ -216,6 +226,7 @@ impl Sim {
             friction: settings.friction,
             x,
             reach: terrain_reach(600.0),
+            origin,
             speed,
         })?;
         walker
@@ -228,6 +239,7 @@ impl Sim {
             walker,
             ground,
             outline,
+            terrain_origin: origin,
             pushes: Vec::new(),
             drag: None,
             projectiles: Vec::new(),
@@ -246,20 +258,33 @@ impl Sim {
         Ok(())
     }
 
-    /// Puts the character back on its feet where it is now, keeping the world's clock at zero.
+    /// Puts the character back on its feet where it is now, on the same ground, the world's
+    /// clock back at zero.
     pub fn stand_up(&mut self) -> Result<(), scenario::Error> {
         let x = self.center_of_mass().0.x;
         let watched = self.watched_joint;
-        *self = Sim::new(self.settings.clone(), x)?;
+        *self = Sim::build(self.settings.clone(), x, self.terrain_origin)?;
         self.watched_joint = watched;
         Ok(())
     }
 
-    /// Rebuilds with new settings, keeping the character's position.
+    /// Rebuilds with new settings, keeping the character's position. New terrain (or a new
+    /// seed) is laid from where the character stands, as [`Sim::set_terrain`] lays it.
     pub fn apply_settings(&mut self, settings: Settings) -> Result<(), scenario::Error> {
         let x = self.center_of_mass().0.x;
-        *self = Sim::new(settings, x)?;
+        let origin =
+            if settings.terrain == self.settings.terrain && settings.seed == self.settings.seed {
+                self.terrain_origin
+            } else {
+                self.ground_under(x)
+            };
+        *self = Sim::build(settings, x, origin)?;
         Ok(())
+    }
+
+    /// The point of the ground at `x` (m).
+    fn ground_under(&self, x: f64) -> DVec2 {
+        DVec2::new(x, height_at(&self.outline, x))
     }
 
     /// Switches the gait without rebuilding (legs keep their roles).
@@ -277,19 +302,17 @@ impl Sim {
         self.walker.controller_mut().set_desired_speed(speed)
     }
 
-    /// Replaces the ground (the character stays where it is).
+    /// Replaces the ground, laid from where the character stands: its feature begins `start`
+    /// ahead of the character, and the ground under the character stays at the height it was.
     pub fn set_terrain(&mut self, terrain: Terrain, seed: u64) -> Result<(), scenario::Error> {
-        self.world.destroy_body(self.ground)?;
         let x = self.center_of_mass().0.x;
+        let origin = self.ground_under(x);
         let reach = terrain_reach(600.0);
-        self.outline = terrain.outline(x - reach, x + reach, seed);
-        self.ground = terrain.build(
-            &mut self.world,
-            x - reach,
-            x + reach,
-            seed,
-            self.settings.friction,
-        )?;
+        let outline = terrain.outline_from(origin, x - reach, x + reach, seed);
+        self.world.destroy_body(self.ground)?;
+        self.ground = build_ground(&mut self.world, &outline, self.settings.friction)?;
+        self.outline = outline;
+        self.terrain_origin = origin;
         self.settings.terrain = terrain;
         self.settings.seed = seed;
         Ok(())
@@ -498,7 +521,6 @@ impl Sim {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use scenario::height_at;
 
     #[test]
     fn a_push_changes_the_velocity() {
@@ -550,6 +572,89 @@ mod tests {
         sim.throw_ball(DVec2::new(2.0, 1.0), DVec2::new(-5.0, 0.0), 0.1, 2.0)
             .expect("ball");
         assert_eq!(sim.projectiles.len(), balls_before + 1);
+    }
+
+    /// Walks `sim` until its centre of mass is past `x` (m); panics after `limit` seconds.
+    fn walk_past(sim: &mut Sim, x: f64, limit: f64) {
+        while sim.center_of_mass().0.x < x {
+            sim.step().expect("step");
+            assert!(
+                sim.world.time() < limit && sim.fell_at.is_none(),
+                "walked to {x} m"
+            );
+        }
+    }
+
+    /// How far the lower ankle is above the ground under it (m).
+    fn ankle_clearance(sim: &Sim) -> f64 {
+        let ankles = sim.walker.observation().ankles;
+        ankles
+            .iter()
+            .map(|a| a.y - height_at(&sim.outline, a.x))
+            .fold(f64::MAX, f64::min)
+    }
+
+    #[test]
+    fn a_terrain_change_after_30_m_lays_the_feature_ahead_of_the_character() {
+        let mut sim = Sim::new(Settings::default(), 0.0).expect("sim");
+        walk_past(&mut sim, 30.0, 60.0);
+        // First a step up where it walks, then a slope from there: each laid from the ground
+        // under the character.
+        let x = sim.center_of_mass().0.x;
+        sim.set_terrain(
+            Terrain::Step {
+                start: 1.5,
+                height: 0.1,
+            },
+            0,
+        )
+        .expect("step");
+        assert!(
+            height_at(&sim.outline, x).abs() < 1e-12,
+            "flat where it stands"
+        );
+        assert!(
+            (height_at(&sim.outline, x + 1.6) - 0.1).abs() < 1e-12,
+            "the step 1.5 m ahead"
+        );
+        assert!(height_at(&sim.outline, x + 1.4).abs() < 1e-12);
+        walk_past(&mut sim, x + 4.0, 70.0);
+        let x = sim.center_of_mass().0.x;
+        let under = height_at(&sim.outline, x);
+        assert!((under - 0.1).abs() < 1e-12, "on top of the step: {under} m");
+        sim.set_terrain(
+            Terrain::Slope {
+                start: 1.0,
+                angle_deg: -5.0,
+            },
+            0,
+        )
+        .expect("slope");
+        assert!(
+            (height_at(&sim.outline, x) - under).abs() < 1e-12,
+            "the same height under it"
+        );
+        let drop = under - height_at(&sim.outline, x + 3.0);
+        assert!(
+            (drop - 2.0 * 5f64.to_radians().tan()).abs() < 1e-9,
+            "down from 1 m ahead"
+        );
+        // Neither buried nor dropped: the feet stay on the ground as it walks on.
+        for _ in 0..240 {
+            sim.step().expect("step");
+            let c = ankle_clearance(&sim);
+            assert!(c > -0.02 && c < 0.5, "ankle clearance {c} m");
+        }
+        assert!(sim.fell_at.is_none());
+        // Standing up keeps the ground where it was laid.
+        let outline = sim.outline.clone();
+        sim.stand_up().expect("stand up");
+        let x = sim.center_of_mass().0.x;
+        for d in -10..=10 {
+            let at = x + f64::from(d);
+            let (now, before) = (height_at(&sim.outline, at), height_at(&outline, at));
+            assert!((now - before).abs() < 1e-9, "at {at} m: {now} against {before}");
+        }
     }
 
     #[test]

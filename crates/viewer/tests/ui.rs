@@ -296,3 +296,53 @@ fn opening_a_scenario_with_its_own_character_file_uses_that_file() {
     assert_eq!(h.state().sim.walker.biped().character().name, "mine");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// After 30 m of walking, the panel's stairs come up ahead of the character, not buried under
+/// it; opening a scenario afterwards sets every control from the file, its terrain laid from
+/// where the character stands too.
+#[test]
+fn terrain_and_scenarios_are_laid_ahead_of_a_character_that_has_walked_30_m() {
+    let mut h = harness();
+    h.run_steps(2);
+    while h.state().sim.center_of_mass().0.x < 30.0 {
+        h.state_mut().sim.step().expect("step");
+        assert!(h.state().sim.world.time() < 60.0, "walks 30 m");
+    }
+    h.get_by_label("stairs").click();
+    h.run_steps(2);
+    let app = h.state();
+    assert_eq!(app.terrain.kind, TerrainKind::Stairs);
+    let x = app.sim.center_of_mass().0.x;
+    let ground = |dx: f64| scenario::height_at(&app.sim.outline, x + dx);
+    assert!(ground(0.0).abs() < 1e-9, "flat under it: {} m", ground(0.0));
+    assert!(ground(3.0) > 0.1, "stairs ahead: {} m", ground(3.0));
+
+    let dir = std::env::temp_dir().join(format!("viewer-open-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let file = dir.join("slope.toml");
+    std::fs::write(
+        &file,
+        "duration = 5.0\ncharacter = \"biped7\"\ngait = \"rough\"\nseed = 3\n\
+         [terrain]\nkind = \"slope\"\nstart = 2.0\nangle_deg = 7.0\n",
+    )
+    .expect("write");
+    h.state_mut().files.path = file.display().to_string();
+    h.run_steps(1);
+    h.get_by_label("Open scenario").click();
+    h.run_steps(2);
+    let app = h.state();
+    assert_eq!(app.log.error, None);
+    assert_eq!(app.sim.settings.character, "biped7");
+    assert_eq!(app.sim.settings.gait, "rough");
+    assert_eq!(app.terrain.kind, TerrainKind::Slope, "the terrain buttons follow");
+    assert_eq!(app.terrain.slope_deg, 7.0);
+    let character = app.sim.walker.biped().character();
+    assert_eq!(app.push.link, character.push_link, "the pushed body is biped7's");
+    let x = app.sim.center_of_mass().0.x;
+    assert!(x > 29.0, "the character stays where it was: {x} m");
+    let here = scenario::height_at(&app.sim.outline, x);
+    let ahead = scenario::height_at(&app.sim.outline, x + 4.0);
+    assert!(here.abs() < 0.05, "not buried: the ground under it is at {here} m");
+    assert!(ahead > here + 0.05, "the slope 2 m ahead rises: {ahead} m");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -17,16 +17,25 @@ pub struct FilesPanel {
 }
 
 impl FilesPanel {
-    /// The path box and the file buttons.
-    pub fn ui(&mut self, ui: &mut egui::Ui, sim: &mut Sim, recent: &RecentFrames, log: &mut Log) {
+    /// The path box and the file buttons; returns whether a file replaced the simulation's
+    /// settings (so the panels that show them must follow).
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        sim: &mut Sim,
+        recent: &RecentFrames,
+        log: &mut Log,
+    ) -> bool {
         ui.label("Files (path relative to the working folder)");
         ui.text_edit_singleline(&mut self.path);
         let path = PathBuf::from(self.path.trim());
+        let mut loaded = false;
         ui.horizontal_wrapped(|ui| {
             if ui.button("Open scenario").clicked() {
                 let r = Settings::from_scenario_file(&path)
                     .map_err(scenario::Error::from)
                     .and_then(|settings| sim.apply_settings(settings));
+                loaded = r.is_ok();
                 log.result(r);
             }
             if ui.button("Load character").clicked() {
@@ -34,10 +43,14 @@ impl FilesPanel {
                     character: path.display().to_string(),
                     ..sim.settings.clone()
                 };
-                log.result(sim.apply_settings(settings));
+                let r = sim.apply_settings(settings);
+                loaded = r.is_ok();
+                log.result(r);
             }
             if ui.button("Load gait").clicked() {
-                log.result(sim.set_gait(&path.display().to_string()));
+                let r = sim.set_gait(&path.display().to_string());
+                loaded = r.is_ok();
+                log.result(r);
             }
             if ui.button("Save scenario").clicked() {
                 let text = sim.settings.to_scenario_toml(30.0);
@@ -51,6 +64,7 @@ impl FilesPanel {
                 save_gif(&path, sim, recent, log);
             }
         });
+        loaded
     }
 }
 
