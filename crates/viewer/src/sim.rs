@@ -653,7 +653,10 @@ mod tests {
         for d in -10..=10 {
             let at = x + f64::from(d);
             let (now, before) = (height_at(&sim.outline, at), height_at(&outline, at));
-            assert!((now - before).abs() < 1e-9, "at {at} m: {now} against {before}");
+            assert!(
+                (now - before).abs() < 1e-9,
+                "at {at} m: {now} against {before}"
+            );
         }
     }
 

@@ -212,6 +212,81 @@ fn editing_the_gait_table_changes_the_walker() {
     );
 }
 
+/// The gait editor's Revert brings back the built-in gait after edits were applied, choosing
+/// the gait from the menu reloads it too, and an applied edit saved from the panel is a gait
+/// file that a scenario (`biped2d simulate`) runs with.
+#[test]
+fn edited_gaits_revert_reload_and_save_as_files_the_runner_takes() {
+    let builtin = simbicon::Gait::builtin_for("human16", "walk").expect("walk");
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Edit the gait table").click();
+    h.run_steps(2);
+    let edit = |h: &mut Harness<'static, ViewerApp>| {
+        let edited = h
+            .state_mut()
+            .gait_editor
+            .edited
+            .as_mut()
+            .expect("editor open");
+        edited.states[0].com_velocity_gain = 0.77;
+        h.get_by_label("Apply to the walker").click();
+        h.run_steps(2);
+        assert_eq!(
+            h.state().sim.walker.controller().gait().states[0].com_velocity_gain,
+            0.77
+        );
+    };
+    edit(&mut h);
+    h.get_by_label("Revert").click();
+    h.run_steps(2);
+    assert_eq!(
+        *h.state().sim.walker.controller().gait(),
+        builtin,
+        "the walker's gait"
+    );
+    assert_eq!(
+        h.state().gait_editor.edited.as_ref(),
+        Some(&builtin),
+        "the table"
+    );
+
+    edit(&mut h);
+    h.get_by_label("Gait").click();
+    h.run_steps(2);
+    h.get_by_label("walk").click();
+    h.run_steps(2);
+    assert_eq!(
+        *h.state().sim.walker.controller().gait(),
+        builtin,
+        "chosen again: reloaded"
+    );
+    assert_eq!(h.state().gait_editor.edited.as_ref(), Some(&builtin));
+
+    edit(&mut h);
+    let dir = std::env::temp_dir().join(format!("viewer-gait-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let file = dir.join("edited.toml");
+    h.state_mut().files.path = file.display().to_string();
+    h.run_steps(1);
+    h.get_by_label("Save gait").click();
+    h.run_steps(2);
+    assert_eq!(h.state().log.error, None);
+    let text = format!(
+        "duration = 3.0\ncharacter = \"human16\"\ngait = {:?}\n",
+        file.display().to_string()
+    );
+    let s = scenario::Scenario::from_toml("edited_run.toml", &text, &dir).expect("scenario");
+    assert_eq!(s.gait.states[0].com_velocity_gain, 0.77, "the saved edit");
+    let report = scenario::run(&s, scenario::RunOptions::default()).expect("run");
+    assert!(
+        !report.fell && report.distance > 1.0,
+        "walks: {} m",
+        report.distance
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Opening bad files from the panel: each shows an error naming the file and the key, and the
 /// running scene (character, gait, terrain) stays and keeps stepping.
 #[test]
@@ -334,15 +409,25 @@ fn terrain_and_scenarios_are_laid_ahead_of_a_character_that_has_walked_30_m() {
     assert_eq!(app.log.error, None);
     assert_eq!(app.sim.settings.character, "biped7");
     assert_eq!(app.sim.settings.gait, "rough");
-    assert_eq!(app.terrain.kind, TerrainKind::Slope, "the terrain buttons follow");
+    assert_eq!(
+        app.terrain.kind,
+        TerrainKind::Slope,
+        "the terrain buttons follow"
+    );
     assert_eq!(app.terrain.slope_deg, 7.0);
     let character = app.sim.walker.biped().character();
-    assert_eq!(app.push.link, character.push_link, "the pushed body is biped7's");
+    assert_eq!(
+        app.push.link, character.push_link,
+        "the pushed body is biped7's"
+    );
     let x = app.sim.center_of_mass().0.x;
     assert!(x > 29.0, "the character stays where it was: {x} m");
     let here = scenario::height_at(&app.sim.outline, x);
     let ahead = scenario::height_at(&app.sim.outline, x + 4.0);
-    assert!(here.abs() < 0.05, "not buried: the ground under it is at {here} m");
+    assert!(
+        here.abs() < 0.05,
+        "not buried: the ground under it is at {here} m"
+    );
     assert!(ahead > here + 0.05, "the slope 2 m ahead rises: {ahead} m");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -23,8 +23,8 @@ const GAITS: [&str; 7] = [
 pub struct CharacterPanel;
 
 impl CharacterPanel {
-    /// Draws the section; returns whether the character was changed (a new body, so the other
-    /// panels' link choices no longer hold).
+    /// Draws the section; returns whether the character or the gait was loaded anew (so the
+    /// panels that show them must follow).
     pub fn ui(&mut self, ui: &mut egui::Ui, sim: &mut Sim, log: &mut Log) -> bool {
         let mut character = sim.settings.character.clone();
         egui::ComboBox::from_label("Character")
@@ -42,17 +42,21 @@ impl CharacterPanel {
             };
             log.result(sim.apply_settings(settings));
         }
-        let mut gait = sim.settings.gait.clone();
+        // Choosing a gait loads it afresh, the current one too (undoing applied edits).
+        let mut chosen = None;
         egui::ComboBox::from_label("Gait")
-            .selected_text(gait.as_str())
+            .selected_text(sim.settings.gait.as_str())
             .show_ui(ui, |ui| {
-                for g in &GAITS {
-                    ui.selectable_value(&mut gait, (*g).to_string(), *g);
+                for g in GAITS {
+                    if ui.selectable_label(sim.settings.gait == g, g).clicked() {
+                        chosen = Some(g);
+                    }
                 }
             });
-        if gait != sim.settings.gait {
-            log.result(sim.set_gait(&gait));
+        if let Some(g) = chosen {
+            log.result(sim.set_gait(g));
         }
+        let changed = changed || chosen.is_some();
         if sim.walker.controller().gait().takes_speed {
             let mut speed = sim.settings.desired_speed;
             if ui

@@ -113,14 +113,30 @@ impl GaitEditor {
                 },
             );
         }
+        let mut revert = false;
         ui.horizontal(|ui| {
             apply = ui.button("Apply to the walker").clicked();
-            if ui.button("Revert").clicked() {
-                self.edited = Some(sim.walker.controller().gait().clone());
-            }
+            revert = ui
+                .button("Revert")
+                .on_hover_text("Back to the built-in or loaded gait, on the walker too")
+                .clicked();
         });
         if apply && let Some(g) = self.edited.clone() {
             log.result(sim.walker.set_gait(g).map_err(scenario::Error::from));
         }
+        if revert {
+            self.revert(sim, log);
+        }
+    }
+
+    /// Reloads the gait the settings name (built-in or file) onto the walker and into the
+    /// table, whatever was applied since.
+    pub fn revert(&mut self, sim: &mut Sim, log: &mut Log) {
+        let source = sim.settings.gait.clone();
+        let r = sim.set_gait(&source);
+        if r.is_ok() && self.edited.is_some() {
+            self.edited = Some(sim.walker.controller().gait().clone());
+        }
+        log.result(r);
     }
 }

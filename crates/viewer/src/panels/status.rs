@@ -36,7 +36,7 @@ impl StatusPanel {
         ));
         let fb = c.feedback();
         ui.label(format!(
-            "balance: d {:.3} m, v {:.2} m/s, swing hip +{:.3} rad",
+            "balance: d {:.3} m, v {:.2} m/s, swing hip {:+.3} rad",
             fb.distance, fb.velocity, fb.swing_hip_correction
         ));
         if let Some(t) = sim.fell_at {
