@@ -315,17 +315,21 @@ impl ViewerApp {
             let (x, y) = camera.to_screen(p);
             Pos2::new(rect.min.x + x / ppp, rect.min.y + y / ppp)
         };
-        // Mouse: drag bodies, slingshot, zoom, pan.
+        // Mouse: drag bodies, slingshot, zoom, pan. A drag takes what was under the pointer
+        // when the button went down, not where it is once egui sees a drag (a quick flick from
+        // a foot would grab the shin, or nothing).
+        let press = ui.ctx().input(|i| i.pointer.press_origin());
         if let Some(pos) = response.interact_pointer_pos() {
             let world = to_world(pos);
+            let pressed_at = press.map_or(world, to_world);
             if response.drag_started_by(PointerButton::Primary) {
-                self.sim.begin_drag(world);
+                self.sim.begin_drag(pressed_at);
             }
             if response.dragged_by(PointerButton::Primary) {
                 self.sim.drag_to(world);
             }
             if response.drag_started_by(PointerButton::Secondary) {
-                self.sling = Some(world);
+                self.sling = Some(pressed_at);
             }
             if response.dragged_by(PointerButton::Middle) {
                 let d = response.drag_delta();

@@ -147,6 +147,43 @@ fn dragging_the_head_on_the_canvas_moves_it() {
     assert!(moved.x > 0.1, "head moved {moved:?}");
 }
 
+/// A quick flick from a foot grabs the foot: the drag takes the body under the press, not the
+/// one under the pointer once the drag is recognised.
+#[test]
+fn a_quick_flick_from_a_foot_drags_the_foot() {
+    let mut h = harness();
+    h.run_steps(30);
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    let biped = h.state().sim.walker.biped();
+    let foot = biped.body("right_foot").expect("foot");
+    let at = h.state().sim.world.body_center(foot).expect("foot");
+    let pos = h.state().screen_position(at).expect("on screen");
+    // Far enough in one frame that the pointer has left the foot when egui sees the drag.
+    let flick = pos + egui::Vec2::new(0.0, -60.0);
+    let under_flick = h
+        .state()
+        .sim
+        .body_at(h.state().sim.world.body_center(foot).expect("foot") + glam::DVec2::new(0.0, 0.0));
+    assert_eq!(under_flick, Some(foot), "the press point is on the foot");
+    h.drag_at(pos);
+    h.hover_at(flick);
+    h.run_steps(1);
+    h.hover_at(flick + egui::Vec2::new(0.0, -20.0));
+    h.run_steps(1);
+    let drag = h.state().sim.drag.expect("a drag");
+    let (_, grabbed) = h.state().sim.world.joint_bodies(drag).expect("drag joint");
+    let name = |b| {
+        let biped = h.state().sim.walker.biped();
+        let i = biped.bodies().iter().position(|x| *x == b);
+        i.map(|i| biped.character().links[i].name.clone())
+    };
+    assert_eq!(grabbed, foot, "grabbed {:?}", name(grabbed));
+    h.drop_at(flick);
+    h.run_steps(2);
+    assert!(h.state().sim.drag.is_none());
+}
+
 #[test]
 fn ghost_limbs_gif_export_and_files() {
     let mut h = harness();
