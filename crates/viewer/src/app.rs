@@ -236,22 +236,25 @@ impl ViewerApp {
         }
         let links = &self.sim.walker.biped().character().links;
         let color = |i: usize| render::limb_color(&links[i].name, 1.0);
-        draw_items(pixmap, &ghosts, &camera, &palette);
+        let mut items = ghosts;
         if let Ok(mut snap) =
             snapshot_bodies(&self.sim.world, self.sim.walker.biped().bodies(), color)
         {
             let far = render::Color::from_rgba8(52, 101, 164, 255);
             snap.items
                 .sort_by_key(|it| if it.color == far { 0 } else { 1 });
-            if let Ok(extra) = snapshot_bodies(&self.sim.world, &self.sim.projectiles, |_| {
-                render::Color::from_rgba8(200, 60, 60, 255)
-            }) {
-                snap.items.extend(extra.items);
-            }
-            draw_items(pixmap, &snap.items, &camera, &palette);
-            self.recent.record(self.sim.world.time(), com, snap.items);
+            items.extend(snap.items);
         }
-        self.overlays.draw(pixmap, &camera, &self.sim);
+        if let Ok(extra) = snapshot_bodies(&self.sim.world, &self.sim.projectiles, |_| {
+            render::Color::from_rgba8(200, 60, 60, 255)
+        }) {
+            items.extend(extra.items);
+        }
+        draw_items(pixmap, &items, &camera, &palette);
+        let overlays = self.overlays.frame(&self.sim);
+        overlays.draw(pixmap, &camera);
+        self.recent
+            .record(self.sim.world.time(), com, items, overlays);
         self.camera = Some(camera);
         self.pixmap.as_ref()
     }
@@ -364,6 +367,7 @@ impl ViewerApp {
             }
         }
         let painter = ui.painter_at(rect);
+        self.overlays.key(&painter, rect);
         // Slingshot band.
         if let (Some(start), Some(pos)) = (self.sling, response.interact_pointer_pos()) {
             painter.line_segment(

@@ -21,8 +21,8 @@ pub use app::ViewerApp;
 /// The egui version the viewer is built with, for tests and embedders.
 pub use eframe::egui;
 pub use panels::{
-    CharacterPanel, FilesPanel, GaitEditor, Log, Overlays, Plots, PushPanel, RunPanel, StatusPanel,
-    TerrainKind, TerrainPanel, ThrowPanel,
+    CharacterPanel, FilesPanel, GaitEditor, Log, OverlayFrame, Overlays, Plots, PushPanel,
+    RunPanel, StatusPanel, TerrainKind, TerrainPanel, ThrowPanel,
 };
 pub use recent::{GIF_SECONDS, RecentFrames};
 pub use sim::{ActivePush, HISTORY_SECONDS, HistoryPoint, Settings, Sim};

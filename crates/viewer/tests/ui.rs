@@ -193,8 +193,19 @@ fn ghost_limbs_gif_export_and_files() {
     let links = h.state().sim.walker.biped().character().links.len();
     assert_eq!(ghosts.len(), links - 1);
     h.get_by_label("Joint targets (ghost limbs)").click();
+    h.get_by_label("Contact points").click();
     h.run_steps(2);
     assert!(h.state().overlays.show_targets);
+    // The canvas's colour key names what is shown.
+    let key: Vec<&str> = h
+        .state()
+        .overlays
+        .key_entries()
+        .iter()
+        .map(|e| e.1)
+        .collect();
+    assert!(key.iter().any(|t| t.contains("servo targets")), "{key:?}");
+    assert!(key.iter().any(|t| t.contains("contact")), "{key:?}");
 
     let dir = std::env::temp_dir().join(format!("viewer-files-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");

@@ -4,7 +4,7 @@
 mod character;
 mod files;
 mod gait_editor;
-mod overlays;
+pub(crate) mod overlays;
 mod plots;
 mod push;
 mod run;
@@ -15,7 +15,7 @@ mod throw;
 pub use character::CharacterPanel;
 pub use files::FilesPanel;
 pub use gait_editor::GaitEditor;
-pub use overlays::Overlays;
+pub use overlays::{OverlayFrame, Overlays};
 pub use plots::Plots;
 pub use push::PushPanel;
 pub use run::RunPanel;
