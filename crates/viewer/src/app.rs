@@ -8,12 +8,17 @@ use glam::DVec2;
 use render::{Camera, Palette, Pixmap, draw_ground, draw_items, snapshot_bodies};
 
 use crate::panels::{
-    CharacterPanel, FilesPanel, GaitEditor, Log, Overlays, Plots, PushPanel, RunPanel, StatusPanel,
+    CharacterPanel, FilesPanel, GaitEditor, Log, Overlays, Plots, PushPanel, RunPanel, StatusBar,
     TerrainPanel, ThrowPanel,
 };
 use crate::recent::RecentFrames;
 use crate::sim::Sim;
 use crate::view::{View, slingshot_velocity};
+
+/// Width of the control panel (points).
+pub const PANEL_WIDTH: f32 = 280.0;
+/// Height of the status bar (points).
+pub const STATUS_BAR_HEIGHT: f32 = 26.0;
 
 /// The viewer: the simulation, the camera, and the panel's sections.
 pub struct ViewerApp {
@@ -39,8 +44,8 @@ pub struct ViewerApp {
     pub files: FilesPanel,
     /// What is drawn over the scene.
     pub overlays: Overlays,
-    /// The status lines.
-    pub status: StatusPanel,
+    /// The status bar.
+    pub status: StatusBar,
     /// The plots.
     pub plots: Plots,
     recent: RecentFrames,
@@ -70,7 +75,7 @@ impl ViewerApp {
             gait_editor: GaitEditor::default(),
             files: FilesPanel::default(),
             overlays: Overlays::default(),
-            status: StatusPanel,
+            status: StatusBar::default(),
             plots: Plots,
             recent: RecentFrames::default(),
             pixmap: None,
@@ -104,20 +109,35 @@ impl ViewerApp {
     pub fn ui(&mut self, ui: &mut egui::Ui, dt: f64) {
         let ctx = ui.ctx().clone();
         self.keys(&ctx);
+        let mut simulated = 0.0;
         if !self.run.paused {
-            let r = self.sim.advance(dt, self.run.rate).map(|_| ());
-            self.log.result(r);
+            match self.sim.advance(dt, self.run.rate) {
+                Ok(steps) => simulated = steps as f64 * self.sim.settings.time_step,
+                Err(e) => self.log.error = Some(e.to_string()),
+            }
         }
+        self.status.measure(dt, simulated);
+        self.log.tick(dt);
+        // The status bar first, so that it spans the window's whole width at the bottom; the
+        // panel at a fixed width, scrolling inside itself (a wide gait table too).
+        egui::Panel::bottom("status")
+            .resizable(false)
+            .exact_size(STATUS_BAR_HEIGHT)
+            .show(ui, |ui| self.status.ui(ui, &mut self.sim, &mut self.log));
         egui::Panel::left("controls")
             .resizable(false)
-            .default_size(280.0)
+            .exact_size(PANEL_WIDTH)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.panel(ui));
+                egui::ScrollArea::both()
+                    .auto_shrink([false, false])
+                    .show(ui, |ui| self.panel(ui));
             });
+        // The plots take at most about a third of a small window's height.
+        let plots = (ui.available_height() * 0.3).clamp(130.0, 210.0);
         egui::Panel::bottom("plots")
             .resizable(true)
-            .min_size(190.0)
-            .default_size(210.0)
+            .min_size(130.0)
+            .default_size(plots)
             .show(ui, |ui| self.plots.ui(ui, &mut self.sim));
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
@@ -175,7 +195,6 @@ impl ViewerApp {
     /// The control panel: the sections in order.
     fn panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("biped2d");
-        self.log.ui(ui);
         ui.separator();
         self.run
             .ui(ui, &mut self.sim, &mut self.view, &mut self.log);
@@ -203,7 +222,7 @@ impl ViewerApp {
             self.screenshot();
         }
         ui.separator();
-        self.status.ui(ui, &self.sim);
+        self.status.details(ui, &self.sim);
         ui.separator();
         ui.label("Keys: Space pause, S step (paused), Left/Right push, R reset, F follow. Mouse: left-drag any body, right-drag to throw, wheel to zoom, middle-drag to pan.");
     }
@@ -275,7 +294,7 @@ impl ViewerApp {
         self.screenshots += 1;
         let name = format!("biped2d-screenshot-{}.png", self.screenshots);
         match p.save_png(&name) {
-            Ok(()) => self.log.message = Some(format!("saved {name}")),
+            Ok(()) => self.log.say(format!("saved {name}")),
             Err(e) => self.log.error = Some(format!("cannot save {name}: {e}")),
         }
     }

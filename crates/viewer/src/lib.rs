@@ -17,12 +17,12 @@ mod view;
 
 use std::path::Path;
 
-pub use app::ViewerApp;
+pub use app::{PANEL_WIDTH, STATUS_BAR_HEIGHT, ViewerApp};
 /// The egui version the viewer is built with, for tests and embedders.
 pub use eframe::egui;
 pub use panels::{
     CharacterPanel, FilesPanel, GaitEditor, Log, OverlayFrame, Overlays, Plots, PushPanel,
-    RunPanel, StatusPanel, TerrainKind, TerrainPanel, ThrowPanel,
+    RunPanel, StatusBar, TOAST_SECONDS, TerrainKind, TerrainPanel, ThrowPanel,
 };
 pub use recent::{GIF_SECONDS, RecentFrames};
 pub use sim::{ActivePush, HISTORY_SECONDS, HistoryPoint, Settings, Sim};

@@ -317,6 +317,17 @@ fn edited_gaits_revert_reload_and_save_as_files_the_runner_takes() {
     let file = dir.join("edited.toml");
     h.state_mut().files.path = file.display().to_string();
     h.run_steps(1);
+    // (The open editor makes the panel long: scroll it until the button is clear of the
+    // status bar, as a user would, and let the scrolling settle.)
+    for _ in 0..20 {
+        let button = h.get_by_label("Save gait").rect();
+        if button.max.y < 800.0 - viewer::STATUS_BAR_HEIGHT {
+            break;
+        }
+        h.get_by_label("Save gait").scroll_down();
+        h.run_steps(2);
+    }
+    h.run_steps(30);
     h.get_by_label("Save gait").click();
     h.run_steps(2);
     assert_eq!(h.state().log.error, None);
@@ -478,4 +489,97 @@ fn terrain_and_scenarios_are_laid_ahead_of_a_character_that_has_walked_30_m() {
     );
     assert!(ahead > here + 0.05, "the slope 2 m ahead rises: {ahead} m");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Messages and errors show in the status bar, where they move no widget: every panel button
+/// stays where it was while a message comes and goes, and an error shows and is dismissed.
+#[test]
+fn a_toast_leaves_every_widget_where_it_was() {
+    let mut h = harness();
+    h.run_steps(5);
+    let labels = [
+        "Pause",
+        "Reset",
+        "Push back",
+        "slope",
+        "Open scenario",
+        "Save gait",
+    ];
+    let rects = |h: &Harness<'static, ViewerApp>| -> Vec<egui::Rect> {
+        labels.iter().map(|l| h.get_by_label(l).rect()).collect()
+    };
+    let before = rects(&h);
+    h.state_mut()
+        .log
+        .say("saved the scenario to walk.toml".to_string());
+    h.run_steps(3);
+    assert!(
+        h.query_by_label_contains("saved the scenario").is_some(),
+        "the toast shows"
+    );
+    assert_eq!(rects(&h), before, "no widget moved for the message");
+    h.state_mut().log.message_age = viewer::TOAST_SECONDS - 0.05;
+    h.run_steps(6);
+    assert!(
+        h.query_by_label_contains("saved the scenario").is_none(),
+        "and goes"
+    );
+    h.state_mut().log.error = Some("walk.toml: links[2].mass: must be > 0 kg".to_string());
+    h.run_steps(3);
+    assert!(
+        h.query_by_label_contains("links[2].mass").is_some(),
+        "the error shows"
+    );
+    assert_eq!(rects(&h), before, "no widget moved for the error");
+    h.get_by_label("Dismiss").click();
+    h.run_steps(2);
+    assert_eq!(h.state().log.error, None);
+    assert_eq!(rects(&h), before);
+}
+
+/// At 1024 x 640 the status bar is on screen with the figures and, after a fall, its "Stand
+/// up" button; the panel keeps its width when the gait editor opens.
+#[test]
+fn the_layout_holds_at_1024_by_640() {
+    let sim = Sim::new(Settings::default(), 0.0).expect("sim");
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(1024.0, 640.0))
+        .build_ui_state(
+            |ui, app: &mut ViewerApp| app.ui(ui, DT),
+            ViewerApp::new(sim),
+        );
+    h.run_steps(30);
+    let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1024.0, 640.0));
+    let figures = h.get_by_label_contains("steps").rect();
+    assert!(screen.contains_rect(figures), "the figures at {figures:?}");
+    let status = h.get_by_label_contains("real time").rect();
+    assert!(
+        status.max.y <= 640.0 && status.min.y >= 640.0 - 30.0,
+        "at the bottom: {status:?}"
+    );
+    // A fall: the message and its button in the bar.
+    h.state_mut().sim.fell_at = Some(0.4);
+    h.run_steps(2);
+    let fell = h.get_by_label_contains("fell at").rect();
+    assert!(screen.contains_rect(fell), "the fall message at {fell:?}");
+    let buttons: Vec<egui::Rect> = h.query_all_by_label("Stand up").map(|n| n.rect()).collect();
+    assert!(
+        buttons
+            .iter()
+            .any(|b| screen.contains_rect(*b) && b.min.y > 600.0),
+        "Stand up in the status bar: {buttons:?}"
+    );
+    // The gait editor's table does not widen the panel: the canvas stays where it was.
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    let point = h.state().sim.center_of_mass().0;
+    let at = h.state().screen_position(point).expect("on screen");
+    h.get_by_label("Edit the gait table").click();
+    h.run_steps(3);
+    assert_eq!(
+        h.state().screen_position(point),
+        Some(at),
+        "the canvas did not move"
+    );
+    assert!(h.get_by_label("Open scenario").rect().max.x <= viewer::PANEL_WIDTH);
 }

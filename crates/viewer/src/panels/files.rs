@@ -76,7 +76,7 @@ fn save_gif(path: &Path, sim: &Sim, recent: &RecentFrames, log: &mut Log) {
         path.to_path_buf()
     };
     match recent.save_gif(&target, &sim.world) {
-        Ok(n) => log.message = Some(format!("saved {} ({n} frames)", target.display())),
+        Ok(n) => log.say(format!("saved {} ({n} frames)", target.display())),
         Err(e) => log.error = Some(e),
     }
 }

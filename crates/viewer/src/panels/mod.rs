@@ -19,20 +19,23 @@ pub use overlays::{OverlayFrame, Overlays};
 pub use plots::Plots;
 pub use push::PushPanel;
 pub use run::RunPanel;
-pub use status::StatusPanel;
+pub use status::StatusBar;
 pub use terrain::{TerrainKind, TerrainPanel};
 pub use throw::ThrowPanel;
 
-use eframe::egui::{self, Color32};
-
-/// The panel's error and message lines.
+/// The error and the messages, shown in the status bar.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Log {
     /// The last error, shown until dismissed.
     pub error: Option<String>,
-    /// The last message (saved files, ...).
+    /// The last message (saved files, ...), shown for [`TOAST_SECONDS`].
     pub message: Option<String>,
+    /// How long the message has been shown (s of real time).
+    pub message_age: f64,
 }
+
+/// How long a message stays in the status bar (s).
+pub const TOAST_SECONDS: f64 = 6.0;
 
 impl Log {
     /// Keeps the error of `r`, if any.
@@ -42,24 +45,30 @@ impl Log {
         }
     }
 
+    /// Shows `message` from now on, for [`TOAST_SECONDS`].
+    pub fn say(&mut self, message: String) {
+        self.message = Some(message);
+        self.message_age = 0.0;
+    }
+
     /// The outcome of writing `what` to `path`.
     pub fn wrote(&mut self, r: std::io::Result<()>, what: &str, path: &std::path::Path) {
         match r {
-            Ok(()) => self.message = Some(format!("saved {what} to {}", path.display())),
+            Ok(()) => self.say(format!("saved {what} to {}", path.display())),
             Err(e) => self.error = Some(format!("cannot write {}: {e}", path.display())),
         }
     }
 
-    /// The error (with a button that dismisses it) and the message.
-    pub fn ui(&mut self, ui: &mut egui::Ui) {
-        if let Some(e) = self.error.clone() {
-            ui.colored_label(Color32::from_rgb(190, 40, 40), format!("Error: {e}"));
-            if ui.button("Dismiss").clicked() {
-                self.error = None;
-            }
-        }
-        if let Some(m) = &self.message {
-            ui.label(m.as_str());
-        }
+    /// Ages the message by a frame of `dt` seconds.
+    pub fn tick(&mut self, dt: f64) {
+        self.message_age += dt;
+    }
+
+    /// The message, while it is fresh.
+    #[must_use]
+    pub fn toast(&self) -> Option<&str> {
+        self.message
+            .as_deref()
+            .filter(|_| self.message_age < TOAST_SECONDS)
     }
 }
