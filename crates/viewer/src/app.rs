@@ -5,7 +5,9 @@ use eframe::egui::{
     self, Color32, Key, PointerButton, Pos2, Rect, Sense, Stroke, TextureHandle, TextureOptions,
 };
 use glam::DVec2;
-use render::{Camera, Palette, Pixmap, draw_ground, draw_items, snapshot_bodies};
+use render::{
+    Camera, Palette, Pixmap, draw_distance_marks, draw_ground, draw_items, snapshot_bodies,
+};
 
 use crate::panels::{
     CharacterPanel, FilesPanel, GaitEditor, Log, Overlays, Plots, PushPanel, RunPanel, StatusBar,
@@ -14,6 +16,9 @@ use crate::panels::{
 use crate::recent::RecentFrames;
 use crate::sim::Sim;
 use crate::view::{View, slingshot_velocity};
+
+/// Metres between numbered distance marks on the ground.
+pub const LABEL_EVERY: u32 = 5;
 
 /// Width of the control panel (points).
 pub const PANEL_WIDTH: f32 = 280.0;
@@ -249,8 +254,11 @@ impl ViewerApp {
             Vec::new()
         };
         let pixmap = self.pixmap.as_mut()?;
-        let palette = Palette::default();
-        if let Err(e) = draw_ground(pixmap, &self.sim.world, &camera, &palette) {
+        let palette = Palette::with_hills();
+        let ground = draw_ground(pixmap, &self.sim.world, &camera, &palette).and_then(|()| {
+            draw_distance_marks(pixmap, &self.sim.world, &camera, &palette, LABEL_EVERY)
+        });
+        if let Err(e) = ground {
             self.log.error = Some(e.to_string());
         }
         let links = &self.sim.walker.biped().character().links;

@@ -37,8 +37,9 @@ impl Frame {
             width: pixmap.width(),
             height: pixmap.height(),
         };
-        let palette = Palette::default();
+        let palette = Palette::with_hills();
         draw_ground(pixmap, world, &camera, &palette)?;
+        render::draw_distance_marks(pixmap, world, &camera, &palette, crate::app::LABEL_EVERY)?;
         draw_items(pixmap, &self.items, &camera, &palette);
         self.overlays.draw(pixmap, &camera);
         Ok(())
