@@ -22,6 +22,8 @@ pub const LABEL_EVERY: u32 = 5;
 
 /// Width of the control panel (points).
 pub const PANEL_WIDTH: f32 = 280.0;
+/// Height of the plots at the start (points).
+pub const PLOTS_HEIGHT: f32 = 230.0;
 /// Height of the status bar (points).
 pub const STATUS_BAR_HEIGHT: f32 = 26.0;
 
@@ -137,12 +139,13 @@ impl ViewerApp {
                     .auto_shrink([false, false])
                     .show(ui, |ui| self.panel(ui));
             });
-        // The plots take at most about a third of a small window's height.
-        let plots = (ui.available_height() * 0.3).clamp(130.0, 210.0);
+        // The plots take at most two fifths of a small window's height.
+        let most = (ctx.content_rect().height() * 0.4).max(PLOTS_HEIGHT);
         egui::Panel::bottom("plots")
             .resizable(true)
-            .min_size(130.0)
-            .default_size(plots)
+            .min_size(PLOTS_HEIGHT - 60.0)
+            .max_size(most)
+            .default_size(PLOTS_HEIGHT)
             .show(ui, |ui| self.plots.ui(ui, &mut self.sim));
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)

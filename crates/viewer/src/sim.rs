@@ -143,6 +143,8 @@ pub struct HistoryPoint {
     pub t: f64,
     /// Forward speed of the centre of mass (m/s).
     pub speed: f64,
+    /// The commanded forward speed (m/s); NaN while the gait takes none.
+    pub commanded: f64,
     /// The watched joint's angle (rad).
     pub angle: f64,
     /// The watched joint's servo target (rad), when it has one.
@@ -178,7 +180,8 @@ pub struct Sim {
     pub start_x: f64,
     /// When it fell (s), if it did.
     pub fell_at: Option<f64>,
-    /// Index of the joint whose angle, target and torque are plotted.
+    /// Index of the joint whose angle, target and torque are plotted (change it with
+    /// [`Sim::watch_joint`], which clears the history).
     pub watched_joint: usize,
     /// The last 10 s, one point per step.
     pub history: VecDeque<HistoryPoint>,
@@ -294,6 +297,15 @@ impl Sim {
         self.walker.set_gait(g)?;
         self.settings.gait = gait.to_string();
         Ok(())
+    }
+
+    /// Plots joint `joint` from now on; the history starts again, so that no line joins two
+    /// joints' values.
+    pub fn watch_joint(&mut self, joint: usize) {
+        if joint != self.watched_joint {
+            self.watched_joint = joint;
+            self.history.clear();
+        }
     }
 
     /// Sets the desired speed (m/s); returns whether the gait takes one.
@@ -488,9 +500,16 @@ impl Sim {
             .get(self.watched_joint)
             .copied()
             .unwrap_or(0.0);
+        let c = self.walker.controller();
+        let commanded = if c.gait().takes_speed {
+            c.desired_speed()
+        } else {
+            f64::NAN
+        };
         self.history.push_back(HistoryPoint {
             t: self.world.time(),
             speed: v.x,
+            commanded,
             angle,
             target,
             torque,
@@ -658,6 +677,29 @@ mod tests {
                 "at {at} m: {now} against {before}"
             );
         }
+    }
+
+    #[test]
+    fn the_history_keeps_the_commanded_speed_and_restarts_for_another_joint() {
+        let settings = Settings {
+            gait: "in_place".to_string(),
+            ..Settings::default()
+        };
+        let mut sim = Sim::new(settings, 0.0).expect("sim");
+        assert!(sim.set_desired_speed(0.8), "in_place takes a speed");
+        for _ in 0..60 {
+            sim.step().expect("step");
+        }
+        assert!(sim.history.iter().all(|h| h.commanded == 0.8));
+        let knee = sim.walker.biped().character().joints.len() - 2;
+        sim.watch_joint(knee);
+        assert!(sim.history.is_empty(), "no line joins two joints' values");
+        sim.step().expect("step");
+        assert_eq!(sim.history.len(), 1);
+        // A gait that takes no speed plots no command.
+        sim.set_gait("walk").expect("walk");
+        sim.step().expect("step");
+        assert!(sim.history.back().is_some_and(|h| h.commanded.is_nan()));
     }
 
     #[test]
