@@ -139,7 +139,7 @@ impl ViewerApp {
                     .auto_shrink([false, false])
                     .show(ui, |ui| self.panel(ui));
             });
-        // The plots take at most two fifths of a small window's height.
+        // The plots start PLOTS_HEIGHT high; dragged, they take at most two fifths of the window.
         let most = (ctx.content_rect().height() * 0.4).max(PLOTS_HEIGHT);
         egui::Panel::bottom("plots")
             .resizable(true)
