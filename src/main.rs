@@ -25,6 +25,7 @@ macro_rules! say {
     }};
 }
 
+mod progress;
 mod render_cmd;
 use physics2d::{World, WorldDef, samples};
 use simbicon::{Character, ControlMode, Event, Gait, SpawnOptions, Walker};
@@ -325,7 +326,9 @@ fn pushmap(
         )));
     }
     let s = load(path)?;
-    let map = scenario::push_map(&s, &options)?;
+    let bar = progress::Bar::new("push map", "runs");
+    let map = scenario::push_map_with_progress(&s, &options, &|done, total| bar.set(done, total))?;
+    bar.finish();
     say!("{}", map.table().trim_end());
     if let Some(out) = out {
         write_outputs(out, &map, || pushmap_chart(&map))?;
@@ -341,7 +344,11 @@ fn sweep(
     step: f64,
     out: Option<&Path>,
 ) -> Result<(), Failure> {
-    let result = scenario::sweep(path, param, from, to, step)?;
+    let bar = progress::Bar::new("sweep", "runs");
+    let result = scenario::sweep_with_progress(path, param, (from, to, step), &|done, total| {
+        bar.set(done, total)
+    })?;
+    bar.finish();
     say!("{}", result.table().trim_end());
     if let Some(out) = out {
         let points: Vec<(f64, f64, bool)> = result

@@ -126,6 +126,8 @@ fn animation(s: &Scenario, out: &Path, width: u32) -> Result<(), Failure> {
     let fps = 20.0;
     let mut next = 0.0;
     let mut count = 0;
+    let frames = (s.duration * fps).ceil() as usize + 1;
+    let bar = crate::progress::Bar::new("GIF", "frames");
     let mut pixmap =
         Pixmap::new(width, height).ok_or_else(|| Failure::Invalid("bad image size".into()))?;
     run_observed(
@@ -152,9 +154,11 @@ fn animation(s: &Scenario, out: &Path, width: u32) -> Result<(), Failure> {
             gif.add(&pixmap, 1.0 / fps)
                 .map_err(|e| scenario::Error::Output(format!("{}: {e}", out.display())))?;
             count += 1;
+            bar.set(count.min(frames), frames);
             Ok(())
         },
     )?;
+    bar.finish();
     gif.finish()
         .map_err(|e| Failure::Other(format!("{}: {e}", out.display())))?;
     say!(

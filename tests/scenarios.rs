@@ -284,6 +284,15 @@ fn sweep_and_pushmap_commands_report() {
         serde_json::from_str(&std::fs::read_to_string(&json).expect("json written")).expect("json");
     assert_eq!(v["points"].as_array().map(Vec::len), Some(3));
     assert_eq!(v["points"][2]["value"].as_f64(), Some(4.0));
+    assert!(!err.contains("sweep ["), "piped, no progress bar: {err:?}");
+    // The library reports each run to a progress callback.
+    let reports = std::sync::Mutex::new(Vec::new());
+    let record = |done: usize, total: usize| reports.lock().expect("lock").push((done, total));
+    scenario::sweep_with_progress(&p, "terrain.angle_deg", (-4.0, 4.0, 4.0), &record)
+        .expect("sweep");
+    let mut reports = reports.into_inner().expect("reports");
+    reports.sort_unstable();
+    assert_eq!(reports, [(1, 3), (2, 3), (3, 3)]);
 
     let (code, _, err) = biped2d(&[
         "sweep",
@@ -318,6 +327,10 @@ fn sweep_and_pushmap_commands_report() {
     assert!(
         out.contains("forwards") && out.contains("backwards"),
         "{out}"
+    );
+    assert!(
+        !err.contains("push map ["),
+        "piped, no progress bar: {err:?}"
     );
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&map).expect("json written")).expect("json");

@@ -31,11 +31,15 @@ mod terrain;
 
 pub use error::Error;
 pub use file::{Ball, Command, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, Push, Scenario};
-pub use pushmap::{Cell, PushMap, PushMapOptions, push_map};
+pub use pushmap::{Cell, PushMap, PushMapOptions, push_map, push_map_with_progress};
 pub use run::{Report, RunOptions, Sample, run, run_observed};
 pub use stage::{Stage, StageDef};
-pub use sweep::{Sweep, SweepPoint, set_key, sweep};
+pub use sweep::{Sweep, SweepPoint, set_key, sweep, sweep_with_progress};
 pub use terrain::{Rng, Terrain, build_ground, height_at};
+
+/// A progress report of many runs: called with (runs done, runs in all) after each, from any
+/// of the threads that run them.
+pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
 
 /// How far the generated terrain reaches each side of the start (m) for a run of `duration` (s).
 #[must_use]

@@ -1,13 +1,15 @@
 //! Push maps: the largest horizontal push a walker survives, per push duration, moment in the
 //! step and direction.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use rayon::prelude::*;
 use serde::Serialize;
 use simbicon::EndCondition;
 
-use crate::Error;
 use crate::file::{Push, Scenario};
 use crate::run::{RunOptions, run};
+use crate::{Error, Progress};
 
 /// How to sweep.
 #[derive(Clone, Debug, PartialEq)]
@@ -76,6 +78,15 @@ pub struct PushMap {
 /// Sweeps every cell's force from `force_step` to `max_force` (survival is not monotone, so
 /// every force is tried), in parallel over all cores.
 pub fn push_map(base: &Scenario, options: &PushMapOptions) -> Result<PushMap, Error> {
+    push_map_with_progress(base, options, &|_, _| {})
+}
+
+/// [`push_map`], calling `progress(done, total)` after each of its runs (from any thread).
+pub fn push_map_with_progress(
+    base: &Scenario,
+    options: &PushMapOptions,
+    progress: Progress<'_>,
+) -> Result<PushMap, Error> {
     let start = std::time::Instant::now();
     let state_time = match base.gait.states[0].end {
         EndCondition::Time(d) | EndCondition::TimeOrContact(d) => d,
@@ -96,6 +107,8 @@ pub fn push_map(base: &Scenario, options: &PushMapOptions) -> Result<PushMap, Er
         }
     }
     let delay_of = |phase: usize| state_time * phase as f64 / options.phases as f64;
+    let done = AtomicUsize::new(0);
+    let total = jobs.len();
     let results: Vec<bool> = jobs
         .par_iter()
         .map(|&(duration, phase, direction, force)| {
@@ -119,6 +132,7 @@ pub fn push_map(base: &Scenario, options: &PushMapOptions) -> Result<PushMap, Er
                     no_samples: true,
                 },
             )?;
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
             Ok(!report.fell)
         })
         .collect::<Result<Vec<bool>, Error>>()?;

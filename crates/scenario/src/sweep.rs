@@ -1,14 +1,15 @@
 //! Sweeps: the same scenario for each value of one key.
 
 use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use datafile::LoadError;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::Error;
 use crate::file::Scenario;
 use crate::run::{RunOptions, run};
+use crate::{Error, Progress};
 
 /// One value of the sweep.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -80,6 +81,17 @@ pub fn set_key(table: &mut toml::Table, key: &str, value: f64) -> Result<(), Str
 
 /// Runs `file` once per value in `from..=to` by `step`, in parallel.
 pub fn sweep(file: &Path, param: &str, from: f64, to: f64, step: f64) -> Result<Sweep, Error> {
+    sweep_with_progress(file, param, (from, to, step), &|_, _| {})
+}
+
+/// [`sweep`] over `(from, to, step)`, calling `progress(done, total)` after each run (from any
+/// thread).
+pub fn sweep_with_progress(
+    file: &Path,
+    param: &str,
+    (from, to, step): (f64, f64, f64),
+    progress: Progress<'_>,
+) -> Result<Sweep, Error> {
     let start = std::time::Instant::now();
     let name = file.display().to_string();
     if !(step.is_finite() && step > 0.0 && from.is_finite() && to.is_finite() && from <= to) {
@@ -103,6 +115,8 @@ pub fn sweep(file: &Path, param: &str, from: f64, to: f64, step: f64) -> Result<
             Scenario::from_table(&name, t, &base)
         })
         .collect::<Result<Vec<_>, LoadError>>()?;
+    let done = AtomicUsize::new(0);
+    let total = scenarios.len();
     let points = scenarios
         .par_iter()
         .zip(values.par_iter())
@@ -114,6 +128,7 @@ pub fn sweep(file: &Path, param: &str, from: f64, to: f64, step: f64) -> Result<
                     no_samples: true,
                 },
             )?;
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
             Ok(SweepPoint {
                 value,
                 fell: r.fell,
