@@ -47,6 +47,13 @@ enum Command {
     View {
         /// A scenario file.
         scenario: Option<PathBuf>,
+        /// Save the whole window as this PNG after `--after` seconds of simulated time, and
+        /// close.
+        #[arg(long)]
+        screenshot: Option<PathBuf>,
+        /// Simulated seconds before the screenshot.
+        #[arg(long, default_value_t = 1.0)]
+        after: f64,
     },
     /// Walk each built-in character for 10 s headless and print the figures.
     Demo,
@@ -117,8 +124,12 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => view(None),
-        Some(Command::View { scenario }) => view(scenario.as_deref()),
+        None => view(None, None, 0.0),
+        Some(Command::View {
+            scenario,
+            screenshot,
+            after,
+        }) => view(scenario.as_deref(), screenshot, after),
         Some(Command::Demo) => demo_all(),
         Some(Command::Simulate { scenario, json }) => simulate(&scenario, json),
         Some(Command::Render {
@@ -415,11 +426,28 @@ fn pushmap_chart(map: &scenario::PushMap) -> Option<render::Pixmap> {
     render::bar_chart(&title, "N", &["FORWARDS", "BACKWARDS"], &panels, 1200)
 }
 
-fn view(scenario: Option<&Path>) -> Result<(), Failure> {
+fn view(scenario: Option<&Path>, screenshot: Option<PathBuf>, after: f64) -> Result<(), Failure> {
     if let Some(p) = scenario {
         load(p)?;
     }
-    viewer::run(scenario).map_err(Failure::Other)
+    let screenshot = match screenshot {
+        None => None,
+        Some(path) => {
+            if !(after.is_finite() && after >= 0.0) {
+                return Err(Failure::Invalid(format!(
+                    "--after must be seconds >= 0, got {after}"
+                )));
+            }
+            if path.extension().is_none_or(|e| e != "png") {
+                return Err(Failure::Invalid(format!(
+                    "{}: --screenshot must end in .png",
+                    path.display()
+                )));
+            }
+            Some(viewer::Screenshot { path, after })
+        }
+    };
+    viewer::run(scenario, screenshot).map_err(Failure::Other)
 }
 
 fn demo_all() -> Result<(), Failure> {

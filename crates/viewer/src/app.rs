@@ -14,6 +14,7 @@ use crate::panels::{
     TerrainPanel, ThrowPanel,
 };
 use crate::recent::RecentFrames;
+use crate::screenshot::{Outcome, Screenshot, WindowShot};
 use crate::sim::Sim;
 use crate::view::{View, slingshot_velocity};
 
@@ -62,6 +63,7 @@ pub struct ViewerApp {
     camera: Option<Camera>,
     canvas_rect: Option<Rect>,
     screenshots: u32,
+    window_shot: Option<WindowShot>,
 }
 
 impl ViewerApp {
@@ -91,6 +93,7 @@ impl ViewerApp {
             camera: None,
             canvas_rect: None,
             screenshots: 0,
+            window_shot: None,
         }
     }
 
@@ -104,6 +107,12 @@ impl ViewerApp {
             rect.min.x + (f64::from(x) / ppp) as f32,
             rect.min.y + (f64::from(y) / ppp) as f32,
         ))
+    }
+
+    /// Saves the whole window as `shot` says once the simulation has run that long, then
+    /// closes it (in a real window: eframe takes the picture); the result lands in `outcome`.
+    pub(crate) fn take_screenshot(&mut self, shot: Screenshot, outcome: Outcome) {
+        self.window_shot = Some(WindowShot::new(shot, outcome));
     }
 
     /// Pushes the character forwards (+1) or backwards (-1) with the push panel's settings.
@@ -425,5 +434,8 @@ impl eframe::App for ViewerApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let dt = ui.ctx().input(|i| f64::from(i.stable_dt)).min(0.1);
         ViewerApp::ui(self, ui, dt);
+        if let Some(shot) = &mut self.window_shot {
+            shot.frame(ui.ctx(), self.sim.world.time());
+        }
     }
 }

@@ -1,5 +1,5 @@
-//! The control panel's sections, each a struct holding what it edits with a `ui` method that
-//! draws it and applies its changes to the simulation. `app.rs` lays them out in order.
+//! The control panel's sections and the status bar, each a struct holding what it edits with a
+//! `ui` method that draws it and applies its changes to the simulation. `app.rs` lays them out.
 
 mod character;
 mod files;
