@@ -368,7 +368,7 @@ fn sweep(
             .map(|p| (p.value, p.distance, !p.fell))
             .collect();
         let title = format!(
-            "SWEEP {}: DISTANCE TRAVELLED",
+            "Sweep of {}: distance travelled (m)",
             path.file_name()
                 .map(|f| f.to_string_lossy().into_owned())
                 .unwrap_or_default()
@@ -395,7 +395,7 @@ fn pushmap_chart(map: &scenario::PushMap) -> Option<render::Pixmap> {
                 .collect();
             phases.dedup();
             render::BarPanel {
-                title: format!("{d} S PUSHES"),
+                title: format!("{d} s pushes"),
                 groups: phases
                     .iter()
                     .map(|&p| {
@@ -411,7 +411,7 @@ fn pushmap_chart(map: &scenario::PushMap) -> Option<render::Pixmap> {
                             .find(|c| c.phase == p)
                             .map_or(0.0, |c| c.delay);
                         render::BarGroup {
-                            label: format!("+{delay:.2}S"),
+                            label: format!("+{delay:.2} s"),
                             values: vec![value(1), value(-1)],
                         }
                     })
@@ -420,10 +420,10 @@ fn pushmap_chart(map: &scenario::PushMap) -> Option<render::Pixmap> {
         })
         .collect();
     let title = format!(
-        "PUSH MAP: {} {}, LARGEST PUSH SURVIVED",
+        "Push map: {} {}, largest push survived",
         map.character, map.gait
     );
-    render::bar_chart(&title, "N", &["FORWARDS", "BACKWARDS"], &panels, 1200)
+    render::bar_chart(&title, "N", &["forwards", "backwards"], &panels, 1200)
 }
 
 fn view(scenario: Option<&Path>, screenshot: Option<PathBuf>, after: f64) -> Result<(), Failure> {

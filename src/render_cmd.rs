@@ -6,7 +6,8 @@ use std::path::Path;
 use glam::DVec2;
 use physics2d::{BodyType, World};
 use render::{
-    Camera, Color, GifWriter, Item, Palette, Pixmap, draw_ground, draw_items, snapshot_bodies,
+    Camera, Color, GifWriter, Item, Palette, Pixmap, draw_distance_marks, draw_ground, draw_items,
+    snapshot_bodies,
 };
 use scenario::{RunOptions, Scenario, run_observed};
 use simbicon::Walker;
@@ -62,7 +63,8 @@ pub fn render(path: &Path, out: &Path, every: f64, width: u32) -> Result<(), Fai
 }
 
 fn filmstrip(s: &Scenario, out: &Path, every: f64, width: u32) -> Result<(), Failure> {
-    let mut frames: Vec<Vec<Item>> = Vec::new();
+    // Each pose with its time (s) and the centre of mass's x (m), for its label.
+    let mut frames: Vec<(Vec<Item>, f64, f64)> = Vec::new();
     let mut next = 0.0;
     let mut lo = DVec2::splat(f64::MAX);
     let mut hi = DVec2::splat(f64::MIN);
@@ -82,12 +84,14 @@ fn filmstrip(s: &Scenario, out: &Path, every: f64, width: u32) -> Result<(), Fai
                     lo = lo.min(aabb.min);
                     hi = hi.max(aabb.max);
                 }
-                frames.push(it);
+                let (com, _) = walker.biped().center_of_mass(world)?;
+                frames.push((it, world.time(), com.x));
             }
             Ok(())
         },
     )?;
-    lo.y = lo.y.min(0.0) - 0.3;
+    // Room below the ground for the metre marks and the times.
+    lo.y = lo.y.min(0.0) - 0.9;
     hi.y += 0.2;
     let aspect = (hi.y - lo.y + 0.6) / (hi.x - lo.x + 0.6);
     let height = ((f64::from(width) * aspect).ceil() as u32).clamp(120, 4000);
@@ -95,10 +99,31 @@ fn filmstrip(s: &Scenario, out: &Path, every: f64, width: u32) -> Result<(), Fai
     let mut pixmap = Pixmap::new(width, height)
         .ok_or_else(|| Failure::Invalid(format!("cannot make a {width} x {height} image")))?;
     let palette = Palette::default();
-    draw_ground(&mut pixmap, &s.stage()?.world, &camera, &palette)
+    let ground = s.stage()?.world;
+    draw_ground(&mut pixmap, &ground, &camera, &palette)
+        .and_then(|()| {
+            // A number each metre while they fit, else every 5 m.
+            let every = if camera.scale >= 60.0 { 1 } else { 5 };
+            draw_distance_marks(&mut pixmap, &ground, &camera, &palette, every)
+        })
         .map_err(|e| Failure::Other(e.to_string()))?;
-    for f in &frames {
+    for (f, _, _) in &frames {
         draw_items(&mut pixmap, f, &camera, &palette);
+    }
+    // Each pose's time under it, below the metre marks.
+    let (_, bottom) = camera.to_screen(DVec2::new(0.0, lo.y));
+    for (_, t, x) in &frames {
+        let label = format!("{t:.1} s");
+        let (sx, _) = camera.to_screen(DVec2::new(*x, 0.0));
+        let w = render::text_width(&label, 1.5);
+        render::draw_text(
+            &mut pixmap,
+            &label,
+            sx - 0.5 * w,
+            bottom - 20.0,
+            1.5,
+            Color::from_rgba8(40, 44, 52, 255),
+        );
     }
     pixmap
         .save_png(out)

@@ -161,7 +161,7 @@ pub fn sweep_chart(
     let step = nice_step(max);
     let ymax = (max / step).ceil() * step;
     y_axis(&mut pm, left, plot_w, base, plot_h, ymax, step);
-    draw_text(&mut pm, "M", 10.0, 70.0, 1.5, ink());
+    draw_text(&mut pm, "m", 10.0, 70.0, 1.5, ink());
     let n = points.len().max(1) as f32;
     let w = plot_w / n;
     let every = ((n / 12.0).ceil() as usize).max(1);
@@ -193,7 +193,7 @@ pub fn sweep_chart(
         }
     }
     rect(&mut pm, left, base, plot_w, 1.5, ink());
-    let caption = format!("{param}   GREEN: NO FALL   RED: FELL");
+    let caption = format!("{param}   green: no fall   red: fell");
     draw_text(&mut pm, &caption, left, base + 24.0, 1.5, ink());
     Some(pm)
 }

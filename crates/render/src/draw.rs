@@ -269,7 +269,7 @@ pub fn draw_distance_marks(
             pixmap.stroke_path(&path, &paint(palette.ground_line), &stroke, id, None);
         }
         if labelled {
-            let text = format!("{m} M");
+            let text = format!("{m} m");
             let width = crate::font::text_width(&text, 2.0);
             crate::font::draw_text(
                 pixmap,
