@@ -138,38 +138,32 @@ pub fn draw_ground(
     let id = tiny_skia::Transform::identity();
     let mut fill = PathBuilder::new();
     let mut surface = PathBuilder::new();
-    for b in world.body_ids() {
-        if world.body_type(b)? != physics2d::BodyType::Static {
-            continue;
-        }
-        let xf = world.body_transform(b)?;
-        for s in world.body_shapes(b)? {
-            if let Shape::Segment(seg) = world.shape(s)? {
-                let (p1, p2) = (xf.apply(seg.point1), xf.apply(seg.point2));
-                let low = bottom.min(p1.y.min(p2.y) - 1.0);
-                let corners = [p1, p2, DVec2::new(p2.x, low), DVec2::new(p1.x, low)];
-                for (i, c) in corners.iter().enumerate() {
-                    let (x, y) = camera.to_screen(*c);
-                    if i == 0 {
-                        fill.move_to(x, y);
-                    } else {
-                        fill.line_to(x, y);
-                    }
+    for_each_static_shape(world, |xf, shape| {
+        if let Shape::Segment(seg) = shape {
+            let (p1, p2) = (xf.apply(seg.point1), xf.apply(seg.point2));
+            let low = bottom.min(p1.y.min(p2.y) - 1.0);
+            let corners = [p1, p2, DVec2::new(p2.x, low), DVec2::new(p1.x, low)];
+            for (i, c) in corners.iter().enumerate() {
+                let (x, y) = camera.to_screen(*c);
+                if i == 0 {
+                    fill.move_to(x, y);
+                } else {
+                    fill.line_to(x, y);
                 }
-                fill.close();
-                let (a, c) = (camera.to_screen(p1), camera.to_screen(p2));
-                surface.move_to(a.0, a.1);
-                surface.line_to(c.0, c.1);
-            } else {
-                let item = Item {
-                    shape: *world.shape(s)?,
-                    transform: xf,
-                    color: palette.ground,
-                };
-                draw_items(pixmap, std::slice::from_ref(&item), camera, palette);
             }
+            fill.close();
+            let (a, c) = (camera.to_screen(p1), camera.to_screen(p2));
+            surface.move_to(a.0, a.1);
+            surface.line_to(c.0, c.1);
+        } else {
+            let item = Item {
+                shape,
+                transform: xf,
+                color: palette.ground,
+            };
+            draw_items(pixmap, std::slice::from_ref(&item), camera, palette);
         }
-    }
+    })?;
     if let Some(path) = fill.finish() {
         pixmap.fill_path(&path, &paint(palette.ground), FillRule::Winding, id, None);
     }
@@ -214,28 +208,33 @@ fn draw_hills(pixmap: &mut Pixmap, camera: &Camera, color: Color) {
     }
 }
 
-/// The height of the static ground of `world` at `x` (m): the highest static segment over `x`,
-/// if any.
-fn ground_height(world: &World, x: f64) -> Result<Option<f64>, PhysicsError> {
-    let mut best: Option<f64> = None;
+/// Calls `visit` with every static shape of `world` and its body's transform.
+fn for_each_static_shape(
+    world: &World,
+    mut visit: impl FnMut(Transform, Shape),
+) -> Result<(), PhysicsError> {
     for b in world.body_ids() {
         if world.body_type(b)? != physics2d::BodyType::Static {
             continue;
         }
         let xf = world.body_transform(b)?;
         for s in world.body_shapes(b)? {
-            if let Shape::Segment(seg) = world.shape(s)? {
-                let (p1, p2) = (xf.apply(seg.point1), xf.apply(seg.point2));
-                let (lo, hi) = if p1.x <= p2.x { (p1, p2) } else { (p2, p1) };
-                if x < lo.x || x > hi.x || hi.x - lo.x < 1e-9 {
-                    continue;
-                }
-                let y = lo.y + (x - lo.x) / (hi.x - lo.x) * (hi.y - lo.y);
-                best = Some(best.map_or(y, |b: f64| b.max(y)));
-            }
+            visit(xf, *world.shape(s)?);
         }
     }
-    Ok(best)
+    Ok(())
+}
+
+/// The height (m) of the highest of `segments` (world end points) over `x` (m), if any.
+fn height_over(segments: &[(DVec2, DVec2)], x: f64) -> Option<f64> {
+    segments
+        .iter()
+        .filter_map(|&(p1, p2)| {
+            let (lo, hi) = if p1.x <= p2.x { (p1, p2) } else { (p2, p1) };
+            (x >= lo.x && x <= hi.x && hi.x - lo.x >= 1e-9)
+                .then(|| lo.y + (x - lo.x) / (hi.x - lo.x) * (hi.y - lo.y))
+        })
+        .reduce(f64::max)
 }
 
 /// Distance marks on the ground of `world`: a tick each metre below the surface, a longer one
@@ -254,9 +253,19 @@ pub fn draw_distance_marks(
     };
     let id = tiny_skia::Transform::identity();
     let every = i64::from(label_every.max(1));
+    // The static segments in view, once.
+    let mut segments = Vec::new();
+    for_each_static_shape(world, |xf, shape| {
+        if let Shape::Segment(seg) = shape {
+            let (p1, p2) = (xf.apply(seg.point1), xf.apply(seg.point2));
+            if p1.x.max(p2.x) >= lo.x && p1.x.min(p2.x) <= hi.x {
+                segments.push((p1, p2));
+            }
+        }
+    })?;
     for m in (lo.x.ceil() as i64)..=(hi.x.floor() as i64) {
         let x = m as f64;
-        let Some(y) = ground_height(world, x)? else {
+        let Some(y) = height_over(&segments, x) else {
             continue;
         };
         let (sx, sy) = camera.to_screen(DVec2::new(x, y));
