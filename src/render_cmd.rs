@@ -146,7 +146,6 @@ fn animation(s: &Scenario, out: &Path, width: u32) -> Result<(), Failure> {
         .map_err(|e| Failure::Other(format!("cannot write {}: {e}", out.display())))?;
     let mut gif = GifWriter::new(std::io::BufWriter::new(file), width, height)
         .map_err(|e| Failure::Invalid(e.to_string()))?;
-    let ground = s.stage()?.world;
     let palette = Palette::default();
     let fps = 20.0;
     let mut next = 0.0;
@@ -173,7 +172,7 @@ fn animation(s: &Scenario, out: &Path, width: u32) -> Result<(), Failure> {
                 width,
                 height,
             };
-            draw_ground(&mut pixmap, &ground, &camera, &palette)?;
+            draw_ground(&mut pixmap, world, &camera, &palette)?;
             let it = items(world, walker, 1.0).map_err(Failure::into_frame_error)?;
             draw_items(&mut pixmap, &it, &camera, &palette);
             gif.add(&pixmap, 1.0 / fps)

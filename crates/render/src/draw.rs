@@ -129,7 +129,8 @@ pub fn draw_ground(
     if let Some(hills) = palette.hills {
         draw_hills(pixmap, camera, hills);
     }
-    let bottom = camera.visible().0.y - 1.0;
+    let (lo, hi) = camera.visible();
+    let bottom = lo.y - 1.0;
     let line = Stroke {
         width: 2.0,
         line_cap: LineCap::Round,
@@ -141,6 +142,10 @@ pub fn draw_ground(
     for_each_static_shape(world, |xf, shape| {
         if let Shape::Segment(seg) = shape {
             let (p1, p2) = (xf.apply(seg.point1), xf.apply(seg.point2));
+            if p1.x.max(p2.x) < lo.x || p1.x.min(p2.x) > hi.x {
+                // Out of view: random ground runs thousands of segments past the picture.
+                return;
+            }
             let low = bottom.min(p1.y.min(p2.y) - 1.0);
             let corners = [p1, p2, DVec2::new(p2.x, low), DVec2::new(p1.x, low)];
             for (i, c) in corners.iter().enumerate() {
@@ -198,13 +203,8 @@ fn draw_hills(pixmap: &mut Pixmap, camera: &Camera, color: Color) {
     pb.line_to(w + 8.0, h);
     pb.close();
     if let Some(path) = pb.finish() {
-        pixmap.fill_path(
-            &path,
-            &paint(color),
-            FillRule::Winding,
-            tiny_skia::Transform::identity(),
-            None,
-        );
+        let id = tiny_skia::Transform::identity();
+        pixmap.fill_path(&path, &paint(color), FillRule::Winding, id, None);
     }
 }
 
@@ -577,7 +577,7 @@ mod tests {
         let (one, _) = cam.to_screen(DVec2::new(1.0, 0.0));
         assert!(
             ink(zero as u32 - 10, zero as u32 + 10) > 10,
-            "0 M is written"
+            "0 m is written"
         );
         assert_eq!(
             ink(one as u32 - 10, one as u32 + 10),

@@ -146,18 +146,6 @@ impl Terrain {
         }
         pts
     }
-
-    /// Builds the ground as a static body from `x0` to `x1` (m) with `friction`.
-    pub fn build(
-        &self,
-        world: &mut World,
-        x0: f64,
-        x1: f64,
-        seed: u64,
-        friction: f64,
-    ) -> Result<BodyId, PhysicsError> {
-        build_ground(world, &self.outline(x0, x1, seed), friction)
-    }
 }
 
 /// Builds `outline` (m) as a static body with `friction`.

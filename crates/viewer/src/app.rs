@@ -21,6 +21,17 @@ use crate::view::{View, slingshot_velocity};
 /// Metres between numbered distance marks on the ground.
 pub const LABEL_EVERY: u32 = 5;
 
+/// The viewer's sky, far hills, ground and distance marks, for the canvas and the GIFs.
+pub(crate) fn draw_backdrop(
+    pixmap: &mut Pixmap,
+    world: &physics2d::World,
+    camera: &Camera,
+    palette: &Palette,
+) -> Result<(), physics2d::PhysicsError> {
+    draw_ground(pixmap, world, camera, palette)?;
+    draw_distance_marks(pixmap, world, camera, palette, LABEL_EVERY)
+}
+
 /// Width of the control panel (points).
 pub const PANEL_WIDTH: f32 = 280.0;
 /// Height of the plots at the start (points).
@@ -267,10 +278,7 @@ impl ViewerApp {
         };
         let pixmap = self.pixmap.as_mut()?;
         let palette = Palette::with_hills();
-        let ground = draw_ground(pixmap, &self.sim.world, &camera, &palette).and_then(|()| {
-            draw_distance_marks(pixmap, &self.sim.world, &camera, &palette, LABEL_EVERY)
-        });
-        if let Err(e) = ground {
+        if let Err(e) = draw_backdrop(pixmap, &self.sim.world, &camera, &palette) {
             self.log.error = Some(e.to_string());
         }
         let links = &self.sim.walker.biped().character().links;

@@ -4,7 +4,7 @@ use std::collections::VecDeque;
 
 use glam::DVec2;
 use physics2d::World;
-use render::{Camera, GifWriter, Item, Palette, Pixmap, draw_ground, draw_items};
+use render::{Camera, GifWriter, Item, Palette, Pixmap, draw_items};
 
 use crate::panels::OverlayFrame;
 
@@ -38,8 +38,7 @@ impl Frame {
             height: pixmap.height(),
         };
         let palette = Palette::with_hills();
-        draw_ground(pixmap, world, &camera, &palette)?;
-        render::draw_distance_marks(pixmap, world, &camera, &palette, crate::app::LABEL_EVERY)?;
+        crate::app::draw_backdrop(pixmap, world, &camera, &palette)?;
         draw_items(pixmap, &self.items, &camera, &palette);
         self.overlays.draw(pixmap, &camera);
         Ok(())

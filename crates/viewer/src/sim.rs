@@ -189,6 +189,11 @@ pub struct Sim {
     accumulator: f64,
 }
 
+/// How far the ground reaches each side of where it is laid (m): ten minutes of walking.
+fn ground_reach() -> f64 {
+    terrain_reach(600.0)
+}
+
 /// How many seconds the plots keep.
 pub const HISTORY_SECONDS: f64 = 10.0;
 
@@ -228,7 +233,7 @@ impl Sim {
             seed: settings.seed,
             friction: settings.friction,
             x,
-            reach: terrain_reach(600.0),
+            reach: ground_reach(),
             origin,
             speed,
         })?;
@@ -319,7 +324,7 @@ impl Sim {
     pub fn set_terrain(&mut self, terrain: Terrain, seed: u64) -> Result<(), scenario::Error> {
         let x = self.center_of_mass().0.x;
         let origin = self.ground_under(x);
-        let reach = terrain_reach(600.0);
+        let reach = ground_reach();
         let outline = terrain.outline_from(origin, x - reach, x + reach, seed);
         self.world.destroy_body(self.ground)?;
         self.ground = build_ground(&mut self.world, &outline, self.settings.friction)?;

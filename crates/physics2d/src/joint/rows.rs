@@ -277,7 +277,6 @@ impl JointRows {
     /// were only refreshed. While nothing changed the joints, only the batches' geometry is new
     /// (and the joints solved from their records are prepared again); otherwise every joint is
     /// prepared, in joint order, and [`schedule`](JointRows::schedule) must check the plan.
-    #[inline]
     pub(crate) fn prepare(
         &mut self,
         joints: &mut [JointRecord],

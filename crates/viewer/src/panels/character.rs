@@ -30,7 +30,7 @@ impl CharacterPanel {
         egui::ComboBox::from_label("Character")
             .selected_text(character.as_str())
             .show_ui(ui, |ui| {
-                for c in ["biped7", "human16"] {
+                for c in simbicon::Character::builtin_names() {
                     ui.selectable_value(&mut character, c.to_string(), c);
                 }
             });

@@ -67,20 +67,7 @@ impl GaitEditor {
                             ui.label(key.as_str());
                             ui.add(egui::DragValue::new(value).speed(0.005).suffix(" rad"));
                             match st.gains.get_mut(key) {
-                                Some(g) => {
-                                    ui.add(
-                                        egui::DragValue::new(&mut g.kp)
-                                            .speed(1.0)
-                                            .range(0.0..=5000.0)
-                                            .prefix("kp "),
-                                    );
-                                    ui.add(
-                                        egui::DragValue::new(&mut g.kd)
-                                            .speed(0.1)
-                                            .range(0.0..=500.0)
-                                            .prefix("kd "),
-                                    );
-                                }
+                                Some(g) => gains_ui(ui, g),
                                 None => {
                                     ui.label("default gains");
                                 }
@@ -95,18 +82,7 @@ impl GaitEditor {
                         {
                             ui.label(key.as_str());
                             ui.label("");
-                            ui.add(
-                                egui::DragValue::new(&mut g.kp)
-                                    .speed(1.0)
-                                    .range(0.0..=5000.0)
-                                    .prefix("kp "),
-                            );
-                            ui.add(
-                                egui::DragValue::new(&mut g.kd)
-                                    .speed(0.1)
-                                    .range(0.0..=500.0)
-                                    .prefix("kd "),
-                            );
+                            gains_ui(ui, g);
                             ui.end_row();
                         }
                     });
@@ -139,4 +115,20 @@ impl GaitEditor {
         }
         log.result(r);
     }
+}
+
+/// A gain override's kp (N m/rad) and kd (N m s/rad) fields.
+fn gains_ui(ui: &mut egui::Ui, g: &mut simbicon::GainOverride) {
+    ui.add(
+        egui::DragValue::new(&mut g.kp)
+            .speed(1.0)
+            .range(0.0..=5000.0)
+            .prefix("kp "),
+    );
+    ui.add(
+        egui::DragValue::new(&mut g.kd)
+            .speed(0.1)
+            .range(0.0..=500.0)
+            .prefix("kd "),
+    );
 }

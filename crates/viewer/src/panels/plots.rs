@@ -24,13 +24,61 @@ struct Series {
 struct Chart {
     id: &'static str,
     unit: &'static str,
-    series: Vec<Series>,
+    series: &'static [Series],
     min_span: f64,
 }
 
 const RED: Color32 = Color32::from_rgb(230, 90, 80);
 const BLUE: Color32 = Color32::from_rgb(90, 150, 240);
 const GREY: Color32 = Color32::from_rgb(180, 180, 180);
+
+/// The three plots.
+const CHARTS: [Chart; 3] = [
+    Chart {
+        id: "speed",
+        unit: "m/s",
+        series: &[
+            Series {
+                name: "centre of mass",
+                color: RED,
+                value: |p| p.speed,
+            },
+            Series {
+                name: "commanded",
+                color: GREY,
+                value: |p| p.commanded,
+            },
+        ],
+        min_span: 0.5,
+    },
+    Chart {
+        id: "angle",
+        unit: "rad",
+        series: &[
+            Series {
+                name: "angle",
+                color: RED,
+                value: |p| p.angle,
+            },
+            Series {
+                name: "servo target",
+                color: BLUE,
+                value: |p| p.target,
+            },
+        ],
+        min_span: 0.4,
+    },
+    Chart {
+        id: "torque",
+        unit: "N m",
+        series: &[Series {
+            name: "torque",
+            color: RED,
+            value: |p| p.torque,
+        }],
+        min_span: 20.0,
+    },
+];
 
 /// A tick label rounded to the grid's step: as many decimals as the step needs, no more.
 #[must_use]
@@ -84,56 +132,10 @@ impl Plots {
                 });
             sim.watch_joint(chosen);
         });
-        let charts = [
-            Chart {
-                id: "speed",
-                unit: "m/s",
-                series: vec![
-                    Series {
-                        name: "centre of mass",
-                        color: RED,
-                        value: |p| p.speed,
-                    },
-                    Series {
-                        name: "commanded",
-                        color: GREY,
-                        value: |p| p.commanded,
-                    },
-                ],
-                min_span: 0.5,
-            },
-            Chart {
-                id: "angle",
-                unit: "rad",
-                series: vec![
-                    Series {
-                        name: "angle",
-                        color: RED,
-                        value: |p| p.angle,
-                    },
-                    Series {
-                        name: "servo target",
-                        color: BLUE,
-                        value: |p| p.target,
-                    },
-                ],
-                min_span: 0.4,
-            },
-            Chart {
-                id: "torque",
-                unit: "N m",
-                series: vec![Series {
-                    name: "torque",
-                    color: RED,
-                    value: |p| p.torque,
-                }],
-                min_span: 20.0,
-            },
-        ];
         let width = (ui.available_width() / 3.0 - 8.0).max(100.0);
         let height = (ui.available_height() - 26.0).max(80.0);
         ui.horizontal(|ui| {
-            for chart in &charts {
+            for chart in &CHARTS {
                 ui.vertical(|ui| {
                     chart_ui(ui, chart, &sim.history, width, height);
                 });
@@ -151,7 +153,7 @@ fn chart_ui(
     height: f32,
 ) {
     ui.horizontal(|ui| {
-        for s in &chart.series {
+        for s in chart.series {
             ui.colored_label(s.color, s.name);
         }
         ui.label(format!("({})", chart.unit));
@@ -171,7 +173,7 @@ fn chart_ui(
         plot = plot.include_y(lo).include_y(hi);
     }
     plot.show(ui, |p| {
-        for s in &chart.series {
+        for s in chart.series {
             let points: PlotPoints = history
                 .iter()
                 .filter(|h| (s.value)(h).is_finite())
