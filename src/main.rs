@@ -2,7 +2,8 @@
 //!
 //! - `biped2d` with no arguments, or `biped2d view [SCENARIO]`, opens the viewer;
 //! - `biped2d demo` runs a short headless walking demo;
-//! - `biped2d simulate SCENARIO [--json]` runs a scenario file and reports;
+//! - `biped2d simulate FILE [--json]` runs a scenario file, or replays a session the viewer
+//!   recorded, and reports;
 //! - `biped2d render SCENARIO --out FILE` draws a filmstrip (`.png`) or animation (`.gif`);
 //! - `biped2d pushmap SCENARIO` measures the largest pushes survived;
 //! - `biped2d sweep SCENARIO --param KEY --from A --to B --step S` runs one key over a range.
@@ -45,7 +46,7 @@ struct Cli {
 enum Command {
     /// Open the viewer (the default), optionally on a scenario's character, gait and terrain.
     View {
-        /// A scenario file.
+        /// A scenario file, or a session the viewer recorded (replayed from its start).
         scenario: Option<PathBuf>,
         /// Save the whole window as this PNG after `--after` seconds of simulated time, and
         /// close.
@@ -57,9 +58,10 @@ enum Command {
     },
     /// Walk each built-in character for 10 s headless and print the figures.
     Demo,
-    /// Run a scenario file headless and report what happened.
+    /// Run a scenario file headless and report what happened; or replay a recorded session
+    /// headless and check that it ends in the state recorded.
     Simulate {
-        /// The scenario file (TOML).
+        /// The scenario or session file (TOML).
         scenario: PathBuf,
         /// Print one JSON object instead of a summary.
         #[arg(long)]
@@ -259,7 +261,86 @@ fn write_outputs(
     }
 }
 
+/// What replaying a session did. Serialises to the JSON of `biped2d simulate SESSION --json`.
+#[derive(serde::Serialize)]
+struct SessionReport {
+    /// Steps replayed.
+    steps: u64,
+    /// Inputs applied.
+    inputs: usize,
+    /// The world's clock at the end (s; a stand-up or reset restarts it).
+    world_time: f64,
+    /// The world's state hash at the end (hexadecimal).
+    state_hash: String,
+    /// The hash the session recorded, when it did.
+    recorded_state_hash: Option<String>,
+    /// Whether the replay ended in the state recorded (true when none was).
+    same_state: bool,
+    /// Whether the character is down at the end.
+    fallen: bool,
+    /// Foot strikes since the last rebuild.
+    foot_strikes: usize,
+    /// Wall-clock time of the replay (s).
+    wall_time: f64,
+}
+
+fn replay(path: &Path, text: &str, json: bool) -> Result<(), Failure> {
+    let start = std::time::Instant::now();
+    let recording = viewer::Recording::from_toml(&path.display().to_string(), text)
+        .map_err(|e| Failure::Invalid(e.to_string()))?;
+    let mut sim = viewer::Sim::replay(&recording)?;
+    let finished = sim.take_finished();
+    let hex = |h: u64| format!("{h:016x}");
+    let report = SessionReport {
+        steps: sim.step_count,
+        inputs: recording.inputs.len(),
+        world_time: sim.world.time(),
+        state_hash: hex(sim.world.state_hash()),
+        recorded_state_hash: recording.state_hash.map(hex),
+        same_state: finished.is_some_and(|f| f.matches()),
+        fallen: sim.walker.has_fallen(),
+        foot_strikes: sim.steps,
+        wall_time: start.elapsed().as_secs_f64(),
+    };
+    if json {
+        let text = serde_json::to_string(&report).map_err(|e| Failure::Other(e.to_string()))?;
+        say!("{text}");
+    } else {
+        say!(
+            "{}: a session of {} steps and {} inputs, replayed in {:.2} s",
+            path.display(),
+            report.steps,
+            report.inputs,
+            report.wall_time
+        );
+        say!(
+            "  state hash {} ({}); {}, {} foot strikes since the last rebuild",
+            report.state_hash,
+            match &report.recorded_state_hash {
+                None => "none recorded".to_string(),
+                Some(h) if report.same_state => format!("the same as recorded, {h}"),
+                Some(h) => format!("recorded {h}"),
+            },
+            if report.fallen { "down" } else { "on its feet" },
+            report.foot_strikes
+        );
+    }
+    if report.same_state {
+        Ok(())
+    } else {
+        Err(Failure::Other(format!(
+            "{}: the replay ended in another state than recorded (a file it names may have changed)",
+            path.display()
+        )))
+    }
+}
+
 fn simulate(path: &Path, json: bool) -> Result<(), Failure> {
+    let text = datafile::read_text(path, viewer::session::MAX_SESSION_BYTES)
+        .map_err(|e| Failure::Invalid(e.to_string()))?;
+    if viewer::Recording::is_session(&text) {
+        return replay(path, &text, json);
+    }
     let s = load(path)?;
     let report = scenario::run(&s, scenario::RunOptions::default())?;
     if json {
@@ -426,10 +507,11 @@ fn pushmap_chart(map: &scenario::PushMap) -> Option<render::Pixmap> {
     render::bar_chart(&title, "N", &["forwards", "backwards"], &panels, 1200)
 }
 
-fn view(scenario: Option<&Path>, screenshot: Option<PathBuf>, after: f64) -> Result<(), Failure> {
-    if let Some(p) = scenario {
-        load(p)?;
-    }
+fn view(file: Option<&Path>, screenshot: Option<PathBuf>, after: f64) -> Result<(), Failure> {
+    let sim = match file {
+        None => viewer::Sim::new(viewer::Settings::default(), 0.0)?,
+        Some(p) => viewer::open(p)?,
+    };
     let screenshot = match screenshot {
         None => None,
         Some(path) => {
@@ -447,7 +529,7 @@ fn view(scenario: Option<&Path>, screenshot: Option<PathBuf>, after: f64) -> Res
             Some(viewer::Screenshot { path, after })
         }
     };
-    viewer::run(scenario, screenshot).map_err(Failure::Other)
+    viewer::run(sim, screenshot).map_err(Failure::Other)
 }
 
 fn demo_all() -> Result<(), Failure> {

@@ -265,7 +265,10 @@ fn build(file: &str, raw: RawScenario, base: &Path) -> Result<Scenario, LoadErro
         Some(s) => return Err(c.error("seed", format!("must be >= 0, got {s}"))),
     };
     let sample_interval = c.positive("sample_interval", raw.sample_interval.unwrap_or(0.1), "s")?;
-    let (terrain, friction) = build_terrain(&c, raw.terrain.as_ref())?;
+    let (terrain, friction) = match raw.terrain.as_ref() {
+        None => (Terrain::Flat, 1.0),
+        Some(t) => build_terrain(&c, "terrain", t)?,
+    };
     let mut pushes = Vec::with_capacity(raw.push.len());
     for (i, p) in raw.push.iter().enumerate() {
         let key = |k: &str| format!("push[{i}].{k}");
@@ -380,20 +383,13 @@ fn build(file: &str, raw: RawScenario, base: &Path) -> Result<Scenario, LoadErro
     })
 }
 
-fn build_terrain(c: &Checker, raw: Option<&RawTerrain>) -> Result<(Terrain, f64), LoadError> {
-    let Some(t) = raw else {
-        return Ok((Terrain::Flat, 1.0));
-    };
+fn build_terrain(c: &Checker, prefix: &str, t: &RawTerrain) -> Result<(Terrain, f64), LoadError> {
+    let key = |name: &str| format!("{prefix}.{name}");
     let need = |name: &str, v: Option<f64>| -> Result<f64, LoadError> {
-        let v = v.ok_or_else(|| {
-            c.error(
-                format!("terrain.{name}"),
-                "is required for this terrain kind",
-            )
-        })?;
-        c.finite(&format!("terrain.{name}"), v)
+        let v = v.ok_or_else(|| c.error(key(name), "is required for this terrain kind"))?;
+        c.finite(&key(name), v)
     };
-    let friction = c.non_negative("terrain.friction", t.friction.unwrap_or(1.0), "")?;
+    let friction = c.non_negative(&key("friction"), t.friction.unwrap_or(1.0), "")?;
     // Keys that do not belong to the kind are errors, not silently ignored.
     let given: [(&str, bool); 9] = [
         ("start", t.start.is_some()),
@@ -414,10 +410,7 @@ fn build_terrain(c: &Checker, raw: Option<&RawTerrain>) -> Result<(Terrain, f64)
         RawKind::Random => &["start", "max_height", "min_length", "max_length"],
     };
     if let Some((k, _)) = given.iter().find(|(k, g)| *g && !allowed.contains(k)) {
-        return Err(c.error(
-            format!("terrain.{k}"),
-            "does not apply to this terrain kind",
-        ));
+        return Err(c.error(key(k), "does not apply to this terrain kind"));
     }
     let start = || need("start", t.start);
     let terrain = match t.kind {
@@ -426,7 +419,7 @@ fn build_terrain(c: &Checker, raw: Option<&RawTerrain>) -> Result<(Terrain, f64)
             let angle_deg = need("angle_deg", t.angle_deg)?;
             if angle_deg.abs() >= 45.0 {
                 return Err(c.error(
-                    "terrain.angle_deg",
+                    key("angle_deg"),
                     format!("{angle_deg} degrees: slopes must be under 45 degrees"),
                 ));
             }
@@ -443,32 +436,32 @@ fn build_terrain(c: &Checker, raw: Option<&RawTerrain>) -> Result<(Terrain, f64)
             let count = match t.count {
                 Some(n) if (1..=1000).contains(&n) => n as usize,
                 Some(n) => {
-                    return Err(c.error("terrain.count", format!("must be 1 to 1000, got {n}")));
+                    return Err(c.error(key("count"), format!("must be 1 to 1000, got {n}")));
                 }
-                None => return Err(c.error("terrain.count", "is required for stairs")),
+                None => return Err(c.error(key("count"), "is required for stairs")),
             };
             Terrain::Stairs {
                 start: start()?,
                 rise: need("rise", t.rise)?,
-                run: c.positive("terrain.run", need("run", t.run)?, "m")?,
+                run: c.positive(&key("run"), need("run", t.run)?, "m")?,
                 count,
             }
         }
         RawKind::Random => {
             let min_length =
-                c.positive("terrain.min_length", need("min_length", t.min_length)?, "m")?;
+                c.positive(&key("min_length"), need("min_length", t.min_length)?, "m")?;
             let max_length =
-                c.positive("terrain.max_length", need("max_length", t.max_length)?, "m")?;
+                c.positive(&key("max_length"), need("max_length", t.max_length)?, "m")?;
             if max_length < min_length {
                 return Err(c.error(
-                    "terrain.max_length",
+                    key("max_length"),
                     format!("{max_length} m is shorter than min_length {min_length} m"),
                 ));
             }
             Terrain::Random {
                 start: start()?,
                 max_height: c.non_negative(
-                    "terrain.max_height",
+                    &key("max_height"),
                     need("max_height", t.max_height)?,
                     "m",
                 )?,
@@ -478,4 +471,77 @@ fn build_terrain(c: &Checker, raw: Option<&RawTerrain>) -> Result<(Terrain, f64)
         }
     };
     Ok((terrain, friction))
+}
+
+impl Terrain {
+    /// Checks a terrain table laid out as a scenario file's `[terrain]` (kind, the kind's keys,
+    /// friction); `key` names the table in errors, e.g. `settings.terrain`. Returns the terrain
+    /// and the ground friction (dimensionless).
+    pub fn from_table(
+        file: &str,
+        key: &str,
+        table: toml::Table,
+    ) -> Result<(Terrain, f64), LoadError> {
+        let raw: RawTerrain =
+            serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+                let path = e.path().to_string();
+                let at = if path.is_empty() || path == "." {
+                    key.to_string()
+                } else {
+                    format!("{key}.{path}")
+                };
+                LoadError::new(file, at, e.inner().to_string())
+            })?;
+        build_terrain(&Checker { file }, key, &raw)
+    }
+
+    /// The terrain and the ground friction as a table in the layout [`Terrain::from_table`]
+    /// reads (and a scenario file's `[terrain]` holds).
+    #[must_use]
+    pub fn to_table(&self, friction: f64) -> toml::Table {
+        let mut t = toml::Table::new();
+        let mut put = |k: &str, v: toml::Value| {
+            t.insert(k.to_string(), v);
+        };
+        let kind = match *self {
+            Terrain::Flat => "flat",
+            Terrain::Slope { start, angle_deg } => {
+                put("start", start.into());
+                put("angle_deg", angle_deg.into());
+                "slope"
+            }
+            Terrain::Step { start, height } => {
+                put("start", start.into());
+                put("height", height.into());
+                "step"
+            }
+            Terrain::Stairs {
+                start,
+                rise,
+                run,
+                count,
+            } => {
+                put("start", start.into());
+                put("rise", rise.into());
+                put("run", run.into());
+                put("count", (count as i64).into());
+                "stairs"
+            }
+            Terrain::Random {
+                start,
+                max_height,
+                min_length,
+                max_length,
+            } => {
+                put("start", start.into());
+                put("max_height", max_height.into());
+                put("min_length", min_length.into());
+                put("max_length", max_length.into());
+                "random"
+            }
+        };
+        put("kind", kind.into());
+        put("friction", friction.into());
+        t
+    }
 }

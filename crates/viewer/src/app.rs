@@ -170,8 +170,35 @@ impl ViewerApp {
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.canvas(ui));
+        self.replay_news();
         if !self.run.paused {
             ctx.request_repaint();
+        }
+    }
+
+    /// Tells when a replay (of a session, or after a rewind) reached its end, pausing at a
+    /// session's end.
+    fn replay_news(&mut self) {
+        let Some(f) = self.sim.take_finished() else {
+            return;
+        };
+        if f.end.pause {
+            self.run.paused = true;
+        }
+        let at = f.end.step as f64 * self.sim.settings.time_step;
+        if !f.matches() {
+            self.log.error = Some(format!(
+                "the replay reached its end ({at:.2} s) in another state than recorded \
+                 (state hash {:016x}): a file it names may have changed",
+                f.state_hash
+            ));
+        } else if f.end.pause {
+            self.log.say(format!(
+                "the session's end ({at:.2} s): the same state as recorded"
+            ));
+        } else {
+            self.log
+                .say("back at the present: the same state as before".to_string());
         }
     }
 

@@ -5,7 +5,7 @@
 //! ([`View`]) hold no egui, so they are tested on their own.
 //!
 //! `biped2d` with no arguments opens it; `biped2d view SCENARIO` opens a scenario's character,
-//! gait and terrain.
+//! gait and terrain, and `biped2d view SESSION` replays a recorded session ([`session`]).
 
 #![forbid(unsafe_code)]
 
@@ -13,6 +13,8 @@ mod app;
 mod panels;
 mod recent;
 mod screenshot;
+pub mod session;
+mod settings;
 mod sim;
 mod view;
 
@@ -23,22 +25,31 @@ pub use app::{PANEL_WIDTH, STATUS_BAR_HEIGHT, ViewerApp};
 pub use eframe::egui;
 pub use panels::{
     CharacterPanel, FilesPanel, GaitEditor, Log, OverlayFrame, Overlays, Plots, PushPanel,
-    RunPanel, StatusBar, TOAST_SECONDS, TerrainKind, TerrainPanel, ThrowPanel,
+    RunPanel, StatusBar, TIMELINE_STEP, TOAST_SECONDS, TerrainKind, TerrainPanel, ThrowPanel,
 };
 pub use recent::{GIF_SECONDS, RecentFrames};
 pub use screenshot::Screenshot;
-pub use sim::{ActivePush, HISTORY_SECONDS, HistoryPoint, Settings, Sim};
+pub use session::{Input, Recording, Thrown, Timed};
+pub use settings::Settings;
+pub use sim::timeline::{End, Finished, KEYFRAME_SECONDS, WINDOW_SECONDS};
+pub use sim::{ActivePush, HISTORY_SECONDS, HistoryPoint, Sim};
 pub use view::{View, slingshot_velocity};
 
-/// Opens the viewer window (blocks until it closes). With a scenario file, starts from its
-/// character, gait and terrain; with a screenshot, saves the whole window after that much
-/// simulated time and closes.
-pub fn run(scenario: Option<&Path>, screenshot: Option<Screenshot>) -> Result<(), String> {
-    let settings = match scenario {
-        None => Settings::default(),
-        Some(path) => Settings::from_scenario_file(path).map_err(|e| e.to_string())?,
-    };
-    let sim = Sim::new(settings, 0.0).map_err(|e| e.to_string())?;
+/// The simulation a file starts: a scenario's character, gait and terrain, or a recorded
+/// session replayed from its start.
+pub fn open(path: &Path) -> Result<Sim, scenario::Error> {
+    let text = datafile::read_text(path, session::MAX_SESSION_BYTES)?;
+    if Recording::is_session(&text) {
+        let recording = Recording::from_toml(&path.display().to_string(), &text)?;
+        Sim::from_recording(&recording)
+    } else {
+        Sim::new(Settings::from_scenario_file(path)?, 0.0)
+    }
+}
+
+/// Opens the viewer window on `sim` (blocks until it closes); with a screenshot, saves the
+/// whole window after that much simulated time and closes.
+pub fn run(sim: Sim, screenshot: Option<Screenshot>) -> Result<(), String> {
     let mut app = ViewerApp::new(sim);
     let outcome = screenshot::Outcome::default();
     if let Some(shot) = screenshot {

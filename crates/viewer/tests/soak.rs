@@ -1,7 +1,8 @@
 //! Soak: the viewer's simulation (what a person at the window drives) walking human16 while
 //! random pushes, thrown balls and boxes and mouse drags keep coming; after a fall the
 //! character is stood up again, as the "Stand up" button does. Nothing may become NaN, joint
-//! gaps stay within `MAX_GAP`, and the heap stops growing after the first minute.
+//! gaps stay within `MAX_GAP`, the heap stops growing after the first minute (the log of inputs
+//! aside), and the whole session, saved and read back, replays to the same state.
 //!
 //! Ten simulated minutes by default (about a second of wall time, so CI runs the full soak); an
 //! hour with a trace of the heap every 30 s:
@@ -53,18 +54,11 @@ fn soak_walking_under_random_abuse() {
     let mut fallen_for = 0usize;
     for second in 0..seconds as usize {
         if second == 60 {
-            baseline = Some(live_bytes());
+            baseline = Some(live_bytes() - log_bytes(&sim));
         }
         if std::env::var("SOAK_TRACE").is_ok() && second % 30 == 0 {
             eprintln!(
                 "t = {second} s: {} B live, {} bodies",
-                live_bytes(),
-                sim.world.body_ids().count()
-            );
-        }
-        if std::env::var("SOAK_TRACE").is_ok() && second % 10 == 0 {
-            eprintln!(
-                "t {second} s live {} B bodies {}",
                 live_bytes(),
                 sim.world.body_ids().count()
             );
@@ -127,10 +121,26 @@ fn soak_walking_under_random_abuse() {
             }
         }
     }
-    let growth = baseline.map_or(0, |b| live_bytes() - b);
+    let growth = baseline.map_or(0, |b| live_bytes() - log_bytes(&sim) - b);
+    let (inputs, _) = sim.logged_inputs();
     println!(
         "soak {seconds} s: {falls} falls, {pushes} pushes, {balls} throws, {drags} drags, \
-         worst joint gap {worst_gap:.4} m, heap growth after the first minute {growth} B"
+         worst joint gap {worst_gap:.4} m, heap growth after the first minute {growth} B \
+         besides the log of {inputs} inputs"
     );
     assert!(growth <= MAX_GROWTH, "the heap grew by {growth} bytes");
+    // The whole session, saved and read back, replays to the same bits.
+    let recording = sim.recording();
+    let text = recording.to_toml().expect("the session writes");
+    let read = viewer::Recording::from_toml("soak.toml", &text).expect("and reads back");
+    assert_eq!(read, recording);
+    let mut again = Sim::replay(&read).expect("the session replays");
+    assert_eq!(again.step_count, sim.step_count);
+    assert_eq!(again.world.state_hash(), sim.world.state_hash());
+    assert!(again.take_finished().is_some_and(|f| f.matches()));
+}
+
+/// Heap bytes the session's input log holds: the one part of the simulation meant to grow.
+fn log_bytes(sim: &Sim) -> isize {
+    sim.logged_inputs().1 as isize
 }

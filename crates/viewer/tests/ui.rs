@@ -7,9 +7,15 @@ use viewer::{Settings, Sim, TerrainKind, ViewerApp};
 const DT: f64 = 1.0 / 60.0;
 
 fn harness() -> Harness<'static, ViewerApp> {
+    harness_of_height(800.0)
+}
+
+/// A window `height` points high: a tall one shows the whole panel, whose lower sections are
+/// otherwise scrolled out of sight (where a click would miss them).
+fn harness_of_height(height: f32) -> Harness<'static, ViewerApp> {
     let sim = Sim::new(Settings::default(), 0.0).expect("sim");
     Harness::builder()
-        .with_size(egui::Vec2::new(1280.0, 800.0))
+        .with_size(egui::Vec2::new(1280.0, height))
         .build_ui_state(
             |ui, app: &mut ViewerApp| app.ui(ui, DT),
             ViewerApp::new(sim),
@@ -186,7 +192,7 @@ fn a_quick_flick_from_a_foot_drags_the_foot() {
 
 #[test]
 fn ghost_limbs_gif_export_and_files() {
-    let mut h = harness();
+    let mut h = harness_of_height(1100.0);
     h.run_steps(120);
     // The ghost pose has one item per shape of every link but the root.
     let ghosts = h.state().ghost_items();

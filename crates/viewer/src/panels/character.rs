@@ -5,7 +5,8 @@ use eframe::egui;
 use simbicon::ControlMode;
 
 use super::Log;
-use crate::sim::{Settings, Sim};
+use crate::settings::Settings;
+use crate::sim::Sim;
 
 /// The gaits offered, by name (each character has its own table of each).
 const GAITS: [&str; 7] = [
@@ -77,8 +78,7 @@ impl CharacterPanel {
             } else {
                 ControlMode::Servo
             };
-            sim.walker.controller_mut().set_mode(control);
-            sim.settings.control = control;
+            sim.set_control(control);
         }
         Self::stepping(ui, sim, log);
         changed
@@ -126,9 +126,7 @@ impl CharacterPanel {
             );
             let b = ui.add(egui::DragValue::new(&mut sub).range(1..=16).suffix(" sub"));
             if a.changed() || b.changed() {
-                sim.settings.time_step = 1.0 / hz;
-                sim.settings.substeps = sub;
-                log.result(sim.world.set_substeps(sub).map_err(scenario::Error::from));
+                log.result(sim.set_stepping(1.0 / hz, sub));
             }
         });
     }

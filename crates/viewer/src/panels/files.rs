@@ -1,5 +1,5 @@
-//! Files: open a scenario, load a character or a gait, save the scenario, the gait or a GIF of
-//! the last seconds.
+//! Files: open a scenario or a recorded session, load a character or a gait, save the
+//! scenario, the session, the gait or a GIF of the last seconds.
 
 use std::path::{Path, PathBuf};
 
@@ -7,7 +7,9 @@ use eframe::egui;
 
 use super::Log;
 use crate::recent::RecentFrames;
-use crate::sim::{Settings, Sim};
+use crate::session::Recording;
+use crate::settings::Settings;
+use crate::sim::Sim;
 
 /// The path typed in the file box.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -53,8 +55,38 @@ impl FilesPanel {
                 log.result(r);
             }
             if ui.button("Save scenario").clicked() {
-                let text = sim.settings.to_scenario_toml(30.0);
-                log.wrote(std::fs::write(&path, text), "the scenario", &path);
+                match sim.settings.to_scenario_toml(30.0) {
+                    Ok(text) => log.wrote(std::fs::write(&path, text), "the scenario", &path),
+                    Err(e) => log.error = Some(e),
+                }
+            }
+            if ui
+                .button("Open session")
+                .on_hover_text("Replay a recorded session from its start")
+                .clicked()
+            {
+                let r = Recording::from_file(&path)
+                    .map_err(scenario::Error::from)
+                    .and_then(|rec| Sim::from_recording(&rec));
+                match r {
+                    Ok(replay) => {
+                        *sim = replay;
+                        loaded = true;
+                        log.say(format!("replaying {}", path.display()));
+                    }
+                    Err(e) => log.error = Some(e.to_string()),
+                }
+            }
+            if ui
+                .button("Save session")
+                .on_hover_text("Everything done since the start, for biped2d simulate to replay")
+                .clicked()
+            {
+                let target = or_default(&path, "biped2d-session.toml");
+                match sim.recording().to_toml() {
+                    Ok(text) => log.wrote(std::fs::write(&target, text), "the session", &target),
+                    Err(e) => log.error = Some(e),
+                }
             }
             if ui.button("Save gait").clicked() {
                 let gait = sim.walker.controller().gait().to_toml();
@@ -68,13 +100,18 @@ impl FilesPanel {
     }
 }
 
-/// Saves the recent frames to `path` (`biped2d.gif` when empty).
-fn save_gif(path: &Path, sim: &Sim, recent: &RecentFrames, log: &mut Log) {
-    let target = if path.as_os_str().is_empty() {
-        PathBuf::from("biped2d.gif")
+/// `path`, or `default` when it is empty.
+fn or_default(path: &Path, default: &str) -> PathBuf {
+    if path.as_os_str().is_empty() {
+        PathBuf::from(default)
     } else {
         path.to_path_buf()
-    };
+    }
+}
+
+/// Saves the recent frames to `path` (`biped2d.gif` when empty).
+fn save_gif(path: &Path, sim: &Sim, recent: &RecentFrames, log: &mut Log) {
+    let target = or_default(path, "biped2d.gif");
     match recent.save_gif(&target, &sim.world) {
         Ok(n) => log.say(format!("saved {} ({n} frames)", target.display())),
         Err(e) => log.error = Some(e),

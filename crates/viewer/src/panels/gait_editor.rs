@@ -98,7 +98,7 @@ impl GaitEditor {
                 .clicked();
         });
         if apply && let Some(g) = self.edited.clone() {
-            log.result(sim.walker.set_gait(g).map_err(scenario::Error::from));
+            log.result(sim.set_gait_table(g));
         }
         if revert {
             self.revert(sim, log);

@@ -18,7 +18,7 @@ pub use gait_editor::GaitEditor;
 pub use overlays::{OverlayFrame, Overlays};
 pub use plots::Plots;
 pub use push::PushPanel;
-pub use run::RunPanel;
+pub use run::{RunPanel, TIMELINE_STEP};
 pub use status::StatusBar;
 pub use terrain::{TerrainKind, TerrainPanel};
 pub use throw::ThrowPanel;

@@ -124,7 +124,11 @@ impl TerrainPanel {
                 ui.add(egui::Slider::new(&mut self.step_height, -0.4..=0.4).text("height m"));
             }
             TerrainKind::Random => {
-                ui.add(egui::DragValue::new(&mut self.seed).prefix("seed "));
+                ui.add(
+                    egui::DragValue::new(&mut self.seed)
+                        .range(0..=u64::from(u32::MAX))
+                        .prefix("seed "),
+                );
             }
             TerrainKind::Flat => {}
         }
