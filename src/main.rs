@@ -97,6 +97,16 @@ enum Command {
         /// Force increment of the sweep (N).
         #[arg(long, default_value_t = 25.0)]
         force_step: f64,
+        /// Where to push: X,Y in the pushed link's frame from its centre of mass (m). The
+        /// authors' demo was measured at the top of the torso: 0,0.24 for biped7, 0,0.127 for
+        /// human16.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_hyphen_values = true,
+            default_value = "0,0"
+        )]
+        point: Vec<f64>,
         /// Where to write the chart (`.png`, with the JSON beside it) or only the JSON (`.json`).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -146,17 +156,24 @@ fn main() -> ExitCode {
             phases,
             max_force,
             force_step,
+            point,
             out,
-        }) => {
-            let options = scenario::PushMapOptions {
-                durations,
-                phases,
-                max_force,
-                force_step,
-                ..scenario::PushMapOptions::default()
-            };
-            pushmap(&scenario, options, out.as_deref())
-        }
+        }) => match point[..] {
+            [x, y] if x.is_finite() && y.is_finite() => {
+                let options = scenario::PushMapOptions {
+                    durations,
+                    phases,
+                    max_force,
+                    force_step,
+                    point: glam::DVec2::new(x, y),
+                    ..scenario::PushMapOptions::default()
+                };
+                pushmap(&scenario, options, out.as_deref())
+            }
+            _ => Err(Failure::Invalid(format!(
+                "--point must be two finite numbers X,Y (m), got {point:?}"
+            ))),
+        },
         Some(Command::Sweep {
             scenario,
             param,
@@ -477,6 +494,19 @@ fn pushmap_chart(map: &scenario::PushMap) -> Option<render::Pixmap> {
             phases.dedup();
             render::BarPanel {
                 title: format!("{d} s pushes"),
+                reference: scenario::demo_pushes(d, map.mass).map(|(low, high)| {
+                    render::Reference {
+                        low,
+                        high,
+                        label: if (high - low).abs() < 0.5 {
+                            format!("the authors' demo, at the top of the torso: {low:.0} N")
+                        } else {
+                            format!(
+                                "the authors' demo, at the top of the torso: {low:.0}-{high:.0} N"
+                            )
+                        },
+                    }
+                }),
                 groups: phases
                     .iter()
                     .map(|&p| {
@@ -501,8 +531,8 @@ fn pushmap_chart(map: &scenario::PushMap) -> Option<render::Pixmap> {
         })
         .collect();
     let title = format!(
-        "Push map: {} {}, largest push survived",
-        map.character, map.gait
+        "Largest push survived: {} {}, pushed at ({}, {}) m on the {}",
+        map.character, map.gait, map.point[0], map.point[1], map.link
     );
     render::bar_chart(&title, "N", &["forwards", "backwards"], &panels, 1200)
 }

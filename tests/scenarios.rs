@@ -342,6 +342,64 @@ fn sweep_and_pushmap_commands_report() {
     }
 }
 
+/// `pushmap --point` pushes where the authors' demo was measured, the top of the torso: there
+/// a push turns the torso more, so the walk survives less than at the centre of mass; the table
+/// and the JSON show the demo's figures and the point beside ours.
+#[test]
+fn a_push_map_at_the_top_of_the_torso_shows_the_demo_beside_it() {
+    let scenario = scenarios_dir().join("walk_biped7.toml");
+    let map = |point: &str, name: &str| {
+        let out = std::env::temp_dir().join(format!("{name}-{}.json", std::process::id()));
+        let (code, table, err) = biped2d(&[
+            "pushmap",
+            scenario.to_str().expect("path"),
+            "--durations",
+            "0.1",
+            "--phases",
+            "1",
+            "--max-force",
+            "2000",
+            "--force-step",
+            "250",
+            "--point",
+            point,
+            "--out",
+            out.to_str().expect("path"),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).expect("json")).expect("json");
+        let _ = std::fs::remove_file(&out);
+        (table, v)
+    };
+    let (table, top) = map("0,0.24", "top");
+    let (_, center) = map("0,0", "center");
+    assert!(
+        table.contains("(0, 0.24) m in the torso's frame"),
+        "{table}"
+    );
+    assert!(table.contains("demo 500-850"), "{table}");
+    assert_eq!(top["point"][1].as_f64(), Some(0.24));
+    assert_eq!(top["link"], "torso");
+    let largest = |v: &serde_json::Value| -> Vec<f64> {
+        let cells = v["cells"].as_array().expect("cells");
+        cells
+            .iter()
+            .map(|c| c["largest_survived"].as_f64().expect("force"))
+            .collect()
+    };
+    let (at_top, at_center) = (largest(&top), largest(&center));
+    assert_eq!(at_top.len(), 2);
+    assert!(
+        at_top.iter().zip(&at_center).all(|(t, c)| t <= c)
+            && at_top.iter().zip(&at_center).any(|(t, c)| t < c),
+        "at the top {at_top:?}, at the centre {at_center:?}"
+    );
+    let (code, _, err) = biped2d(&["pushmap", scenario.to_str().expect("path"), "--point", "1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--point"), "{err}");
+}
+
 #[test]
 fn render_writes_a_filmstrip_and_an_animation() {
     let p = temp_file(

@@ -13,17 +13,35 @@ pub struct BarGroup {
     pub values: Vec<f64>,
 }
 
+/// A range of values to compare the bars with (another study's figures), drawn as a band
+/// across the panel with its label.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reference {
+    /// Lowest value, in the chart's unit.
+    pub low: f64,
+    /// Highest value, in the chart's unit.
+    pub high: f64,
+    /// What it is, drawn over the band.
+    pub label: String,
+}
+
 /// One panel of a bar chart.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BarPanel {
     /// Title above the panel.
     pub title: String,
+    /// A band to compare the bars with, if any.
+    pub reference: Option<Reference>,
     /// The groups, left to right.
     pub groups: Vec<BarGroup>,
 }
 
 fn ink() -> Color {
     Color::from_rgba8(40, 44, 52, 255)
+}
+
+fn reference_color() -> Color {
+    Color::from_rgba8(120, 120, 130, 80)
 }
 
 fn grid() -> Color {
@@ -84,20 +102,23 @@ pub fn bar_chart(
     width: u32,
 ) -> Option<Pixmap> {
     let panel_h = 220.0;
-    let top = 60.0;
+    let top = 70.0;
     let height = (top + panels.len() as f32 * (panel_h + 50.0) + 20.0) as u32;
     let mut pm = Pixmap::new(width, height)?;
     pm.fill(Color::WHITE);
     draw_text(&mut pm, title, 20.0, 16.0, 3.0, ink());
     let mut lx = 20.0;
     for (i, s) in series.iter().enumerate() {
-        rect(&mut pm, lx, 44.0, 12.0, 12.0, series_color(i));
-        draw_text(&mut pm, s, lx + 18.0, 46.0, 1.5, ink());
+        rect(&mut pm, lx, 54.0, 12.0, 12.0, series_color(i));
+        draw_text(&mut pm, s, lx + 18.0, 56.0, 1.5, ink());
         lx += 18.0 + text_width(s, 1.5) + 24.0;
     }
     let max = panels
         .iter()
-        .flat_map(|p| p.groups.iter().flat_map(|g| g.values.iter().copied()))
+        .flat_map(|p| {
+            let bars = p.groups.iter().flat_map(|g| g.values.iter().copied());
+            bars.chain(p.reference.as_ref().map(|r| r.high))
+        })
         .fold(1.0, f64::max);
     let step = nice_step(max);
     let ymax = (max / step).ceil() * step;
@@ -110,6 +131,12 @@ pub fn bar_chart(
         let to_y = |v: f64| base - (v / ymax) as f32 * panel_h;
         y_axis(&mut pm, left, plot_w, base, panel_h, ymax, step);
         draw_text(&mut pm, unit, 10.0, y0 + 20.0, 1.5, ink());
+        if let Some(r) = &panel.reference {
+            // At least 3 px thick, so that a single figure shows as a line.
+            let (hi, lo) = (to_y(r.high), to_y(r.low));
+            let (y, h) = (hi.min(lo - 3.0), (lo - hi).max(3.0));
+            rect(&mut pm, left, y, plot_w, h, reference_color());
+        }
         let n = panel.groups.len().max(1) as f32;
         let group_w = plot_w / n;
         for (gi, g) in panel.groups.iter().enumerate() {
@@ -135,6 +162,13 @@ pub fn bar_chart(
                 1.5,
                 ink(),
             );
+        }
+        if let Some(r) = &panel.reference {
+            // The band's key on the title's line, clear of the bars.
+            let lw = text_width(&r.label, 1.5);
+            let x = left + plot_w - lw;
+            rect(&mut pm, x - 20.0, y0 + 2.0, 14.0, 12.0, reference_color());
+            draw_text(&mut pm, &r.label, x, y0 + 2.0, 1.5, ink());
         }
         rect(&mut pm, left, base, plot_w, 1.5, ink());
     }

@@ -17,7 +17,7 @@ mod font;
 
 pub use animation::{GifError, GifWriter};
 pub use camera::Camera;
-pub use chart::{BarGroup, BarPanel, bar_chart, sweep_chart};
+pub use chart::{BarGroup, BarPanel, Reference, bar_chart, sweep_chart};
 pub use draw::{
     Item, Palette, Snapshot, draw_arrow, draw_distance_marks, draw_dot, draw_ground, draw_items,
     draw_ring, limb_color, snapshot_bodies,

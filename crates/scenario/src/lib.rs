@@ -31,7 +31,9 @@ mod terrain;
 
 pub use error::Error;
 pub use file::{Ball, Command, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, Push, Scenario};
-pub use pushmap::{Cell, PushMap, PushMapOptions, push_map, push_map_with_progress};
+pub use pushmap::{
+    Cell, DEMO_PUSHES, PushMap, PushMapOptions, demo_pushes, push_map, push_map_with_progress,
+};
 pub use run::{Report, RunOptions, Sample, run, run_observed};
 pub use stage::{Stage, StageDef};
 pub use sweep::{Sweep, SweepPoint, set_key, sweep, sweep_with_progress};

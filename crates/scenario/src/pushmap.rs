@@ -26,6 +26,30 @@ pub struct PushMapOptions {
     pub survive: f64,
     /// Earliest push time (s): the first entry into state 0 after it.
     pub time: f64,
+    /// Where the push acts: a point in the pushed link's frame, from its centre of mass (m).
+    /// The authors' demo was measured at the top of the torso, 0.24 m above biped7's torso
+    /// centre (0.127 m above human16's thorax centre).
+    pub point: glam::DVec2,
+}
+
+/// The horizontal pushes the authors' SIMBICON demo survived while walking, pushed at the top of
+/// the torso: (push duration s, smallest and largest force N over the moments of the step and
+/// both directions), measured by running it on its own biped (biped7's body).
+pub const DEMO_PUSHES: [(f64, f64, f64); 3] = [
+    (0.1, 500.0, 850.0),
+    (0.2, 280.0, 440.0),
+    (0.4, 210.0, 210.0),
+];
+
+/// The demo's pushes for a push of `duration` (s) on a body of `mass` (kg), scaled by mass from
+/// the demo's biped (the same impulse per kilogram): (smallest, largest) force (N).
+#[must_use]
+pub fn demo_pushes(duration: f64, mass: f64) -> Option<(f64, f64)> {
+    let demo_mass = simbicon::Character::builtin("biped7").ok()?.total_mass();
+    DEMO_PUSHES
+        .iter()
+        .find(|(d, _, _)| (d - duration).abs() < 1e-9)
+        .map(|&(_, lo, hi)| (lo * mass / demo_mass, hi * mass / demo_mass))
 }
 
 impl Default for PushMapOptions {
@@ -37,6 +61,7 @@ impl Default for PushMapOptions {
             max_force: 2000.0,
             survive: 10.0,
             time: 4.0,
+            point: glam::DVec2::ZERO,
         }
     }
 }
@@ -67,6 +92,10 @@ pub struct PushMap {
     pub gait: String,
     /// Total mass (kg), to compare characters by impulse per kilogram.
     pub mass: f64,
+    /// The pushed link's name.
+    pub link: String,
+    /// Where it was pushed: a point in its frame, from its centre of mass (m).
+    pub point: [f64; 2],
     /// The cells, durations outermost, then phases, then directions.
     pub cells: Vec<Cell>,
     /// Simulations run.
@@ -120,7 +149,7 @@ pub fn push_map_with_progress(
                 force: glam::DVec2::new(f64::from(direction) * force, 0.0),
                 duration,
                 link: s.character.push_link,
-                point: glam::DVec2::ZERO,
+                point: options.point,
             }];
             s.balls.clear();
             // State 0 recurs every stride (about a second); leave room to reach it.
@@ -166,6 +195,8 @@ pub fn push_map_with_progress(
         character: base.character.name.clone(),
         gait: base.gait.name.clone(),
         mass: base.character.total_mass(),
+        link: base.character.links[base.character.push_link].name.clone(),
+        point: [options.point.x, options.point.y],
         cells,
         runs: jobs.len(),
         wall_time: start.elapsed().as_secs_f64(),
@@ -185,8 +216,9 @@ impl PushMap {
             .max()
             .map_or(0, |p| p + 1);
         let mut out = format!(
-            "push map: {} {}, largest horizontal push survived (N) by moment in state 0\n",
-            self.character, self.gait
+            "push map: {} {}, pushed at ({}, {}) m in the {}'s frame: largest horizontal push \
+             survived (N) by moment in state 0\n",
+            self.character, self.gait, self.point[0], self.point[1], self.link
         );
         out.push_str("duration  direction ");
         for p in 0..phases {
@@ -212,9 +244,16 @@ impl PushMap {
                         .map_or(0.0, |c| c.largest_survived);
                     out.push_str(&format!(" {f:>7.0}"));
                 }
+                if let Some((lo, hi)) = demo_pushes(d, self.mass) {
+                    out.push_str(&format!("   demo {lo:.0}-{hi:.0}"));
+                }
                 out.push('\n');
             }
         }
+        out.push_str(&format!(
+            "demo: the authors' SIMBICON demo at the top of the torso, scaled to {:.1} kg\n",
+            self.mass
+        ));
         out.push_str(&format!("{} runs in {:.1} s\n", self.runs, self.wall_time));
         out
     }
