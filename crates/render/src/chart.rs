@@ -1,8 +1,12 @@
-//! Simple labelled charts: grouped bars (push maps) and survival strips (sweeps).
+//! Labelled charts drawn by `plotters` into a bitmap: grouped bars (push maps) and survival
+//! strips (sweeps). Text is egui's bundled Ubuntu Light, the font of the rest of the pictures.
 
-use tiny_skia::{Color, Paint, Pixmap, Rect, Transform};
+use std::sync::Once;
 
-use crate::font::{draw_text, text_width};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use tiny_skia::Pixmap;
 
 /// One group of bars: a label under the group, and one value per series.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,64 +40,82 @@ pub struct BarPanel {
     pub groups: Vec<BarGroup>,
 }
 
-fn ink() -> Color {
-    Color::from_rgba8(40, 44, 52, 255)
+/// The family every chart's text is set in.
+const FONT: &str = "sans-serif";
+
+/// Gives plotters the bundled font, once (it keeps fonts by family name).
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The font is compiled in; a failure would leave the text out, not the chart.
+        let _ = plotters::style::register_font(
+            FONT,
+            FontStyle::Normal,
+            epaint_default_fonts::UBUNTU_LIGHT,
+        );
+    });
 }
 
-fn reference_color() -> Color {
-    Color::from_rgba8(120, 120, 130, 80)
-}
+const INK: RGBColor = RGBColor(40, 44, 52);
 
-fn grid() -> Color {
-    Color::from_rgba8(220, 224, 230, 255)
-}
-
-fn series_color(i: usize) -> Color {
+fn series_color(i: usize) -> RGBColor {
     const RGB: [(u8, u8, u8); 4] = [(52, 101, 164), (230, 145, 56), (90, 160, 90), (170, 70, 70)];
     let (r, g, b) = RGB[i % RGB.len()];
-    Color::from_rgba8(r, g, b, 255)
+    RGBColor(r, g, b)
 }
 
-fn rect(pixmap: &mut Pixmap, x: f32, y: f32, w: f32, h: f32, color: Color) {
-    let mut paint = Paint::default();
-    paint.set_color(color);
-    if let Some(r) = Rect::from_xywh(x, y, w.max(0.5), h.max(0.5)) {
-        pixmap.fill_rect(r, &paint, Transform::identity(), None);
+fn text(size: f64) -> TextStyle<'static> {
+    (FONT, size).into_font().color(&INK)
+}
+
+/// A plotters error as a missing picture.
+fn drawn<T, E: std::error::Error>(r: Result<T, E>) -> Option<T> {
+    r.ok()
+}
+
+/// Draws with `draw` on a white `width` x `height` RGB bitmap, then makes it a pixmap.
+fn picture(
+    width: u32,
+    height: u32,
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Option<()>,
+) -> Option<Pixmap> {
+    register_font();
+    let mut rgb = vec![255u8; width as usize * height as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
+        draw(&root)?;
+        drawn(root.present())?;
     }
-}
-
-/// Horizontal grid lines with their values every `step` from 0 to `ymax`, the plot spanning
-/// `plot_h` px up from `base`.
-fn y_axis(pm: &mut Pixmap, left: f32, plot_w: f32, base: f32, plot_h: f32, ymax: f64, step: f64) {
-    let mut v = 0.0;
-    while v <= ymax + 1e-9 {
-        let y = base - (v / ymax) as f32 * plot_h;
-        rect(pm, left, y, plot_w, 1.0, grid());
-        let label = format!("{v:.0}");
-        draw_text(
-            pm,
-            &label,
-            left - 8.0 - text_width(&label, 1.5),
-            y - 5.0,
-            1.5,
-            ink(),
-        );
-        v += step;
+    let mut pixmap = Pixmap::new(width, height)?;
+    for (px, c) in pixmap
+        .data_mut()
+        .chunks_exact_mut(4)
+        .zip(rgb.chunks_exact(3))
+    {
+        px.copy_from_slice(&[c[0], c[1], c[2], 255]);
     }
+    Some(pixmap)
 }
 
-fn nice_step(max: f64) -> f64 {
-    let raw = max / 5.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 2.5, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw)
-        .unwrap_or(mag * 10.0)
+/// The chart's title and, under it, a key of coloured squares.
+fn heading(
+    area: &DrawingArea<BitMapBackend<'_>, Shift>,
+    title: &str,
+    key: &[(&str, RGBColor)],
+) -> Option<()> {
+    drawn(area.draw(&Text::new(title.to_string(), (20, 12), text(30.0))))?;
+    let mut x = 20;
+    for (label, color) in key {
+        drawn(area.draw(&Rectangle::new([(x, 52), (x + 12, 64)], color.filled())))?;
+        drawn(area.draw(&Text::new(label.to_string(), (x + 18, 50), text(15.0))))?;
+        let (w, _) = drawn(area.estimate_text_size(label, &text(15.0)))?;
+        x += 18 + w as i32 + 24;
+    }
+    Some(())
 }
 
 /// Panels of grouped bars stacked vertically, sharing a y axis in `unit`; `series` names the
-/// bars of each group (legend).
+/// bars of each group (the key under the title).
 pub fn bar_chart(
     title: &str,
     unit: &str,
@@ -101,78 +123,99 @@ pub fn bar_chart(
     panels: &[BarPanel],
     width: u32,
 ) -> Option<Pixmap> {
-    let panel_h = 220.0;
-    let top = 70.0;
-    let height = (top + panels.len() as f32 * (panel_h + 50.0) + 20.0) as u32;
-    let mut pm = Pixmap::new(width, height)?;
-    pm.fill(Color::WHITE);
-    draw_text(&mut pm, title, 20.0, 16.0, 3.0, ink());
-    let mut lx = 20.0;
-    for (i, s) in series.iter().enumerate() {
-        rect(&mut pm, lx, 54.0, 12.0, 12.0, series_color(i));
-        draw_text(&mut pm, s, lx + 18.0, 56.0, 1.5, ink());
-        lx += 18.0 + text_width(s, 1.5) + 24.0;
-    }
+    let panel_h = 270;
+    let top = 80;
+    let height = top + panels.len() as u32 * panel_h + 10;
     let max = panels
         .iter()
         .flat_map(|p| {
             let bars = p.groups.iter().flat_map(|g| g.values.iter().copied());
             bars.chain(p.reference.as_ref().map(|r| r.high))
         })
-        .fold(1.0, f64::max);
-    let step = nice_step(max);
-    let ymax = (max / step).ceil() * step;
-    let left = 80.0;
-    let plot_w = width as f32 - left - 20.0;
-    for (pi, panel) in panels.iter().enumerate() {
-        let y0 = top + 20.0 + pi as f32 * (panel_h + 50.0);
-        draw_text(&mut pm, &panel.title, left, y0, 2.0, ink());
-        let base = y0 + 20.0 + panel_h;
-        let to_y = |v: f64| base - (v / ymax) as f32 * panel_h;
-        y_axis(&mut pm, left, plot_w, base, panel_h, ymax, step);
-        draw_text(&mut pm, unit, 10.0, y0 + 20.0, 1.5, ink());
-        if let Some(r) = &panel.reference {
-            // At least 3 px thick, so that a single figure shows as a line.
-            let (hi, lo) = (to_y(r.high), to_y(r.low));
-            let (y, h) = (hi.min(lo - 3.0), (lo - hi).max(3.0));
-            rect(&mut pm, left, y, plot_w, h, reference_color());
+        .fold(1.0, f64::max)
+        * 1.05;
+    picture(width, height, |root| {
+        drawn(root.fill(&WHITE))?;
+        let (head, body) = root.split_vertically(top);
+        let key: Vec<(&str, RGBColor)> = series
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (*s, series_color(i)))
+            .collect();
+        heading(&head, title, &key)?;
+        for (panel, area) in panels
+            .iter()
+            .zip(body.split_evenly((panels.len().max(1), 1)))
+        {
+            bar_panel(root, &area, panel, unit, series.len(), max)?;
         }
-        let n = panel.groups.len().max(1) as f32;
-        let group_w = plot_w / n;
-        for (gi, g) in panel.groups.iter().enumerate() {
-            let gx = left + gi as f32 * group_w;
-            let bar_w = (group_w * 0.8) / g.values.len().max(1) as f32;
-            for (si, value) in g.values.iter().enumerate() {
-                let y = to_y(*value);
-                rect(
-                    &mut pm,
-                    gx + group_w * 0.1 + si as f32 * bar_w,
-                    y,
-                    bar_w - 2.0,
-                    base - y,
-                    series_color(si),
-                );
-            }
-            let lw = text_width(&g.label, 1.5);
-            draw_text(
-                &mut pm,
-                &g.label,
-                gx + 0.5 * group_w - 0.5 * lw,
-                base + 6.0,
-                1.5,
-                ink(),
-            );
-        }
-        if let Some(r) = &panel.reference {
-            // The band's key on the title's line, clear of the bars.
-            let lw = text_width(&r.label, 1.5);
-            let x = left + plot_w - lw;
-            rect(&mut pm, x - 20.0, y0 + 2.0, 14.0, 12.0, reference_color());
-            draw_text(&mut pm, &r.label, x, y0 + 2.0, 1.5, ink());
-        }
-        rect(&mut pm, left, base, plot_w, 1.5, ink());
+        Some(())
+    })
+}
+
+fn bar_panel(
+    root: &DrawingArea<BitMapBackend<'_>, Shift>,
+    area: &DrawingArea<BitMapBackend<'_>, Shift>,
+    panel: &BarPanel,
+    unit: &str,
+    series: usize,
+    max: f64,
+) -> Option<()> {
+    let caption = match &panel.reference {
+        Some(r) => format!("{}      grey band: {}", panel.title, r.label),
+        None => panel.title.clone(),
+    };
+    let n = panel.groups.len().max(1);
+    let mut chart = drawn(
+        ChartBuilder::on(area)
+            .caption(caption, text(19.0))
+            .margin_right(20)
+            .margin_bottom(8)
+            .x_label_area_size(26)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..n as f64, 0.0..max),
+    )?;
+    drawn(
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(0)
+            .y_labels(6)
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .y_desc(unit)
+            .label_style(text(14.0))
+            .axis_desc_style(text(15.0))
+            .light_line_style(WHITE)
+            .bold_line_style(RGBColor(220, 224, 230))
+            .draw(),
+    )?;
+    if let Some(r) = &panel.reference {
+        // At least a line's thickness, so that a single figure shows.
+        let pad = max * 0.004;
+        let band = Rectangle::new(
+            [(0.0, r.low - pad), (n as f64, r.high + pad)],
+            RGBColor(120, 120, 130).mix(0.3).filled(),
+        );
+        drawn(chart.draw_series(std::iter::once(band)))?;
     }
-    Some(pm)
+    let width = 0.8 / series.max(1) as f64;
+    let bars = panel.groups.iter().enumerate().flat_map(|(gi, g)| {
+        g.values.iter().enumerate().map(move |(si, v)| {
+            let x = gi as f64 + 0.1 + si as f64 * width;
+            Rectangle::new(
+                [(x, 0.0), (x + width * 0.97, *v)],
+                series_color(si).filled(),
+            )
+        })
+    });
+    drawn(chart.draw_series(bars))?;
+    for (gi, g) in panel.groups.iter().enumerate() {
+        let (x, y) = chart.backend_coord(&(gi as f64 + 0.5, 0.0));
+        let style = text(14.0).pos(Pos::new(HPos::Center, VPos::Top));
+        // Backend coordinates are the root's.
+        drawn(root.draw(&Text::new(g.label.clone(), (x, y + 6), style)))?;
+    }
+    Some(())
 }
 
 /// A sweep: one column per value, its height the distance travelled, green if the walker
@@ -183,51 +226,129 @@ pub fn sweep_chart(
     points: &[(f64, f64, bool)],
     width: u32,
 ) -> Option<Pixmap> {
-    let height = 360;
-    let mut pm = Pixmap::new(width, height)?;
-    pm.fill(Color::WHITE);
-    draw_text(&mut pm, title, 20.0, 16.0, 3.0, ink());
-    let left = 80.0;
-    let base = height as f32 - 50.0;
-    let plot_h = base - 70.0;
-    let plot_w = width as f32 - left - 20.0;
-    let max = points.iter().map(|p| p.1.abs()).fold(1.0, f64::max);
-    let step = nice_step(max);
-    let ymax = (max / step).ceil() * step;
-    y_axis(&mut pm, left, plot_w, base, plot_h, ymax, step);
-    draw_text(&mut pm, "m", 10.0, 70.0, 1.5, ink());
-    let n = points.len().max(1) as f32;
-    let w = plot_w / n;
-    let every = ((n / 12.0).ceil() as usize).max(1);
-    for (i, (value, distance, survived)) in points.iter().enumerate() {
-        let h = (distance.abs() / ymax) as f32 * plot_h;
-        let color = if *survived {
-            series_color(2)
-        } else {
-            series_color(3)
+    let max = points.iter().map(|p| p.1.abs()).fold(1.0, f64::max) * 1.05;
+    let n = points.len().max(1);
+    picture(width, 380, |root| {
+        drawn(root.fill(&WHITE))?;
+        let (head, body) = root.split_vertically(80);
+        heading(
+            &head,
+            title,
+            &[("no fall", series_color(2)), ("fell", series_color(3))],
+        )?;
+        let every = n.div_ceil(12);
+        let label = |x: &f64| {
+            let i = x.floor() as usize;
+            match points.get(i) {
+                Some(p) if i.is_multiple_of(every) => format!("{}", p.0),
+                _ => String::new(),
+            }
         };
-        rect(
-            &mut pm,
-            left + i as f32 * w + 1.0,
-            base - h,
-            w - 2.0,
-            h,
-            color,
-        );
-        if i % every == 0 {
-            let label = format!("{value}");
-            draw_text(
-                &mut pm,
-                &label,
-                left + (i as f32 + 0.5) * w - 0.5 * text_width(&label, 1.5),
-                base + 6.0,
-                1.5,
-                ink(),
-            );
+        let mut chart = drawn(
+            ChartBuilder::on(&body)
+                .margin_right(20)
+                .margin_bottom(8)
+                .x_label_area_size(50)
+                .y_label_area_size(70)
+                .build_cartesian_2d(0.0..n as f64, 0.0..max),
+        )?;
+        drawn(
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .x_labels(0)
+                .y_labels(6)
+                .y_label_formatter(&|v| format!("{v}"))
+                .y_desc("distance (m)")
+                .label_style(text(14.0))
+                .axis_desc_style(text(15.0))
+                .light_line_style(WHITE)
+                .bold_line_style(RGBColor(220, 224, 230))
+                .draw(),
+        )?;
+        let columns = points.iter().enumerate().map(|(i, p)| {
+            let color = if p.2 {
+                series_color(2)
+            } else {
+                series_color(3)
+            };
+            Rectangle::new(
+                [(i as f64 + 0.05, 0.0), (i as f64 + 0.95, p.1.abs())],
+                color.filled(),
+            )
+        });
+        drawn(chart.draw_series(columns))?;
+        for i in 0..points.len() {
+            let at = i as f64 + 0.5;
+            let (x, y) = chart.backend_coord(&(at, 0.0));
+            let style = text(14.0).pos(Pos::new(HPos::Center, VPos::Top));
+            drawn(root.draw(&Text::new(label(&at), (x, y + 6), style)))?;
         }
+        let (x, y) = chart.backend_coord(&(n as f64 * 0.5, 0.0));
+        let style = text(15.0).pos(Pos::new(HPos::Center, VPos::Top));
+        drawn(root.draw(&Text::new(param.to_string(), (x, y + 26), style)))?;
+        Some(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// How many pixels of `pixmap` have the colour `c`.
+    fn count(pixmap: &Pixmap, c: RGBColor) -> usize {
+        pixmap
+            .data()
+            .chunks_exact(4)
+            .filter(|p| p[..3] == [c.0, c.1, c.2])
+            .count()
     }
-    rect(&mut pm, left, base, plot_w, 1.5, ink());
-    let caption = format!("{param}   green: no fall   red: fell");
-    draw_text(&mut pm, &caption, left, base + 24.0, 1.5, ink());
-    Some(pm)
+
+    #[test]
+    fn a_bar_chart_draws_its_bars_band_and_text() {
+        let panel = |reference| BarPanel {
+            title: "0.2 s pushes".into(),
+            reference,
+            groups: vec![
+                BarGroup {
+                    label: "+0.00 s".into(),
+                    values: vec![600.0, 300.0],
+                },
+                BarGroup {
+                    label: "+0.10 s".into(),
+                    values: vec![500.0, 0.0],
+                },
+            ],
+        };
+        let band = Reference {
+            low: 280.0,
+            high: 440.0,
+            label: "the demo".into(),
+        };
+        let with = bar_chart("t", "N", &["f", "b"], &[panel(Some(band))], 600).expect("drawn");
+        let without = bar_chart("t", "N", &["f", "b"], &[panel(None)], 600).expect("drawn");
+        assert_eq!((with.width(), with.height()), (600, 360));
+        // Both series' bars are drawn; the first series' bars are taller.
+        let (first, second) = (count(&with, series_color(0)), count(&with, series_color(1)));
+        assert!(first > 2 * second && second > 1000, "{first} {second}");
+        // The band changes pixels the bars leave; text is drawn in the ink colour's shades.
+        assert_ne!(with.data(), without.data());
+        let dark = with
+            .data()
+            .chunks_exact(4)
+            .filter(|p| p[0] < 100 && p[1] < 100 && p[2] < 100)
+            .count();
+        assert!(dark > 500, "{dark} dark pixels of text and axes");
+    }
+
+    #[test]
+    fn a_sweep_chart_colours_falls_red() {
+        let points = [(-1.0, 2.0, false), (0.0, 10.0, true), (1.0, 9.0, true)];
+        let chart = sweep_chart("sweep", "terrain.angle_deg", &points, 400).expect("drawn");
+        let (green, red) = (
+            count(&chart, series_color(2)),
+            count(&chart, series_color(3)),
+        );
+        assert!(green > 8 * red && red > 100, "{green} {red}");
+    }
 }
