@@ -75,12 +75,28 @@ pub struct ViewerApp {
     canvas_rect: Option<Rect>,
     screenshots: u32,
     window_shot: Option<WindowShot>,
+    /// The ground, character and gait the panels show, to follow a replay's changes.
+    shown: Shown,
+}
+
+/// The settings the panels show: ground and seed, character, gait.
+type Shown = (scenario::Terrain, u64, String, String);
+
+fn shown(sim: &Sim) -> Shown {
+    let s = &sim.settings;
+    (
+        s.terrain.clone(),
+        s.seed,
+        s.character.clone(),
+        s.gait.clone(),
+    )
 }
 
 impl ViewerApp {
     /// A viewer around a simulation.
     #[must_use]
     pub fn new(sim: Sim) -> ViewerApp {
+        let shown = shown(&sim);
         let push_link = sim.walker.biped().character().push_link;
         let terrain = TerrainPanel::showing(&sim.settings.terrain, sim.settings.seed);
         ViewerApp {
@@ -105,6 +121,7 @@ impl ViewerApp {
             canvas_rect: None,
             screenshots: 0,
             window_shot: None,
+            shown,
         }
     }
 
@@ -135,6 +152,7 @@ impl ViewerApp {
     /// time.
     pub fn ui(&mut self, ui: &mut egui::Ui, dt: f64) {
         let ctx = ui.ctx().clone();
+        let replaying = self.sim.replaying();
         self.keys(&ctx);
         let mut simulated = 0.0;
         if !self.run.paused {
@@ -171,6 +189,15 @@ impl ViewerApp {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.canvas(ui));
         self.replay_news();
+        // Recorded inputs (a replay, or after a rewind) change the settings behind the panels'
+        // backs: the panels follow.
+        let now = shown(&self.sim);
+        if now != self.shown {
+            if replaying || self.sim.replaying() {
+                self.follow_settings();
+            }
+            self.shown = now;
+        }
         if !self.run.paused {
             ctx.request_repaint();
         }

@@ -152,6 +152,29 @@ pub enum Input {
     Reset,
 }
 
+impl Input {
+    /// Its kind as the session file names it (`push`, `drag_to`, ...).
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Input::Push { .. } => "push",
+            Input::Throw { .. } => "throw",
+            Input::DragBegin { .. } => "drag_begin",
+            Input::DragTo { .. } => "drag_to",
+            Input::DragEnd => "drag_end",
+            Input::Gait { .. } => "gait",
+            Input::GaitTable { .. } => "gait_table",
+            Input::Speed { .. } => "speed",
+            Input::Control { .. } => "control",
+            Input::Stepping { .. } => "stepping",
+            Input::Terrain { .. } => "terrain",
+            Input::Settings { .. } => "settings",
+            Input::StandUp => "stand_up",
+            Input::Reset => "reset",
+        }
+    }
+}
+
 /// An input and the step it was applied at (after that many steps).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Timed {

@@ -139,3 +139,25 @@ fn a_saved_session_replays_headless_and_in_the_viewer_to_the_same_state() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_panels_follow_the_ground_back_and_forth_in_time() {
+    let mut h = harness();
+    h.run_steps(frames(1.0));
+    h.get_by_label("slope").click();
+    h.run_steps(frames(2.0));
+    h.get_by_label("Pause").click();
+    h.run_steps(1);
+    assert_eq!(h.state().terrain.kind, viewer::TerrainKind::Slope);
+    scrub_back(&mut h, 2.5);
+    assert_eq!(
+        h.state().sim.settings.terrain,
+        scenario::Terrain::Flat,
+        "back before the slope"
+    );
+    assert_eq!(h.state().terrain.kind, viewer::TerrainKind::Flat);
+    h.get_by_label("Play").click();
+    h.run_steps(frames(3.0));
+    assert!(!h.state().sim.replaying());
+    assert_eq!(h.state().terrain.kind, viewer::TerrainKind::Slope);
+}

@@ -112,8 +112,9 @@ fn load(settings: &Settings) -> Result<(Character, Gait), scenario::Error> {
 /// An input that could not be applied while replaying, or that did nothing.
 fn replay_error(t: &Timed, why: &str) -> scenario::Error {
     scenario::Error::Output(format!(
-        "replay stopped at step {}: {:?} {why}",
-        t.step, t.input
+        "replay stopped at step {}: the {} input {why}",
+        t.step,
+        t.input.kind()
     ))
 }
 
