@@ -1,0 +1,30 @@
+"""biped2d from Python: run scenario files and step a walking character.
+
+- ``simulate(scenario)`` runs one scenario (a path or TOML text) and returns the report
+  ``biped2d simulate --json`` prints, as a dict.
+- ``simulate_many(scenarios)`` runs many in parallel inside the extension (the GIL released)
+  and returns the reports in order.
+- ``Simulation(scenario)`` opens a scenario's stage to step it yourself: ``step(dt)``,
+  ``observation()``, ``push(...)``, ``set_gait``, ``set_speed``, ``snapshot()``/``restore()``.
+
+Units are SI (m, kg, s, N, rad). Bad input raises ``ScenarioError`` (a ``ValueError``) whose
+``file``, ``key`` and ``problem`` say what was wrong, as the command line's message does.
+"""
+
+import json
+
+from ._native import ScenarioError, Simulation, Snapshot
+from ._native import simulate as _simulate
+from ._native import simulate_many as _simulate_many
+
+__all__ = ["ScenarioError", "Simulation", "Snapshot", "simulate", "simulate_many"]
+
+
+def simulate(scenario):
+    """Runs a scenario (a path or TOML text) and returns its report as a dict."""
+    return json.loads(_simulate(str(scenario)))
+
+
+def simulate_many(scenarios):
+    """Runs scenarios (paths or TOML texts) in parallel; returns their reports, in order."""
+    return [json.loads(r) for r in _simulate_many([str(s) for s in scenarios])]

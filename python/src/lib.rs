@@ -1,0 +1,315 @@
+//! `biped2d._native`: the Rust side of the Python package. `simulate` and `simulate_many` run
+//! scenario files as `biped2d simulate --json` does (the reports as JSON text, which the Python
+//! side turns into dicts); `Simulation` steps one scenario's stage under Python's control.
+//! Bad input raises `ScenarioError` (a `ValueError`) with the file, the key and the problem of
+//! the CLI's message; nothing panics across the boundary.
+
+#![forbid(unsafe_code)]
+
+use std::path::Path;
+
+use physics2d::World;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+use scenario::{RunOptions, Scenario};
+use simbicon::{Gait, Walker};
+
+create_exception!(
+    _native,
+    ScenarioError,
+    PyValueError,
+    "A scenario, character or gait that could not be used; `file`, `key` and `problem` say \
+     where and what."
+);
+
+/// A runner error as a Python exception: bad files as `ScenarioError`, the rest as
+/// `RuntimeError`.
+fn error(py: Python<'_>, e: scenario::Error) -> PyErr {
+    match e {
+        scenario::Error::Load(l) => {
+            let err = ScenarioError::new_err(l.to_string());
+            let value = err.value(py);
+            // Setting attributes on a fresh exception cannot fail but for memory.
+            let _ = value.setattr("file", l.file.clone());
+            let _ = value.setattr("key", l.key.clone());
+            let _ = value.setattr("problem", l.message.clone());
+            err
+        }
+        other => PyRuntimeError::new_err(other.to_string()),
+    }
+}
+
+/// A scenario from a path, or from TOML text (anything that is not an existing file and has a
+/// line with `=`); paths in text resolve against the working folder.
+fn load(py: Python<'_>, scenario: &str) -> PyResult<Scenario> {
+    let path = Path::new(scenario);
+    let loaded = if !scenario.contains('\n') && path.is_file() {
+        Scenario::from_file(path)
+    } else if scenario.contains('=') {
+        Scenario::from_toml("<scenario text>", scenario, Path::new("."))
+    } else {
+        Err(simbicon::LoadError::new(
+            scenario,
+            "(file)",
+            "is neither a scenario file nor scenario text",
+        ))
+    };
+    loaded.map_err(|e| error(py, e.into()))
+}
+
+fn run_json(s: &Scenario) -> Result<String, scenario::Error> {
+    let report = scenario::run(s, RunOptions::default())?;
+    serde_json::to_string(&report).map_err(|e| scenario::Error::Output(e.to_string()))
+}
+
+/// Runs one scenario (a path or TOML text); returns its report as JSON text.
+#[pyfunction]
+fn simulate(py: Python<'_>, scenario: &str) -> PyResult<String> {
+    let s = load(py, scenario)?;
+    py.allow_threads(|| run_json(&s)).map_err(|e| error(py, e))
+}
+
+/// Runs many scenarios in parallel on every core, without the GIL; returns the reports as
+/// JSON text, in order. Every scenario is checked before any runs.
+#[pyfunction]
+fn simulate_many(py: Python<'_>, scenarios: Vec<String>) -> PyResult<Vec<String>> {
+    let loaded = scenarios
+        .iter()
+        .map(|s| load(py, s))
+        .collect::<PyResult<Vec<_>>>()?;
+    py.allow_threads(|| {
+        loaded
+            .par_iter()
+            .map(run_json)
+            .collect::<Result<Vec<_>, _>>()
+    })
+    .map_err(|e| error(py, e))
+}
+
+/// A push in progress.
+#[derive(Clone, Debug)]
+struct Push {
+    link: usize,
+    force: glam::DVec2,
+    point: glam::DVec2,
+    remaining: f64,
+}
+
+/// Everything a simulation is: copied whole by `snapshot`.
+#[derive(Clone)]
+struct State {
+    world: World,
+    walker: Walker,
+    pushes: Vec<Push>,
+}
+
+/// A copy of a simulation's state, for `Simulation.restore`.
+#[pyclass(module = "biped2d._native")]
+struct Snapshot {
+    state: State,
+}
+
+/// One scenario's stage (character, gait, terrain, stepping) stepped under Python's control;
+/// the scenario's own pushes, balls and commands are not played.
+#[pyclass(module = "biped2d._native")]
+struct Simulation {
+    state: State,
+    /// The control and physics step (s).
+    time_step: f64,
+}
+
+fn check_finite(what: &str, v: f64) -> PyResult<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(PyValueError::new_err(format!(
+            "{what} must be finite, got {v}"
+        )))
+    }
+}
+
+#[pymethods]
+impl Simulation {
+    /// Opens a scenario (a path, path-like, or TOML text).
+    #[new]
+    fn new(py: Python<'_>, scenario: std::path::PathBuf) -> PyResult<Simulation> {
+        let text = scenario
+            .to_str()
+            .ok_or_else(|| PyValueError::new_err(format!("{} is not UTF-8", scenario.display())))?;
+        let s = load(py, text)?;
+        let stage = s.stage().map_err(|e| error(py, e))?;
+        Ok(Simulation {
+            state: State {
+                world: stage.world,
+                walker: stage.walker,
+                pushes: Vec::new(),
+            },
+            time_step: s.time_step,
+        })
+    }
+
+    /// Simulated time (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.state.world.time()
+    }
+
+    /// The control and physics step (s).
+    #[getter]
+    fn time_step(&self) -> f64 {
+        self.time_step
+    }
+
+    /// Advances `dt` seconds (default one step) in whole steps; returns the steps taken.
+    #[pyo3(signature = (dt = None))]
+    fn step(&mut self, py: Python<'_>, dt: Option<f64>) -> PyResult<usize> {
+        let dt = check_finite("dt", dt.unwrap_or(self.time_step))?;
+        if dt < 0.0 {
+            return Err(PyValueError::new_err(format!(
+                "dt must be >= 0 s, got {dt}"
+            )));
+        }
+        let n = ((dt / self.time_step).round() as usize).max(1);
+        let time_step = self.time_step;
+        let state = &mut self.state;
+        py.allow_threads(|| {
+            for _ in 0..n {
+                state.step(time_step)?;
+            }
+            Ok::<(), scenario::Error>(())
+        })
+        .map_err(|e| error(py, e))?;
+        Ok(n)
+    }
+
+    /// What the controller sees now: time (s), centre of mass (m) and its velocity (m/s),
+    /// joint angles (rad) and rates (rad/s) by name, foot contacts, the gait and its state,
+    /// whether the character has fallen.
+    fn observation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = &self.state;
+        let o = s.walker.observation();
+        let character = s.walker.biped().character();
+        let d = PyDict::new(py);
+        d.set_item("time", s.world.time())?;
+        d.set_item("com", (o.com.x, o.com.y))?;
+        d.set_item("com_velocity", (o.com_velocity.x, o.com_velocity.y))?;
+        let angles = PyDict::new(py);
+        let rates = PyDict::new(py);
+        for (j, joint) in character.joints.iter().enumerate() {
+            angles.set_item(&joint.name, o.joint_angles.get(j).copied().unwrap_or(0.0))?;
+            rates.set_item(&joint.name, o.joint_rates.get(j).copied().unwrap_or(0.0))?;
+        }
+        d.set_item("joint_angles", angles)?;
+        d.set_item("joint_rates", rates)?;
+        d.set_item("foot_contacts", (o.foot_contact[0], o.foot_contact[1]))?;
+        d.set_item("gait", s.walker.controller().gait().name.clone())?;
+        d.set_item("state", s.walker.controller().state())?;
+        d.set_item("fallen", s.walker.has_fallen())?;
+        Ok(d)
+    }
+
+    /// Pushes `link` (default: the character's push link) with `force` (N, world frame) at
+    /// `point` (m, in the link's frame from its centre of mass) for `duration` (s).
+    #[pyo3(signature = (force, duration, link = None, point = (0.0, 0.0)))]
+    fn push(
+        &mut self,
+        force: (f64, f64),
+        duration: f64,
+        link: Option<&str>,
+        point: (f64, f64),
+    ) -> PyResult<()> {
+        let character = self.state.walker.biped().character();
+        let link = match link {
+            None => character.push_link,
+            Some(name) => character.link_index(name).ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "character {:?} has no link {name:?}",
+                    character.name
+                ))
+            })?,
+        };
+        for (what, v) in [
+            ("force", force.0),
+            ("force", force.1),
+            ("point", point.0),
+            ("point", point.1),
+        ] {
+            check_finite(what, v)?;
+        }
+        if check_finite("duration", duration)? <= 0.0 {
+            return Err(PyValueError::new_err(format!(
+                "duration must be > 0 s, got {duration}"
+            )));
+        }
+        self.state.pushes.push(Push {
+            link,
+            force: glam::DVec2::new(force.0, force.1),
+            point: glam::DVec2::new(point.0, point.1),
+            remaining: duration,
+        });
+        Ok(())
+    }
+
+    /// Switches to a gait (a built-in name or a file's path) at once.
+    fn set_gait(&mut self, py: Python<'_>, gait: &str) -> PyResult<()> {
+        let character = self.state.walker.biped().character().name.clone();
+        let g = Gait::load(gait, &character, Path::new("."))
+            .map_err(|e| error(py, scenario::Error::Load(e)))?;
+        self.state
+            .walker
+            .set_gait(g)
+            .map_err(|e| error(py, scenario::Error::Load(e)))
+    }
+
+    /// Sets the desired forward speed (m/s); returns whether the gait takes one.
+    fn set_speed(&mut self, speed: f64) -> PyResult<bool> {
+        let speed = check_finite("speed", speed)?;
+        Ok(self.state.walker.controller_mut().set_desired_speed(speed))
+    }
+
+    /// A copy of the whole state (world, controller, pushes in progress).
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            state: self.state.clone(),
+        }
+    }
+
+    /// Goes back to a snapshot: stepped alike, it gives the same bits again.
+    fn restore(&mut self, snapshot: &Snapshot) {
+        self.state = snapshot.state.clone();
+    }
+
+    /// A hash of every body's state, bit for bit (equal hashes: identical states).
+    fn state_hash(&self) -> u64 {
+        self.state.world.state_hash()
+    }
+}
+
+impl State {
+    fn step(&mut self, dt: f64) -> Result<(), scenario::Error> {
+        for p in &mut self.pushes {
+            let body = self.walker.biped().bodies()[p.link];
+            let xf = self.world.body_transform(body)?;
+            let at = self.world.body_center(body)? + xf.q.rotate(p.point);
+            self.world.apply_force(body, p.force, at)?;
+            p.remaining -= dt;
+        }
+        self.pushes.retain(|p| p.remaining > 1e-9);
+        self.walker.step(&mut self.world, dt)?;
+        Ok(())
+    }
+}
+
+/// The module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_many, m)?)?;
+    m.add_class::<Simulation>()?;
+    m.add_class::<Snapshot>()?;
+    m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
+    Ok(())
+}
