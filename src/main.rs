@@ -239,6 +239,7 @@ impl From<simbicon::Error> for Failure {
         match e {
             simbicon::Error::Load(l) => Failure::Invalid(l.to_string()),
             simbicon::Error::Physics(p) => Failure::Other(p.to_string()),
+            simbicon::Error::Argument(a) => Failure::Invalid(a),
         }
     }
 }

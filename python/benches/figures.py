@@ -2,7 +2,8 @@
 
 - 64 scenarios (the shipped ones, over and over) by 64 calls of ``simulate`` in a row and by
   one ``simulate_many``, and the ratio;
-- ``Simulation.step()`` calls a second for human16 at the control rate (one step a call).
+- ``Simulation.step()`` calls a second for human16 at the control rate (one step a call);
+- with gymnasium installed, ``biped2d/Walk-v0`` environment steps a second.
 
 Run: ``python python/benches/figures.py`` after ``pip install ./python``.
 """
@@ -44,6 +45,24 @@ def main():
     per_call = median_time(steps) / n
     print(f"Simulation.step() for human16 at {1 / sim.time_step:.0f} Hz: "
           f"{1 / per_call:,.0f} calls a second")
+    try:
+        import gymnasium as gym
+        import numpy as np
+    except ImportError:
+        return
+    env = gym.make("biped2d/Walk-v0")
+    env.reset(seed=0)
+    zero = np.zeros(env.action_space.shape, dtype=np.float32)
+
+    def env_steps():
+        for _ in range(n):
+            _, _, terminated, truncated, _ = env.step(zero)
+            if terminated or truncated:
+                env.reset()
+
+    per_step = median_time(env_steps) / n
+    print(f"biped2d/Walk-v0 (human16, assisted, zero actions): {1 / per_step:,.0f} "
+          "environment steps a second")
 
 
 if __name__ == "__main__":

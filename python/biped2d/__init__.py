@@ -7,6 +7,9 @@
 - ``Simulation(scenario)`` opens a scenario's stage to step it yourself: ``step(dt)``,
   ``observation()``, ``push(...)``, ``set_gait``, ``set_speed``, ``snapshot()``/``restore()``.
 
+With gymnasium installed, importing biped2d registers the environments ``biped2d/Walk-v0``
+(human16) and ``biped2d/Walk7-v0`` (biped7); see ``biped2d.envs``.
+
 Units are SI (m, kg, s, N, rad). Bad input raises ``ScenarioError`` (a ``ValueError``) whose
 ``file``, ``key`` and ``problem`` say what was wrong, as the command line's message does.
 """
@@ -18,6 +21,15 @@ from ._native import simulate as _simulate
 from ._native import simulate_many as _simulate_many
 
 __all__ = ["ScenarioError", "Simulation", "Snapshot", "simulate", "simulate_many"]
+
+try:
+    import gymnasium as _gymnasium  # noqa: F401  (optional: pip install "./python[gym]")
+except ImportError:
+    pass
+else:
+    from .envs import register as _register
+
+    _register()
 
 
 def simulate(scenario):

@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 use scenario::{RunOptions, Scenario};
-use simbicon::{Gait, Walker};
+use simbicon::{Gait, TargetOverride, Walker};
 
 create_exception!(
     _native,
@@ -211,6 +211,25 @@ impl Simulation {
         Ok(d)
     }
 
+    /// The observation as one flat list, for learning code: centre of mass x and y (m), its
+    /// velocity x and y (m/s), left and right foot contact (0 or 1), fallen (0 or 1), then the
+    /// joint angles (rad) and rates (rad/s) in `joint_names` order.
+    fn observation_vector(&self) -> Vec<f64> {
+        let s = &self.state;
+        let o = s.walker.observation();
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        let mut v = Vec::with_capacity(7 + 2 * o.joint_angles.len());
+        v.extend([o.com.x, o.com.y, o.com_velocity.x, o.com_velocity.y]);
+        v.extend([
+            flag(o.foot_contact[0]),
+            flag(o.foot_contact[1]),
+            flag(s.walker.has_fallen()),
+        ]);
+        v.extend_from_slice(&o.joint_angles);
+        v.extend_from_slice(&o.joint_rates);
+        v
+    }
+
     /// Pushes `link` (default: the character's push link) with `force` (N, world frame) at
     /// `point` (m, in the link's frame from its centre of mass) for `duration` (s).
     #[pyo3(signature = (force, duration, link = None, point = (0.0, 0.0)))]
@@ -262,6 +281,34 @@ impl Simulation {
             .walker
             .set_gait(g)
             .map_err(|e| error(py, scenario::Error::Load(e)))
+    }
+
+    /// Servo targets from outside, one per joint in `joint_names` order (rad): added to the
+    /// controller's (`absolute=False`, SIMBICON-assisted) or replacing them; `None` clears.
+    #[pyo3(signature = (values, absolute = false))]
+    fn set_targets(&mut self, values: Option<Vec<f64>>, absolute: bool) -> PyResult<()> {
+        let o = match values {
+            None => TargetOverride::None,
+            Some(v) if absolute => TargetOverride::Targets(v),
+            Some(v) => TargetOverride::Offsets(v),
+        };
+        self.state
+            .walker
+            .set_target_override(o)
+            .map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// The joints' names, in the order of `set_targets`.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        let c = self.state.walker.biped().character();
+        c.joints.iter().map(|j| j.name.clone()).collect()
+    }
+
+    /// The character's total mass (kg).
+    #[getter]
+    fn mass(&self) -> f64 {
+        self.state.walker.biped().character().total_mass()
     }
 
     /// Sets the desired forward speed (m/s); returns whether the gait takes one.

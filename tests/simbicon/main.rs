@@ -6,6 +6,7 @@
 
 mod files;
 mod human16;
+mod overrides;
 mod walking;
 
 use glam::DVec2;

@@ -23,6 +23,7 @@ impl From<simbicon::Error> for Error {
         match e {
             simbicon::Error::Load(l) => Error::Load(l),
             simbicon::Error::Physics(p) => Error::Physics(p),
+            simbicon::Error::Argument(a) => Error::Output(a),
         }
     }
 }

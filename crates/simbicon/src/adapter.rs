@@ -317,6 +317,20 @@ pub enum Event {
     },
 }
 
+/// Servo targets from outside the controller, for learned controllers: none, offsets added to
+/// the controller's targets (SIMBICON-assisted), or targets replacing them. One value per joint
+/// in the character's order (rad); the gait's gains and torque limits stay. Servo control only.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum TargetOverride {
+    /// The controller's targets as they are.
+    #[default]
+    None,
+    /// Added to the controller's targets (rad).
+    Offsets(Vec<f64>),
+    /// Used instead of the controller's targets (rad).
+    Targets(Vec<f64>),
+}
+
 /// A walking character: the biped in the world and the controller that drives it.
 #[derive(Clone, Debug)]
 pub struct Walker {
@@ -332,6 +346,9 @@ pub struct Walker {
     observed_contacts: [bool; 2],
     fallen: bool,
     events: Vec<Event>,
+    target_override: TargetOverride,
+    /// The controller's commands with the override applied (kept, so a step allocates nothing).
+    overridden: Vec<JointCommand>,
 }
 
 impl Walker {
@@ -360,6 +377,8 @@ impl Walker {
             observed_contacts: [false, false],
             fallen: false,
             events: Vec::with_capacity(8),
+            target_override: TargetOverride::None,
+            overridden: Vec::with_capacity(character.joints.len()),
         })
     }
 
@@ -390,6 +409,38 @@ impl Walker {
     #[must_use]
     pub fn has_fallen(&self) -> bool {
         self.fallen
+    }
+
+    /// Sets the servo targets' override from the next step on; see [`TargetOverride`]. Refuses
+    /// a length other than the joints', a non-finite value, and torque control.
+    pub fn set_target_override(&mut self, o: TargetOverride) -> Result<(), crate::Error> {
+        let joints = self.biped.character().joints.len();
+        if let TargetOverride::Offsets(v) | TargetOverride::Targets(v) = &o {
+            if v.len() != joints {
+                return Err(crate::Error::Argument(format!(
+                    "a target override needs {joints} values (one per joint), got {}",
+                    v.len()
+                )));
+            }
+            if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
+                return Err(crate::Error::Argument(format!(
+                    "target override values must be finite (rad), got {bad}"
+                )));
+            }
+            if self.controller.mode() != ControlMode::Servo {
+                return Err(crate::Error::Argument(
+                    "target overrides need servo control".to_string(),
+                ));
+            }
+        }
+        self.target_override = o;
+        Ok(())
+    }
+
+    /// The servo targets' override.
+    #[must_use]
+    pub fn target_override(&self) -> &TargetOverride {
+        &self.target_override
     }
 
     /// Switches gait (keeping the stance leg); see [`Controller::set_gait`].
@@ -433,10 +484,21 @@ impl Walker {
                 to,
             });
         }
-        let commands = if self.fallen {
-            &self.limp
-        } else {
-            self.controller.commands()
+        let commands = match &self.target_override {
+            _ if self.fallen => &self.limp,
+            TargetOverride::None => self.controller.commands(),
+            TargetOverride::Offsets(values) | TargetOverride::Targets(values) => {
+                let add = matches!(self.target_override, TargetOverride::Offsets(_));
+                self.overridden.clear();
+                self.overridden
+                    .extend_from_slice(self.controller.commands());
+                for (c, v) in self.overridden.iter_mut().zip(values) {
+                    if let JointCommand::Servo(s) = c {
+                        s.target = if add { s.target + v } else { *v };
+                    }
+                }
+                &self.overridden
+            }
         };
         self.biped.apply(world, commands, &mut self.applied)?;
         world.step(dt)?;

@@ -44,7 +44,7 @@ mod gait;
 mod signals;
 mod stand;
 
-pub use adapter::{Biped, Event, GroundContacts, SpawnOptions, Walker};
+pub use adapter::{Biped, Event, GroundContacts, SpawnOptions, TargetOverride, Walker};
 pub use character::{Character, Gains, Joint, Link, LinkShape, Side};
 pub use controller::Controller;
 pub use datafile::LoadError;
@@ -60,4 +60,7 @@ pub enum Error {
     /// The physics engine rejected a call.
     #[error(transparent)]
     Physics(#[from] physics2d::PhysicsError),
+    /// An argument out of its range: what it was and why it cannot be used.
+    #[error("{0}")]
+    Argument(String),
 }
