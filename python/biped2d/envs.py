@@ -51,6 +51,8 @@ class WalkEnv(gym.Env):
         self.push_force = push_force
         self.push_every = push_every
         self._sim = self._open(0)
+        self._next_push = push_every
+        self._x = 0.0
         n = len(self._sim.joint_names)
         self.action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, (5 + 2 * n,), np.float32)
@@ -74,17 +76,18 @@ class WalkEnv(gym.Env):
         return observation, {}
 
     def step(self, action):
-        a = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-        self._sim.set_targets((a * self.action_scale).tolist(), absolute=not self.assisted)
         if self.push_force > 0.0 and self._sim.time >= self._next_push:
             sign = 1.0 if self.np_random.random() < 0.5 else -1.0
             self._sim.push((sign * self.push_force, 0.0), 0.2)
             self._next_push += self.push_every
-        self._sim.step()
-        observation, x, fallen = self._observe()
-        reward = (x - self._x) - self.effort * float(np.mean(a * a)) * self._sim.time_step
-        self._x = x
-        return observation, reward, fallen, False, {}
+        # One call: clip, scale, set the targets, step, observe (act's vector: com x, y,
+        # velocity x, y, contacts l, r, fallen, angles, rates).
+        v, effort = self._sim.act(np.asarray(action, dtype=np.float64).tolist(),
+                                  self.action_scale, not self.assisted)
+        observation = np.array(v[1:6] + v[7:], dtype=np.float32)
+        reward = (v[0] - self._x) - self.effort * effort * self._sim.time_step
+        self._x = v[0]
+        return observation, reward, v[6] > 0.5, False, {}
 
 
 def register():

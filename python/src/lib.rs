@@ -298,6 +298,32 @@ impl Simulation {
             .map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
+    /// One control step of a learning loop in one call: `action` (one value per joint, clipped
+    /// to [-1, 1]) times `scale` (rad) becomes the servo targets' offsets (or, `absolute`, the
+    /// targets), the world steps once, and the result is `(observation_vector(), mean squared
+    /// clipped action)`.
+    #[pyo3(signature = (action, scale, absolute = false))]
+    fn act(
+        &mut self,
+        py: Python<'_>,
+        action: Vec<f64>,
+        scale: f64,
+        absolute: bool,
+    ) -> PyResult<(Vec<f64>, f64)> {
+        let scale = check_finite("scale", scale)?;
+        let mut effort = 0.0;
+        let mut values = Vec::with_capacity(action.len());
+        for a in action {
+            let a = check_finite("action", a)?.clamp(-1.0, 1.0);
+            effort += a * a;
+            values.push(a * scale);
+        }
+        let n = values.len().max(1) as f64;
+        self.set_targets(Some(values), absolute)?;
+        self.step(py, None)?;
+        Ok((self.observation_vector(), effort / n))
+    }
+
     /// The joints' names, in the order of `set_targets`.
     #[getter]
     fn joint_names(&self) -> Vec<String> {

@@ -99,6 +99,11 @@ class Errors(unittest.TestCase):
             sim.push((100.0, 0.0), 0.1, link="tail")
         with self.assertRaises(ValueError):
             sim.step(-1.0)
+        n = len(sim.joint_names)
+        with self.assertRaises(ValueError):
+            sim.act([math.nan] * n, 0.3)
+        with self.assertRaises(ValueError):
+            sim.set_targets([0.0] * (n - 1))
         with self.assertRaises(biped2d.ScenarioError):
             sim.set_gait("moonwalk")
 
@@ -124,6 +129,19 @@ class Stepping(unittest.TestCase):
         sim.push((300.0, 0.0), 0.2)
         sim.step(2.2)
         self.assertEqual(sim.state_hash(), pushed)
+
+    def test_act_sets_the_targets_steps_once_and_returns_the_effort(self):
+        sim = biped2d.Simulation(str(ROOT / "scenarios" / "walk_biped7.toml"))
+        n = len(sim.joint_names)
+        twin = biped2d.Simulation(str(ROOT / "scenarios" / "walk_biped7.toml"))
+        action = [0.5] * (n - 1) + [3.0]  # the last is clipped to 1
+        v, effort = sim.act(action, 0.2)
+        twin.set_targets([0.1] * (n - 1) + [0.2])
+        twin.step()
+        self.assertEqual(sim.state_hash(), twin.state_hash())
+        self.assertEqual(v, twin.observation_vector())
+        self.assertAlmostEqual(effort, (0.25 * (n - 1) + 1.0) / n)
+        self.assertEqual(len(v), 7 + 2 * n)
 
     def test_gait_and_speed_commands(self):
         sim = biped2d.Simulation(str(ROOT / "scenarios" / "walk_human16.toml"))
