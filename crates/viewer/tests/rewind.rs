@@ -161,3 +161,21 @@ fn the_panels_follow_the_ground_back_and_forth_in_time() {
     assert!(!h.state().sim.replaying());
     assert_eq!(h.state().terrain.kind, viewer::TerrainKind::Slope);
 }
+
+#[test]
+fn scrubbed_to_the_oldest_moment_the_timeline_stays_there() {
+    let mut h = harness();
+    h.run_steps(frames(3.1));
+    h.get_by_label("Pause").click();
+    h.run_steps(1);
+    // Far past the oldest keyframe (the start): the slider stops at its end, and stays put.
+    scrub_back(&mut h, 5.0);
+    let at = h.state().sim.step_count;
+    h.run_steps(5);
+    assert_eq!(
+        h.state().sim.step_count,
+        at,
+        "no change is read from a clamped value"
+    );
+    assert!(at <= steps(0.25), "at the start: step {at}");
+}

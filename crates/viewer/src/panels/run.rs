@@ -64,12 +64,13 @@ impl RunPanel {
         let dt = sim.settings.time_step;
         // Shown on the slider's grid: a value off it would be moved onto it, and read as the
         // person's change.
-        let behind = (head - sim.step_count) as f64 * dt;
-        let mut at = -(behind / TIMELINE_STEP).round() * TIMELINE_STEP;
         // The range starts at a whole number of slider steps before the end, so that the
-        // slider's steps (counted from its start) land on the present.
+        // slider's steps (counted from its start) land on the present; the value is kept in
+        // it, or the slider would clamp it and report a change.
         let span = (head - first) as f64 * dt;
         let earliest = -(span / TIMELINE_STEP).floor().max(1.0) * TIMELINE_STEP;
+        let behind = (head - sim.step_count) as f64 * dt;
+        let mut at = (-(behind / TIMELINE_STEP).round() * TIMELINE_STEP).max(earliest);
         let slider = egui::Slider::new(&mut at, earliest..=0.0)
             .step_by(TIMELINE_STEP)
             .fixed_decimals(2)
