@@ -4,6 +4,8 @@
   ``biped2d simulate --json`` prints, as a dict.
 - ``simulate_many(scenarios)`` runs many in parallel inside the extension (the GIL released)
   and returns the reports in order.
+- ``push_map(scenario, ray=None, ...)`` measures a push map, here or as Ray tasks
+  (``ray=True`` for a local Ray, ``ray="ADDRESS"`` for a cluster); see ``biped2d.pushmap``.
 - ``Simulation(scenario)`` opens a scenario's stage to step it yourself: ``step(dt)``,
   ``observation()``, ``push(...)``, ``set_gait``, ``set_speed``, ``snapshot()``/``restore()``.
 
@@ -19,8 +21,9 @@ import json
 from ._native import ScenarioError, Simulation, Snapshot
 from ._native import simulate as _simulate
 from ._native import simulate_many as _simulate_many
+from .pushmap import push_map
 
-__all__ = ["ScenarioError", "Simulation", "Snapshot", "simulate", "simulate_many"]
+__all__ = ["ScenarioError", "Simulation", "Snapshot", "push_map", "simulate", "simulate_many"]
 
 try:
     import gymnasium as _gymnasium  # noqa: F401  (optional: pip install "./python[gym]")

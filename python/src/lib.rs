@@ -89,6 +89,118 @@ fn simulate_many(py: Python<'_>, scenarios: Vec<String>) -> PyResult<Vec<String>
     .map_err(|e| error(py, e))
 }
 
+/// A push job as Python sees it: (duration s, phase, direction +1/-1, force N).
+type Job = (f64, usize, i32, f64);
+
+/// Checked push-map options, as `biped2d pushmap` checks them.
+fn push_options(
+    durations: Vec<f64>,
+    phases: usize,
+    max_force: f64,
+    force_step: f64,
+    point: (f64, f64),
+) -> PyResult<scenario::PushMapOptions> {
+    if durations.is_empty() || durations.iter().any(|d| !(d.is_finite() && *d > 0.0)) {
+        return Err(PyValueError::new_err(format!(
+            "durations must be positive seconds, got {durations:?}"
+        )));
+    }
+    if phases == 0 {
+        return Err(PyValueError::new_err("phases must be at least 1"));
+    }
+    if !(force_step.is_finite() && force_step > 0.0 && max_force.is_finite())
+        || max_force < force_step
+    {
+        return Err(PyValueError::new_err(format!(
+            "force_step {force_step} and max_force {max_force} must be positive, step <= max"
+        )));
+    }
+    check_finite("point", point.0)?;
+    check_finite("point", point.1)?;
+    Ok(scenario::PushMapOptions {
+        durations,
+        phases,
+        max_force,
+        force_step,
+        point: glam::DVec2::new(point.0, point.1),
+        ..scenario::PushMapOptions::default()
+    })
+}
+
+/// The runs of a push map, in order: (duration s, phase, direction, force N) each.
+#[pyfunction]
+#[pyo3(signature = (durations, phases, max_force, force_step, point))]
+fn push_map_jobs(
+    durations: Vec<f64>,
+    phases: usize,
+    max_force: f64,
+    force_step: f64,
+    point: (f64, f64),
+) -> PyResult<Vec<Job>> {
+    let o = push_options(durations, phases, max_force, force_step, point)?;
+    Ok(scenario::push_map_jobs(&o)
+        .iter()
+        .map(|j| (j.duration, j.phase, j.direction, j.force))
+        .collect())
+}
+
+/// Runs push-map jobs of a scenario (path or text) in parallel without the GIL; returns
+/// whether the walker survived each, in order.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (scenario, jobs, durations, phases, max_force, force_step, point))]
+fn push_map_run(
+    py: Python<'_>,
+    scenario: &str,
+    jobs: Vec<Job>,
+    durations: Vec<f64>,
+    phases: usize,
+    max_force: f64,
+    force_step: f64,
+    point: (f64, f64),
+) -> PyResult<Vec<bool>> {
+    let s = load(py, scenario)?;
+    let o = push_options(durations, phases, max_force, force_step, point)?;
+    let jobs: Vec<scenario::PushMapJob> = jobs
+        .into_iter()
+        .map(|(duration, phase, direction, force)| scenario::PushMapJob {
+            duration,
+            phase,
+            direction,
+            force,
+        })
+        .collect();
+    py.allow_threads(|| {
+        jobs.par_iter()
+            .map(|j| scenario::push_map_run(&s, &o, j))
+            .collect::<Result<Vec<_>, _>>()
+    })
+    .map_err(|e| error(py, e))
+}
+
+/// The push map (as `biped2d pushmap --out map.json` writes it, JSON text) from the answers
+/// of all its jobs in order.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (scenario, survived, wall_time, durations, phases, max_force, force_step, point))]
+fn push_map_assemble(
+    py: Python<'_>,
+    scenario: &str,
+    survived: Vec<bool>,
+    wall_time: f64,
+    durations: Vec<f64>,
+    phases: usize,
+    max_force: f64,
+    force_step: f64,
+    point: (f64, f64),
+) -> PyResult<String> {
+    let s = load(py, scenario)?;
+    let o = push_options(durations, phases, max_force, force_step, point)?;
+    let map =
+        scenario::push_map_assemble(&s, &o, &survived, wall_time).map_err(|e| error(py, e))?;
+    serde_json::to_string(&map).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
 /// A push in progress.
 #[derive(Clone, Debug)]
 struct Push {
@@ -381,6 +493,9 @@ impl State {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_many, m)?)?;
+    m.add_function(wrap_pyfunction!(push_map_jobs, m)?)?;
+    m.add_function(wrap_pyfunction!(push_map_run, m)?)?;
+    m.add_function(wrap_pyfunction!(push_map_assemble, m)?)?;
     m.add_class::<Simulation>()?;
     m.add_class::<Snapshot>()?;
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;

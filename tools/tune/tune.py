@@ -363,6 +363,9 @@ def main():
     ap.add_argument("--slope-starts", type=int, default=1,
                     help="walk: with --slopes, start each slope at this many places")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--ray", nargs="?", const=True, default=None, metavar="ADDRESS",
+                    help="score each generation as Ray tasks: a local Ray, or the cluster at "
+                         "ADDRESS (every node needs the biped2d binary at $BIPED2D)")
     a = ap.parse_args()
     x0, rest, gains, header = read_start(a.start)
     scales = [p[2] for p in PARAMS]
@@ -385,20 +388,33 @@ def main():
                                   {"popsize": 12, "seed": a.seed, "verb_disp": 0})
     best = (-np.inf, None)
     out = f"tuned_{a.mode}_{a.character}.toml"
-    with cf.ProcessPoolExecutor(os.cpu_count()) as ex:
-        for gen in range(a.generations):
-            zs = es.ask()
-            xs = [list(x0 + scales * np.array(z)) for z in zs]
-            scores = list(ex.map(evaluate, [(a.mode, a.character, x, rest, gains, header,
-                                             a.gains, counts) for x in xs]))
-            es.tell(zs, [-s for s in scores])
-            for x, s in zip(xs, scores):
-                if s > best[0]:
-                    best = (s, x)
-                    with open(out, "w") as f:
-                        f.write(gait_text(x, rest, gains, header, a.gains))
-            print(f"generation {gen}: best of generation {max(scores):.3f}, "
-                  f"best so far {best[0]:.3f} ({out})", flush=True)
+    if a.ray is not None:
+        import ray
+
+        ray.init(address=None if a.ray is True else a.ray, include_dashboard=False)
+        task = ray.remote(evaluate)
+
+        def score_all(jobs):
+            # In order: the same scores, and so the same search, as on one machine.
+            return ray.get([task.remote(job) for job in jobs])
+    else:
+        pool = cf.ProcessPoolExecutor(os.cpu_count())
+
+        def score_all(jobs):
+            return list(pool.map(evaluate, jobs))
+    for gen in range(a.generations):
+        zs = es.ask()
+        xs = [list(x0 + scales * np.array(z)) for z in zs]
+        scores = score_all([(a.mode, a.character, x, rest, gains, header, a.gains, counts)
+                            for x in xs])
+        es.tell(zs, [-s for s in scores])
+        for x, s in zip(xs, scores):
+            if s > best[0]:
+                best = (s, x)
+                with open(out, "w") as f:
+                    f.write(gait_text(x, rest, gains, header, a.gains))
+        print(f"generation {gen}: best of generation {max(scores):.3f}, "
+              f"best so far {best[0]:.3f} ({out})", flush=True)
 
 
 if __name__ == "__main__":

@@ -32,7 +32,8 @@ mod terrain;
 pub use error::Error;
 pub use file::{Ball, Command, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, Push, Scenario};
 pub use pushmap::{
-    Cell, DEMO_PUSHES, PushMap, PushMapOptions, demo_pushes, push_map, push_map_with_progress,
+    Cell, DEMO_PUSHES, PushMap, PushMapJob, PushMapOptions, demo_pushes, push_map,
+    push_map_assemble, push_map_jobs, push_map_run, push_map_with_progress,
 };
 pub use run::{Report, RunOptions, Sample, run, run_observed};
 pub use stage::{Stage, StageDef};

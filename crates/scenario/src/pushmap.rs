@@ -110,80 +110,121 @@ pub fn push_map(base: &Scenario, options: &PushMapOptions) -> Result<PushMap, Er
     push_map_with_progress(base, options, &|_, _| {})
 }
 
-/// [`push_map`], calling `progress(done, total)` after each of its runs (from any thread).
-pub fn push_map_with_progress(
-    base: &Scenario,
-    options: &PushMapOptions,
-    progress: Progress<'_>,
-) -> Result<PushMap, Error> {
-    let start = std::time::Instant::now();
-    let state_time = match base.gait.states[0].end {
+/// One run of a push map: a push of `force` (N) for `duration` (s) at moment `phase` of state 0,
+/// forwards (`direction` 1) or backwards (-1). The runs of a map are independent; run them
+/// anywhere (threads, other processes, other machines) with [`push_map_run`] and put the
+/// answers back in order with [`push_map_assemble`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PushMapJob {
+    /// Push duration (s).
+    pub duration: f64,
+    /// Moment index in state 0.
+    pub phase: usize,
+    /// +1 forwards, -1 backwards.
+    pub direction: i32,
+    /// Force (N).
+    pub force: f64,
+}
+
+fn state_time(base: &Scenario) -> f64 {
+    match base.gait.states[0].end {
         EndCondition::Time(d) | EndCondition::TimeOrContact(d) => d,
         EndCondition::Contact | EndCondition::Never => 0.3,
-    };
-    let forces: Vec<f64> = (1..)
+    }
+}
+
+fn forces(options: &PushMapOptions) -> Vec<f64> {
+    (1..)
         .map(|k| k as f64 * options.force_step)
         .take_while(|f| *f <= options.max_force + 1e-9)
-        .collect();
+        .collect()
+}
+
+/// Every run of the map, durations outermost, then phases, directions and forces.
+#[must_use]
+pub fn push_map_jobs(options: &PushMapOptions) -> Vec<PushMapJob> {
+    let forces = forces(options);
     let mut jobs = Vec::new();
     for &duration in &options.durations {
         for phase in 0..options.phases {
             for direction in [1, -1] {
                 for &force in &forces {
-                    jobs.push((duration, phase, direction, force));
+                    jobs.push(PushMapJob {
+                        duration,
+                        phase,
+                        direction,
+                        force,
+                    });
                 }
             }
         }
     }
-    let delay_of = |phase: usize| state_time * phase as f64 / options.phases as f64;
-    let done = AtomicUsize::new(0);
-    let total = jobs.len();
-    let results: Vec<bool> = jobs
-        .par_iter()
-        .map(|&(duration, phase, direction, force)| {
-            let mut s = base.clone();
-            s.pushes = vec![Push {
-                time: options.time,
-                state: Some(0),
-                delay: delay_of(phase),
-                force: glam::DVec2::new(f64::from(direction) * force, 0.0),
-                duration,
-                link: s.character.push_link,
-                point: options.point,
-            }];
-            s.balls.clear();
-            // State 0 recurs every stride (about a second); leave room to reach it.
-            s.duration = options.time + 1.5 + duration + options.survive;
-            let report = run(
-                &s,
-                RunOptions {
-                    stop_at_fall: true,
-                    no_samples: true,
-                },
-            )?;
-            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            Ok(!report.fell)
-        })
-        .collect::<Result<Vec<bool>, Error>>()?;
+    jobs
+}
+
+/// Runs one job; returns whether the walker survived it.
+pub fn push_map_run(
+    base: &Scenario,
+    options: &PushMapOptions,
+    job: &PushMapJob,
+) -> Result<bool, Error> {
+    let mut s = base.clone();
+    s.pushes = vec![Push {
+        time: options.time,
+        state: Some(0),
+        delay: state_time(base) * job.phase as f64 / options.phases as f64,
+        force: glam::DVec2::new(f64::from(job.direction) * job.force, 0.0),
+        duration: job.duration,
+        link: s.character.push_link,
+        point: options.point,
+    }];
+    s.balls.clear();
+    // State 0 recurs every stride (about a second); leave room to reach it.
+    s.duration = options.time + 1.5 + job.duration + options.survive;
+    let report = run(
+        &s,
+        RunOptions {
+            stop_at_fall: true,
+            no_samples: true,
+        },
+    )?;
+    Ok(!report.fell)
+}
+
+/// The map from the answers of [`push_map_jobs`]' runs, in their order; `wall_time` (s) is
+/// what the runs took.
+pub fn push_map_assemble(
+    base: &Scenario,
+    options: &PushMapOptions,
+    survived: &[bool],
+    wall_time: f64,
+) -> Result<PushMap, Error> {
+    let forces = forces(options);
+    let expected = options.durations.len() * options.phases * 2 * forces.len();
+    if survived.len() != expected {
+        return Err(Error::Output(format!(
+            "a push map of these options has {expected} runs, got {} answers",
+            survived.len()
+        )));
+    }
     let mut cells = Vec::new();
-    let mut i = 0;
+    let mut answers = survived.iter();
     for &duration in &options.durations {
         for phase in 0..options.phases {
             for direction in [1, -1] {
                 let mut largest = 0.0;
                 let mut first_fall = None;
-                for &force in &forces {
-                    if results[i] {
+                for (&force, &up) in forces.iter().zip(answers.by_ref()) {
+                    if up {
                         largest = force;
                     } else if first_fall.is_none() {
                         first_fall = Some(force);
                     }
-                    i += 1;
                 }
                 cells.push(Cell {
                     duration,
                     phase,
-                    delay: delay_of(phase),
+                    delay: state_time(base) * phase as f64 / options.phases as f64,
                     direction,
                     largest_survived: largest,
                     first_fall,
@@ -198,9 +239,30 @@ pub fn push_map_with_progress(
         link: base.character.links[base.character.push_link].name.clone(),
         point: [options.point.x, options.point.y],
         cells,
-        runs: jobs.len(),
-        wall_time: start.elapsed().as_secs_f64(),
+        runs: expected,
+        wall_time,
     })
+}
+
+/// [`push_map`], calling `progress(done, total)` after each of its runs (from any thread).
+pub fn push_map_with_progress(
+    base: &Scenario,
+    options: &PushMapOptions,
+    progress: Progress<'_>,
+) -> Result<PushMap, Error> {
+    let start = std::time::Instant::now();
+    let jobs = push_map_jobs(options);
+    let done = AtomicUsize::new(0);
+    let total = jobs.len();
+    let survived = jobs
+        .par_iter()
+        .map(|job| {
+            let up = push_map_run(base, options, job)?;
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+            Ok(up)
+        })
+        .collect::<Result<Vec<bool>, Error>>()?;
+    push_map_assemble(base, options, &survived, start.elapsed().as_secs_f64())
 }
 
 impl PushMap {
