@@ -3,7 +3,9 @@
 - 64 scenarios (the shipped ones, over and over) by 64 calls of ``simulate`` in a row and by
   one ``simulate_many``, and the ratio;
 - ``Simulation.step()`` calls a second for human16 at the control rate (one step a call);
-- with gymnasium installed, ``biped2d/Walk-v0`` environment steps a second.
+- with gymnasium installed, environment steps a second of ``biped2d/Walk-v0`` and
+  ``Walk7-v0`` (one step: 1/240 s simulated) and, with ``gymnasium[box2d]``, of
+  ``BipedalWalker-v3`` (one step: 1/50 s).
 
 Run: ``python python/benches/figures.py`` after ``pip install ./python``.
 """
@@ -50,20 +52,22 @@ def main():
         import numpy as np
     except ImportError:
         return
-    env = gym.make("biped2d/Walk-v0")
-    env.reset(seed=0)
-    zero = np.zeros(env.action_space.shape, dtype=np.float32)
+    for env_id in ("biped2d/Walk-v0", "biped2d/Walk7-v0", "BipedalWalker-v3"):
+        try:
+            env = gym.make(env_id)
+        except gym.error.Error:
+            continue  # BipedalWalker needs gymnasium[box2d]
+        env.reset(seed=0)
+        zero = np.zeros(env.action_space.shape, dtype=np.float32)
 
-    def env_steps():
-        for _ in range(n):
-            _, _, terminated, truncated, _ = env.step(zero)
-            if terminated or truncated:
-                env.reset()
+        def env_steps():
+            for _ in range(n):
+                _, _, terminated, truncated, _ = env.step(zero)
+                if terminated or truncated:
+                    env.reset()
 
-    per_step = median_time(env_steps) / n
-    print(f"biped2d/Walk-v0 (human16, assisted, zero actions): {1 / per_step:,.0f} "
-          "environment steps a second")
-
+        per_step = median_time(env_steps) / n
+        print(f"{env_id} (zero actions): {1 / per_step:,.0f} environment steps a second")
 
 if __name__ == "__main__":
     main()
