@@ -2,9 +2,11 @@
 //! reports results and rejects bad files with exit code 2 and a message naming file and key.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use scenario::{Report, RunOptions, Scenario, run};
+
+mod common;
+use common::{biped2d, temp_file};
 
 fn scenarios_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")
@@ -147,26 +149,6 @@ fn same_scenario_same_report() {
         serde_json::to_string(&a).expect("json"),
         serde_json::to_string(&b).expect("json")
     );
-}
-
-fn biped2d(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_biped2d"))
-        .args(args)
-        .output()
-        .expect("runs biped2d");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn temp_file(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("biped2d-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("dir");
-    let p = dir.join(name);
-    std::fs::write(&p, text).expect("write");
-    p
 }
 
 #[test]

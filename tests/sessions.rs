@@ -2,32 +2,12 @@
 //! `biped2d simulate`: the same state, bit for bit; a changed file is caught; a malformed one
 //! is refused naming the file and the key.
 
-use std::path::PathBuf;
-use std::process::Command;
-
 use glam::DVec2;
 use scenario::Terrain;
 use viewer::{Settings, Sim};
 
-fn biped2d(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_biped2d"))
-        .args(args)
-        .output()
-        .expect("runs biped2d");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn temp_file(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("biped2d-sessions-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("dir");
-    let p = dir.join(name);
-    std::fs::write(&p, text).expect("write");
-    p
-}
+mod common;
+use common::{biped2d, temp_file};
 
 /// Ten seconds of biped7 walking with a push, a drag, a ball, new ground and a gait change.
 fn session() -> Sim {

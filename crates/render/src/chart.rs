@@ -4,6 +4,7 @@
 use std::sync::Once;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use tiny_skia::Pixmap;
@@ -153,6 +154,65 @@ pub fn bar_chart(
     })
 }
 
+/// The columns chart type.
+type Columns<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A chart of `n` columns (x from 0 to `n`) and values from 0 to `max` on `area`, its y axis
+/// described by `y_desc` with labels by `y_format`, the grid drawn.
+fn columns<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, Shift>,
+    caption: Option<String>,
+    x_label_area: u32,
+    n: usize,
+    max: f64,
+    y_desc: &str,
+    y_format: &dyn Fn(&f64) -> String,
+) -> Option<Columns<'a, 'b>> {
+    let mut builder = ChartBuilder::on(area);
+    if let Some(caption) = caption {
+        builder.caption(caption, text(19.0));
+    }
+    let mut chart = drawn(
+        builder
+            .margin_right(20)
+            .margin_bottom(8)
+            .x_label_area_size(x_label_area)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..n as f64, 0.0..max),
+    )?;
+    drawn(
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(0)
+            .y_labels(6)
+            .y_label_formatter(y_format)
+            .y_desc(y_desc)
+            .label_style(text(14.0))
+            .axis_desc_style(text(15.0))
+            .light_line_style(WHITE)
+            .bold_line_style(RGBColor(220, 224, 230))
+            .draw(),
+    )?;
+    Some(chart)
+}
+
+/// Text centred under the x axis at `x`, `dy` pixels below it, drawn on the `root` whose
+/// coordinates the chart's backend coordinates are.
+fn label_under(
+    root: &DrawingArea<BitMapBackend<'_>, Shift>,
+    chart: &Columns<'_, '_>,
+    x: f64,
+    dy: i32,
+    label: String,
+    size: f64,
+) -> Option<()> {
+    let (px, py) = chart.backend_coord(&(x, 0.0));
+    let style = text(size).pos(Pos::new(HPos::Center, VPos::Top));
+    drawn(root.draw(&Text::new(label, (px, py + dy), style)))
+}
+
 fn bar_panel(
     root: &DrawingArea<BitMapBackend<'_>, Shift>,
     area: &DrawingArea<BitMapBackend<'_>, Shift>,
@@ -166,29 +226,9 @@ fn bar_panel(
         None => panel.title.clone(),
     };
     let n = panel.groups.len().max(1);
-    let mut chart = drawn(
-        ChartBuilder::on(area)
-            .caption(caption, text(19.0))
-            .margin_right(20)
-            .margin_bottom(8)
-            .x_label_area_size(26)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..n as f64, 0.0..max),
-    )?;
-    drawn(
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .x_labels(0)
-            .y_labels(6)
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .y_desc(unit)
-            .label_style(text(14.0))
-            .axis_desc_style(text(15.0))
-            .light_line_style(WHITE)
-            .bold_line_style(RGBColor(220, 224, 230))
-            .draw(),
-    )?;
+    let mut chart = columns(area, Some(caption), 26, n, max, unit, &|v| {
+        format!("{v:.0}")
+    })?;
     if let Some(r) = &panel.reference {
         // At least a line's thickness, so that a single figure shows.
         let pad = max * 0.004;
@@ -210,10 +250,7 @@ fn bar_panel(
     });
     drawn(chart.draw_series(bars))?;
     for (gi, g) in panel.groups.iter().enumerate() {
-        let (x, y) = chart.backend_coord(&(gi as f64 + 0.5, 0.0));
-        let style = text(14.0).pos(Pos::new(HPos::Center, VPos::Top));
-        // Backend coordinates are the root's.
-        drawn(root.draw(&Text::new(g.label.clone(), (x, y + 6), style)))?;
+        label_under(root, &chart, gi as f64 + 0.5, 6, g.label.clone(), 14.0)?;
     }
     Some(())
 }
@@ -244,29 +281,8 @@ pub fn sweep_chart(
                 _ => String::new(),
             }
         };
-        let mut chart = drawn(
-            ChartBuilder::on(&body)
-                .margin_right(20)
-                .margin_bottom(8)
-                .x_label_area_size(50)
-                .y_label_area_size(70)
-                .build_cartesian_2d(0.0..n as f64, 0.0..max),
-        )?;
-        drawn(
-            chart
-                .configure_mesh()
-                .disable_x_mesh()
-                .x_labels(0)
-                .y_labels(6)
-                .y_label_formatter(&|v| format!("{v}"))
-                .y_desc("distance (m)")
-                .label_style(text(14.0))
-                .axis_desc_style(text(15.0))
-                .light_line_style(WHITE)
-                .bold_line_style(RGBColor(220, 224, 230))
-                .draw(),
-        )?;
-        let columns = points.iter().enumerate().map(|(i, p)| {
+        let mut chart = columns(&body, None, 50, n, max, "distance (m)", &|v| format!("{v}"))?;
+        let bars = points.iter().enumerate().map(|(i, p)| {
             let color = if p.2 {
                 series_color(2)
             } else {
@@ -277,16 +293,12 @@ pub fn sweep_chart(
                 color.filled(),
             )
         });
-        drawn(chart.draw_series(columns))?;
+        drawn(chart.draw_series(bars))?;
         for i in 0..points.len() {
             let at = i as f64 + 0.5;
-            let (x, y) = chart.backend_coord(&(at, 0.0));
-            let style = text(14.0).pos(Pos::new(HPos::Center, VPos::Top));
-            drawn(root.draw(&Text::new(label(&at), (x, y + 6), style)))?;
+            label_under(root, &chart, at, 6, label(&at), 14.0)?;
         }
-        let (x, y) = chart.backend_coord(&(n as f64 * 0.5, 0.0));
-        let style = text(15.0).pos(Pos::new(HPos::Center, VPos::Top));
-        drawn(root.draw(&Text::new(param.to_string(), (x, y + 26), style)))?;
+        label_under(root, &chart, n as f64 * 0.5, 26, param.to_string(), 15.0)?;
         Some(())
     })
 }
