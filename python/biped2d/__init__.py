@@ -6,6 +6,8 @@
   and returns the reports in order.
 - ``push_map(scenario, ray=None, ...)`` measures a push map, here or as Ray tasks
   (``ray=True`` for a local Ray, ``ray="ADDRESS"`` for a cluster); see ``biped2d.pushmap``.
+- ``sweep(scenario, param, start, stop, step, ray=None)`` runs one key over a range, here or as
+  Ray tasks; see ``biped2d.sweeps``.
 - ``Simulation(scenario)`` opens a scenario's stage to step it yourself: ``step(dt)``,
   ``observation()``, ``push(...)``, ``set_gait``, ``set_speed``, ``snapshot()``/``restore()``.
 
@@ -22,8 +24,10 @@ from ._native import ScenarioError, Simulation, Snapshot
 from ._native import simulate as _simulate
 from ._native import simulate_many as _simulate_many
 from .pushmap import push_map
+from .sweeps import sweep
 
-__all__ = ["ScenarioError", "Simulation", "Snapshot", "push_map", "simulate", "simulate_many"]
+__all__ = ["ScenarioError", "Simulation", "Snapshot", "push_map", "simulate", "simulate_many",
+           "sweep"]
 
 try:
     import gymnasium as _gymnasium  # noqa: F401  (optional: pip install "./python[gym]")

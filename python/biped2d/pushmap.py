@@ -10,23 +10,16 @@ folder (built-in names need nothing).
 """
 
 import json
-import os
-import pathlib
 import time
 
 from . import _native
+from ._spread import source, spread
 
 
-def _text(scenario):
-    path = pathlib.Path(scenario) if not str(scenario).count("\n") else None
-    if path is not None and path.is_file():
-        return path.read_text()
-    return str(scenario)
-
-
-def _run_chunk(text, jobs, options):
+def _run_chunk(shared, jobs):
     from biped2d import _native as native  # on a Ray worker
 
+    text, options = shared
     return native.push_map_run(text, jobs, **options)
 
 
@@ -37,24 +30,9 @@ def push_map(scenario, *, ray=None, durations=(0.1, 0.2, 0.4), phases=6, max_for
     options = {"durations": [float(d) for d in durations], "phases": int(phases),
                "max_force": float(max_force), "force_step": float(force_step),
                "point": (float(point[0]), float(point[1]))}
-    text = _text(scenario)
+    _, text, _ = source(scenario)
     jobs = _native.push_map_jobs(**options)
     start = time.perf_counter()
-    if ray is None or ray is False:
-        survived = _native.push_map_run(text, jobs, **options)
-    else:
-        import ray as ray_lib
-
-        if not ray_lib.is_initialized():
-            ray_lib.init(address=None if ray is True else ray, include_dashboard=False,
-                         log_to_driver=False)
-        cpus = int(ray_lib.cluster_resources().get("CPU", os.cpu_count() or 1))
-        n = max(1, min(len(jobs), chunks or 4 * cpus))
-        size = -(-len(jobs) // n)
-        task = ray_lib.remote(_run_chunk)
-        text_ref = ray_lib.put(text)
-        pending = [task.remote(text_ref, jobs[i:i + size], options)
-                   for i in range(0, len(jobs), size)]
-        survived = [up for chunk in ray_lib.get(pending) for up in chunk]
+    survived = spread(_run_chunk, (text, options), jobs, ray=ray, chunks=chunks)
     wall = time.perf_counter() - start
     return json.loads(_native.push_map_assemble(text, survived, wall, **options))

@@ -201,6 +201,66 @@ fn push_map_assemble(
     serde_json::to_string(&map).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
+/// The values of a sweep of `param` over `from..=to` by `step`, as `biped2d sweep` takes them.
+#[pyfunction]
+fn sweep_values(py: Python<'_>, param: &str, from: f64, to: f64, step: f64) -> PyResult<Vec<f64>> {
+    scenario::sweep_values("<sweep>", param, (from, to, step)).map_err(|e| error(py, e))
+}
+
+/// Checks the scenario of every value of a sweep (see `sweep_run`) without running any.
+#[pyfunction]
+fn sweep_check(
+    py: Python<'_>,
+    name: &str,
+    text: &str,
+    base: std::path::PathBuf,
+    param: &str,
+    values: Vec<f64>,
+) -> PyResult<()> {
+    sweep_scenarios(py, name, text, &base, param, &values).map(|_| ())
+}
+
+fn sweep_scenarios(
+    py: Python<'_>,
+    name: &str,
+    text: &str,
+    base: &Path,
+    param: &str,
+    values: &[f64],
+) -> PyResult<Vec<Scenario>> {
+    values
+        .iter()
+        .map(|&v| scenario::sweep_scenario(name, text, base, param, v))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| error(py, e.into()))
+}
+
+/// Runs sweep points in parallel without the GIL: the scenario `text` (of the file `name`,
+/// paths relative to the folder `base`) with `param` set to each value. Returns the points
+/// (as `biped2d sweep --out sweep.json` writes them) as JSON text, in order. Every value's
+/// scenario is checked before any runs.
+#[pyfunction]
+fn sweep_run(
+    py: Python<'_>,
+    name: &str,
+    text: &str,
+    base: std::path::PathBuf,
+    param: &str,
+    values: Vec<f64>,
+) -> PyResult<String> {
+    let scenarios = sweep_scenarios(py, name, text, &base, param, &values)?;
+    let points = py
+        .allow_threads(|| {
+            scenarios
+                .par_iter()
+                .zip(&values)
+                .map(|(s, &v)| scenario::sweep_point(s, v))
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .map_err(|e| error(py, e))?;
+    serde_json::to_string(&points).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
 /// A push in progress.
 #[derive(Clone, Debug)]
 struct Push {
@@ -496,6 +556,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(push_map_jobs, m)?)?;
     m.add_function(wrap_pyfunction!(push_map_run, m)?)?;
     m.add_function(wrap_pyfunction!(push_map_assemble, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_values, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_check, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_run, m)?)?;
     m.add_class::<Simulation>()?;
     m.add_class::<Snapshot>()?;
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;

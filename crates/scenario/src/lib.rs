@@ -37,7 +37,10 @@ pub use pushmap::{
 };
 pub use run::{Report, RunOptions, Sample, run, run_observed};
 pub use stage::{Stage, StageDef};
-pub use sweep::{Sweep, SweepPoint, set_key, sweep, sweep_with_progress};
+pub use sweep::{
+    Sweep, SweepPoint, set_key, sweep, sweep_point, sweep_scenario, sweep_values,
+    sweep_with_progress,
+};
 pub use terrain::{Rng, Terrain, build_ground, height_at};
 
 /// A progress report of many runs: called with (runs done, runs in all) after each, from any

@@ -89,31 +89,17 @@ pub fn sweep(file: &Path, param: &str, from: f64, to: f64, step: f64) -> Result<
 pub fn sweep_with_progress(
     file: &Path,
     param: &str,
-    (from, to, step): (f64, f64, f64),
+    range: (f64, f64, f64),
     progress: Progress<'_>,
 ) -> Result<Sweep, Error> {
     let start = std::time::Instant::now();
     let name = file.display().to_string();
-    if !(step.is_finite() && step > 0.0 && from.is_finite() && to.is_finite() && from <= to) {
-        return Err(LoadError::new(
-            &name,
-            param,
-            format!("sweep range {from}..{to} by {step} is empty or not finite"),
-        )
-        .into());
-    }
+    let values = sweep_values(&name, param, range)?;
     let text = datafile::read_text(file, datafile::MAX_FILE_BYTES)?;
-    let table: toml::Table = datafile::parse_toml(&name, &text)?;
     let base = file.parent().map(Path::to_path_buf).unwrap_or_default();
-    let count = ((to - from) / step + 1e-9).floor() as usize + 1;
-    let values: Vec<f64> = (0..count).map(|i| from + i as f64 * step).collect();
     let scenarios = values
         .iter()
-        .map(|&v| {
-            let mut t = table.clone();
-            set_key(&mut t, param, v).map_err(|m| LoadError::new(&name, param, m))?;
-            Scenario::from_table(&name, t, &base)
-        })
+        .map(|&v| sweep_scenario(&name, &text, &base, param, v))
         .collect::<Result<Vec<_>, LoadError>>()?;
     let done = AtomicUsize::new(0);
     let total = scenarios.len();
@@ -121,27 +107,66 @@ pub fn sweep_with_progress(
         .par_iter()
         .zip(values.par_iter())
         .map(|(s, &value)| {
-            let r = run(
-                s,
-                RunOptions {
-                    stop_at_fall: false,
-                    no_samples: true,
-                },
-            )?;
+            let point = sweep_point(s, value)?;
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            Ok(SweepPoint {
-                value,
-                fell: r.fell,
-                fall_time: r.fall_time,
-                distance: r.distance,
-                mean_speed: r.mean_speed,
-            })
+            Ok(point)
         })
         .collect::<Result<Vec<_>, Error>>()?;
     Ok(Sweep {
         param: param.to_string(),
         points,
         wall_time: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The values `from, from + step, ..` up to `to` of a sweep of `param` in the file `name`;
+/// an empty or non-finite range is an error naming both.
+pub fn sweep_values(
+    name: &str,
+    param: &str,
+    (from, to, step): (f64, f64, f64),
+) -> Result<Vec<f64>, Error> {
+    if !(step.is_finite() && step > 0.0 && from.is_finite() && to.is_finite() && from <= to) {
+        return Err(LoadError::new(
+            name,
+            param,
+            format!("sweep range {from}..{to} by {step} is empty or not finite"),
+        )
+        .into());
+    }
+    let count = ((to - from) / step + 1e-9).floor() as usize + 1;
+    Ok((0..count).map(|i| from + i as f64 * step).collect())
+}
+
+/// The scenario of one point of a sweep: the scenario `text` (TOML of the file `name`, with
+/// paths relative to `base`) with `param` set to `value`.
+pub fn sweep_scenario(
+    name: &str,
+    text: &str,
+    base: &Path,
+    param: &str,
+    value: f64,
+) -> Result<Scenario, LoadError> {
+    let mut t: toml::Table = datafile::parse_toml(name, text)?;
+    set_key(&mut t, param, value).map_err(|m| LoadError::new(name, param, m))?;
+    Scenario::from_table(name, t, base)
+}
+
+/// Runs one point of a sweep (the scenario [`sweep_scenario`] made for `value`) to its end.
+pub fn sweep_point(s: &Scenario, value: f64) -> Result<SweepPoint, Error> {
+    let r = run(
+        s,
+        RunOptions {
+            stop_at_fall: false,
+            no_samples: true,
+        },
+    )?;
+    Ok(SweepPoint {
+        value,
+        fell: r.fell,
+        fall_time: r.fall_time,
+        distance: r.distance,
+        mean_speed: r.mean_speed,
     })
 }
 
