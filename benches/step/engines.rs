@@ -1,4 +1,4 @@
-//! The two engines behind one small interface, built from the same `samples::Scene`, with the
+//! The engines behind one small interface, built from the same `samples::Scene`, with the
 //! settings that make their work equal (see BENCHMARKS.md, "Equal work"), and the quality
 //! figures measured on both: joint gaps and servo errors from each engine's own poses,
 //! penetration by one [`Gauge`] that measures both engines' poses with the same geometry.
@@ -64,9 +64,9 @@ pub trait Engine {
     fn restore(&mut self, state: &Self::State);
     /// Joint gap (m) and the sum of |servo angle error| (rad) now, with the number of servoed
     /// joints.
-    fn sample(&self) -> (f64, f64, usize);
+    fn sample(&mut self) -> (f64, f64, usize);
     /// Every body's origin (m) and angle (rad), in the scene's order.
-    fn poses(&self) -> Vec<(DVec2, f64)>;
+    fn poses(&mut self) -> Vec<(DVec2, f64)>;
 }
 
 /// Measures the deepest overlap of a scene's shapes at given poses, with physics2d's contact
@@ -189,7 +189,7 @@ impl Engine for Ours {
         self.world.clone_from(state);
     }
 
-    fn sample(&self) -> (f64, f64, usize) {
+    fn sample(&mut self) -> (f64, f64, usize) {
         let gap = self
             .joints
             .iter()
@@ -203,7 +203,7 @@ impl Engine for Ours {
         (gap, error, self.servos.len())
     }
 
-    fn poses(&self) -> Vec<(DVec2, f64)> {
+    fn poses(&mut self) -> Vec<(DVec2, f64)> {
         self.bodies
             .iter()
             .map(|&b| {
@@ -398,7 +398,7 @@ impl Engine for Rapier {
         w.ccd_solver.clone_from(&state.ccd_solver);
     }
 
-    fn sample(&self) -> (f64, f64, usize) {
+    fn sample(&mut self) -> (f64, f64, usize) {
         let gap = self
             .joints
             .iter()
@@ -415,7 +415,7 @@ impl Engine for Rapier {
         (gap, error, self.servos.len())
     }
 
-    fn poses(&self) -> Vec<(DVec2, f64)> {
+    fn poses(&mut self) -> Vec<(DVec2, f64)> {
         self.bodies
             .iter()
             .map(|&h| {

@@ -1,18 +1,20 @@
-//! `cargo bench`: the physics step of physics2d beside rapier2d on equal work, and human16
-//! walking (controller and physics together).
+//! `cargo bench`: the physics step of physics2d beside rapier2d and Box2D v3 on equal work, and
+//! human16 walking (controller and physics together).
 //!
-//! Every scene is one `physics2d::samples::Scene` built in both engines (`engines.rs` holds the
+//! Every scene is one `physics2d::samples::Scene` built in every engine (`engines.rs` holds the
 //! settings that make the work equal; BENCHMARKS.md writes them down). Each engine first runs
 //! the scene for 2 s of simulated time while its quality figures are recorded (peak joint gap,
 //! deepest penetration, mean servo tracking error), which are printed as a table; then
 //! criterion times `step` over the next 0.5 s of the scene (`STRETCH_TIME`, `Stretch`), the same
-//! stretch for both engines, each going back to its start (untimed) as often as criterion needs.
+//! stretch for every engine, each going back to its start (untimed) as often as criterion needs.
 //! Filter as usual: `cargo bench -- pyramid`.
 
+mod box2d;
 mod engines;
 
 use std::time::{Duration, Instant};
 
+use box2d::Box2d;
 use criterion::Criterion;
 use engines::{Engine, Gauge, Ours, Quality, Rapier, Stepping, measure};
 use glam::DVec2;
@@ -160,19 +162,24 @@ fn fmt_quality(q: &Quality) -> String {
 }
 
 fn physics(c: &mut Criterion) {
-    println!("quality over the first {QUALITY_TIME} s of each scene (physics2d | rapier2d):");
+    println!(
+        "quality over the first {QUALITY_TIME} s of each scene (physics2d | rapier2d | Box2D):"
+    );
     for case in cases().into_iter().filter(|c| selected(&c.name)) {
         let steps = (QUALITY_TIME / case.stepping.dt).round() as usize;
         let mut ours = Ours::new(&case.scene, case.stepping);
         let mut rapier = Rapier::new(&case.scene, case.stepping);
+        let mut box2d = Box2d::new(&case.scene, case.stepping);
         let mut gauge = Gauge::new(&case.scene);
         let q_ours = measure(&mut ours, &mut gauge, steps);
         let q_rapier = measure(&mut rapier, &mut gauge, steps);
+        let q_box2d = measure(&mut box2d, &mut gauge, steps);
         println!(
-            "  {:<32} {} | {}",
+            "  {:<32} {} | {} | {}",
             case.name,
             fmt_quality(&q_ours),
-            fmt_quality(&q_rapier)
+            fmt_quality(&q_rapier),
+            fmt_quality(&q_box2d)
         );
         let steps = (STRETCH_TIME / case.stepping.dt).round() as usize;
         let mut group = c.benchmark_group(&case.name);
@@ -180,6 +187,8 @@ fn physics(c: &mut Criterion) {
         group.bench_function("physics2d", |b| b.iter_custom(|n| stretch.run(n)));
         let mut stretch = Stretch::new(&mut rapier, steps);
         group.bench_function("rapier2d", |b| b.iter_custom(|n| stretch.run(n)));
+        let mut stretch = Stretch::new(&mut box2d, steps);
+        group.bench_function("box2d", |b| b.iter_custom(|n| stretch.run(n)));
         group.finish();
     }
 }
