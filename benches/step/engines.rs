@@ -18,18 +18,23 @@ pub struct Stepping {
 }
 
 impl Stepping {
-    /// Contact stiffness (Hz) physics2d uses at this sub-step: 60 Hz capped at 1/8 of the
-    /// sub-step rate (static contacts twice as stiff), damping ratio 10.
+    /// Contact stiffness (Hz) physics2d uses at this step (`WorldDef::contact_hertz_at`: 60 Hz
+    /// capped at 1/8 of the sub-step rate; static contacts twice as stiff), damping ratio 10.
     pub fn contact_hertz(self) -> f64 {
-        let inv_h = f64::from(self.substeps) / self.dt;
-        WorldDef::default().contact_hertz.min(0.125 * inv_h)
+        self.def().contact_hertz_at(self.dt)
     }
 
-    /// Joint stiffness (Hz) physics2d uses at this sub-step: 60 Hz capped at 1/4 of the sub-step
-    /// rate, damping ratio 2.
+    /// Joint stiffness (Hz) physics2d uses at this step (`WorldDef::joint_hertz_at`: 60 Hz
+    /// capped at 1/4 of the sub-step rate), damping ratio 2.
     pub fn joint_hertz(self) -> f64 {
-        let inv_h = f64::from(self.substeps) / self.dt;
-        WorldDef::default().joint_hertz.min(0.25 * inv_h)
+        self.def().joint_hertz_at(self.dt)
+    }
+
+    fn def(self) -> WorldDef {
+        WorldDef {
+            substeps: self.substeps,
+            ..WorldDef::default()
+        }
     }
 }
 

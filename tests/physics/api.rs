@@ -424,3 +424,24 @@ fn servoed_arm(
     });
     (arm, w.create_revolute_joint(&def).expect("joint"))
 }
+
+#[test]
+fn the_stiffness_a_step_uses_is_the_documented_table() {
+    // crates/physics2d/docs/softness.md: (step, sub-steps) -> (contacts, joints) in Hz.
+    for (dt, substeps, contacts, joints) in [
+        (1.0 / 60.0, 4, 30.0, 60.0),
+        (1.0 / 240.0, 2, 60.0, 60.0),
+        (0.0005, 1, 60.0, 60.0),
+        (1.0 / 30.0, 1, 3.75, 7.5),
+    ] {
+        let def = WorldDef {
+            substeps,
+            ..WorldDef::default()
+        };
+        let (c, j) = (def.contact_hertz_at(dt), def.joint_hertz_at(dt));
+        assert!(
+            (c - contacts).abs() < 1e-9 && (j - joints).abs() < 1e-9,
+            "{dt} s x {substeps}: contacts {c} Hz, joints {j} Hz"
+        );
+    }
+}

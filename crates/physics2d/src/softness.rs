@@ -2,6 +2,11 @@
 //!
 #![doc = include_str!("../docs/softness.md")]
 
+/// The sub-step rate (1/s) of a step of `dt` (s) in `substeps` sub-steps (at least one).
+pub(crate) fn inverse_substep(dt: f64, substeps: u32) -> f64 {
+    1.0 / (dt / f64::from(substeps.max(1)))
+}
+
 /// The coefficients of one soft row for one sub-step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Softness {

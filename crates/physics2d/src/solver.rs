@@ -103,19 +103,14 @@ impl World {
     /// The numbers shared by the constraints of a step of `dt` (s).
     pub(crate) fn step_context(&self, dt: f64) -> StepContext {
         let def = &self.def;
-        let substeps = def.substeps.max(1);
-        let h = dt / f64::from(substeps);
-        let inv_h = 1.0 / h;
-        let contact_hertz = def.contact_hertz.min(0.125 * inv_h);
+        let h = dt / f64::from(def.substeps.max(1));
+        let inv_h = crate::softness::inverse_substep(dt, def.substeps);
+        let contact_hertz = def.contact_hertz_at(dt);
         StepContext {
             h,
             inv_h,
             inv_dt: 1.0 / dt,
-            joint_softness: Softness::new(
-                def.joint_hertz.min(0.25 * inv_h),
-                def.joint_damping_ratio,
-                h,
-            ),
+            joint_softness: Softness::new(def.joint_hertz_at(dt), def.joint_damping_ratio, h),
             contact_softness: Softness::new(contact_hertz, def.contact_damping_ratio, h),
             static_softness: Softness::new(2.0 * contact_hertz, def.contact_damping_ratio, h),
             restitution_threshold: def.restitution_threshold,

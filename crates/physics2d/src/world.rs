@@ -13,23 +13,31 @@ use crate::math::Rot;
 use crate::shape::store::ShapeRecord;
 use crate::solver::Solver;
 
-/// Everything needed to create a world. `Default` gives Box2D v3's constants.
+/// Everything needed to create a world. `Default` gives Box2D v3's constants but for the
+/// contact stiffness (60 Hz where Box2D has 30) and `contact_reuse_distance`.
+///
+/// Stiffness, sub-steps and the time step combine in one way, for contacts and joints alike:
+/// a step of `dt` runs `substeps` sub-steps of `h = dt / substeps`, and a row's stiffness is
+/// its field capped by the sub-step rate `1 / h`: [`WorldDef::contact_hertz_at`] and
+/// [`WorldDef::joint_hertz_at`] give what a step uses (the crate's `docs/softness.md` has a
+/// table). The default world stepped at 60 Hz x 4 sub-steps gives contacts 30 Hz (static
+/// ones 60) and joints 60 Hz; the walker's 240 Hz x 2 and anything faster give both 60 Hz.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WorldDef {
     /// Gravity (m/s^2).
     pub gravity: DVec2,
     /// Sub-steps per step (>= 1).
     pub substeps: u32,
-    /// Contact stiffness (Hz); capped at 1/8 of the sub-step rate (so 30 Hz at 60 Hz x 4
-    /// sub-steps, 60 Hz from 480 sub-steps per second up). Contacts with static bodies are twice
-    /// as stiff. The default, 60 Hz, is twice Box2D's: at 30 Hz a 15-box stack (Solver2D's
-    /// vertical stack) is statically unstable on its compliant contacts and leans over within
-    /// 10 s whatever the sub-step; at 60 Hz with sub-steps of 1/240 s a base-20 pyramid jitters,
-    /// hence the cap.
+    /// Largest contact stiffness (Hz): a step uses at most 1/8 of its sub-step rate
+    /// ([`WorldDef::contact_hertz_at`]: 30 Hz at 60 Hz x 4 sub-steps, 60 Hz from 480 sub-steps
+    /// per second up). Contacts with static bodies are twice as stiff. The default, 60 Hz, is
+    /// twice Box2D's, for the walker's feet; stepped at 60 Hz x 4 the default world has Box2D's
+    /// 30 Hz. The cap keeps a base-20 pyramid from jittering at 60 Hz on sub-steps of 1/240 s.
     pub contact_hertz: f64,
     /// Contact damping ratio (dimensionless).
     pub contact_damping_ratio: f64,
-    /// Joint stiffness for position correction (Hz); capped at 1/4 of the sub-step rate.
+    /// Largest joint stiffness for position correction (Hz): a step uses at most 1/4 of its
+    /// sub-step rate ([`WorldDef::joint_hertz_at`]).
     pub joint_hertz: f64,
     /// Joint damping ratio (dimensionless).
     pub joint_damping_ratio: f64,
@@ -49,6 +57,25 @@ pub struct WorldDef {
     /// cache). 0 runs the narrow phase on every pair every step. The default, 0.001 m, is a
     /// fifth of the linear slop.
     pub contact_reuse_distance: f64,
+}
+
+impl WorldDef {
+    /// The contact stiffness (Hz) a step of `dt` (s) gives contacts between dynamic bodies:
+    /// `contact_hertz`, at most 1/8 of the sub-step rate `substeps / dt` (contacts with a
+    /// static body get twice this).
+    #[must_use]
+    pub fn contact_hertz_at(&self, dt: f64) -> f64 {
+        self.contact_hertz
+            .min(0.125 * crate::softness::inverse_substep(dt, self.substeps))
+    }
+
+    /// The joint stiffness (Hz) a step of `dt` (s) gives joints' position correction:
+    /// `joint_hertz`, at most 1/4 of the sub-step rate `substeps / dt`.
+    #[must_use]
+    pub fn joint_hertz_at(&self, dt: f64) -> f64 {
+        self.joint_hertz
+            .min(0.25 * crate::softness::inverse_substep(dt, self.substeps))
+    }
 }
 
 impl Default for WorldDef {
