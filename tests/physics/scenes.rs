@@ -344,3 +344,45 @@ fn revolute_limits_hold_under_load() {
     eprintln!("revolute limits: largest violation {worst:.5} rad");
     assert!(worst < 0.01, "limit violated by {worst} rad");
 }
+
+/// A dynamic box `half` (m) on a side at `position` (m), density 1 kg/m^2, friction 0.6.
+fn thin_box(w: &mut World, position: DVec2, half: DVec2) -> BodyId {
+    let b = w
+        .create_body(&physics2d::BodyDef {
+            position,
+            ..physics2d::BodyDef::default()
+        })
+        .expect("body");
+    let shape = physics2d::Polygon::make_box(half.x, half.y).expect("thin box");
+    w.create_shape(b, &ShapeDef::default(), Shape::Polygon(shape))
+        .expect("shape");
+    b
+}
+
+#[test]
+fn planks_a_fifth_of_a_millimetre_thick_are_made_and_hold_a_box() {
+    // The limit is an edge of physics2d::MIN_EDGE_LENGTH (0.1 mm); below it, a clear error.
+    let err = physics2d::Polygon::make_box(0.00004, 0.2).expect_err("0.08 mm card");
+    assert!(err.to_string().contains("closer than"), "{err}");
+    for thickness in [0.0002, 0.002] {
+        let mut w = world();
+        samples::box_ground(&mut w, 0.0, 5.0, 0.6).expect("ground");
+        let half = 0.5 * thickness;
+        let plank = thin_box(&mut w, DVec2::new(0.0, half), DVec2::new(1.0, half));
+        let load = thin_box(&mut w, DVec2::new(0.0, 2.0 * half + 0.1), DVec2::splat(0.1));
+        let mut lowest = f64::INFINITY;
+        run(&mut w, DT, 3.0, |w| {
+            lowest = lowest.min(w.body_position(load).expect("load").y);
+        });
+        let plank_y = w.body_position(plank).expect("plank").y;
+        // The plank stays on the ground and the box on the plank: neither passes through.
+        assert!(
+            (plank_y - half).abs() < 0.01,
+            "{thickness} m plank at {plank_y} m"
+        );
+        assert!(
+            lowest > 2.0 * half + 0.1 - 0.01,
+            "{thickness} m plank: the box sank to {lowest} m"
+        );
+    }
+}

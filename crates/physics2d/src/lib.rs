@@ -81,6 +81,7 @@ pub use joint::{DragJointDef, JointTorques, RevoluteJointDef, RevoluteState, Ser
 pub use math::{Rot, Transform};
 pub use query::RayHit;
 pub use shape::{
-    Capsule, Circle, Filter, MAX_POLYGON_VERTICES, MassData, Polygon, Segment, Shape, ShapeDef,
+    Capsule, Circle, Filter, MAX_POLYGON_VERTICES, MIN_EDGE_LENGTH, MassData, Polygon, Segment,
+    Shape, ShapeDef,
 };
 pub use world::{World, WorldDef};

@@ -8,7 +8,7 @@ pub(crate) mod store;
 
 use glam::DVec2;
 
-pub use polygon::{MAX_POLYGON_VERTICES, Polygon};
+pub use polygon::{MAX_POLYGON_VERTICES, MIN_EDGE_LENGTH, Polygon};
 
 use crate::collision::Aabb;
 use crate::error::PhysicsError;

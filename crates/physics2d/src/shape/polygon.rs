@@ -24,15 +24,20 @@ pub struct Polygon {
     pub(crate) centroid: DVec2,
 }
 
-/// Points closer than this are one point (m).
-const WELD_DISTANCE: f64 = 0.5 * crate::constants::LINEAR_SLOP;
+/// The shortest edge a polygon may have (m): a tenth of a millimetre, so that cards 0.2 mm
+/// thick can be made (`Polygon::make_box(0.0001, 0.2)`). Its normals, the separating-axis test
+/// and the clipping stay exact in f64 far below it; what limits thin shapes in a simulation
+/// is how far they move in a step, not their geometry: the speculative margin (0.02 m) is
+/// larger than their thickness.
+pub const MIN_EDGE_LENGTH: f64 = 1.0e-4;
 
 impl Polygon {
     /// A convex polygon from 3 to 8 points (m, body frame) given in order around the boundary
     /// (either winding), rounded by `radius` (m, >= 0).
     ///
     /// Rejects fewer than 3 points, more than 8, non-finite numbers, points closer than
-    /// 0.0025 m, collinear or reflex corners, and self-intersecting outlines.
+    /// [`MIN_EDGE_LENGTH`] (0.1 mm), collinear or reflex corners, and self-intersecting
+    /// outlines.
     pub fn new(points: &[DVec2], radius: f64) -> Result<Polygon, PhysicsError> {
         let n = points.len();
         if n < 3 {
@@ -72,9 +77,9 @@ impl Polygon {
             let c = v[(i + 2) % n];
             let e1 = b - a;
             let e2 = c - b;
-            if e1.length() < WELD_DISTANCE {
+            if e1.length() < MIN_EDGE_LENGTH {
                 return Err(PhysicsError::DegenerateShape(format!(
-                    "polygon points {i} and {} are closer than {WELD_DISTANCE} m",
+                    "polygon points {i} and {} are closer than {MIN_EDGE_LENGTH} m",
                     (i + 1) % n
                 )));
             }
@@ -114,7 +119,7 @@ impl Polygon {
     }
 
     /// A box with half-widths (m) centred at `center` (m, body frame) and rotated by
-    /// `angle` (rad).
+    /// `angle` (rad). Each side must be at least [`MIN_EDGE_LENGTH`] (0.1 mm) long.
     pub fn make_offset_box(
         half_width: f64,
         half_height: f64,
