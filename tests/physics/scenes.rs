@@ -301,6 +301,58 @@ fn fast_ball_does_not_tunnel() {
     }
 }
 
+/// A 0.05 m ball shot at 300 m/s at a free 0.1 m plank 3 m away (no gravity, 60 Hz x 4):
+/// how far ahead of the plank's centre the ball's got over 1 s (m), and the plank's speed at
+/// the end (m/s).
+fn shot_at_a_plank(bullet: bool) -> (f64, f64) {
+    let mut w = crate::world_without_gravity();
+    let plank = thin_box(&mut w, DVec2::ZERO, DVec2::new(0.05, 1.0));
+    let b = w
+        .create_body(&physics2d::BodyDef {
+            position: DVec2::new(-3.0, 0.0),
+            linear_velocity: DVec2::new(300.0, 0.0),
+            is_bullet: bullet,
+            ..physics2d::BodyDef::default()
+        })
+        .expect("ball");
+    let round = Shape::Circle(physics2d::Circle {
+        center: DVec2::ZERO,
+        radius: 0.05,
+    });
+    w.create_shape(b, &ShapeDef::default(), round)
+        .expect("shape");
+    assert_eq!(w.is_bullet(b), Ok(bullet));
+    let mut furthest = f64::MIN;
+    run(&mut w, DT, 1.0, |w| {
+        let ahead = w.body_position(b).expect("ball").x - w.body_position(plank).expect("p").x;
+        furthest = furthest.max(ahead);
+    });
+    let plank_speed = w.body_motion(plank).expect("plank").linear_velocity.x;
+    (furthest, plank_speed)
+}
+
+#[test]
+fn a_bullet_does_not_pass_through_a_thin_dynamic_body() {
+    // Without the flag the ball is swept against static shapes only: it passes (5 m a step).
+    let (through, still) = shot_at_a_plank(false);
+    assert!(
+        through > 1.0 && still == 0.0,
+        "ball {through} m ahead, plank {still} m/s"
+    );
+    // A bullet is swept against the plank too: it stays behind the plank's near face (0.05 m
+    // before its centre, the ball's radius before that) and pushes it on: its momentum,
+    // 2.4 N s, would move both together at 11.3 m/s.
+    let (furthest, plank_speed) = shot_at_a_plank(true);
+    eprintln!(
+        "bullet: at most {furthest:.3} m ahead of the plank, which moves at {plank_speed:.2} m/s"
+    );
+    assert!(
+        furthest < -0.09,
+        "the bullet got {furthest} m ahead of the plank's centre"
+    );
+    assert!(plank_speed > 5.0, "the plank moves at {plank_speed} m/s");
+}
+
 #[test]
 fn revolute_limits_hold_under_load() {
     let mut w = world();

@@ -41,6 +41,11 @@ pub struct BodyDef {
     pub gravity_scale: f64,
     /// A number for the user.
     pub user_data: u64,
+    /// A bullet (Box2D's `isBullet`): when continuous collision is on and the body moves more
+    /// than half its size in a step, it is swept against the dynamic bodies that are not
+    /// bullets too, at their poses after the step, not only against static shapes, so it
+    /// cannot pass through a thin dynamic body. For small fast projectiles; costs a query.
+    pub is_bullet: bool,
 }
 
 impl Default for BodyDef {
@@ -55,6 +60,7 @@ impl Default for BodyDef {
             angular_damping: 0.0,
             gravity_scale: 1.0,
             user_data: 0,
+            is_bullet: false,
         }
     }
 }
@@ -72,6 +78,8 @@ impl Default for BodyDef {
 pub(crate) struct Body {
     pub alive: bool,
     pub body_type: BodyType,
+    /// Swept against dynamic bodies too ([`BodyDef::is_bullet`]).
+    pub bullet: bool,
     pub generation: u32,
     /// Body origin (m).
     pub origin: DVec2,
@@ -122,6 +130,7 @@ impl Body {
             generation,
             alive: true,
             body_type: def.body_type,
+            bullet: def.is_bullet,
             origin: def.position,
             angle: def.angle,
             rot,
@@ -266,6 +275,17 @@ impl World {
     /// Static, kinematic or dynamic.
     pub fn body_type(&self, id: BodyId) -> Result<BodyType, PhysicsError> {
         Ok(self.body(id)?.body_type)
+    }
+
+    /// Whether the body is a bullet ([`BodyDef::is_bullet`]).
+    pub fn is_bullet(&self, id: BodyId) -> Result<bool, PhysicsError> {
+        Ok(self.body(id)?.bullet)
+    }
+
+    /// Makes the body a bullet or not ([`BodyDef::is_bullet`]).
+    pub fn set_bullet(&mut self, id: BodyId, bullet: bool) -> Result<(), PhysicsError> {
+        self.body_mut(id)?.bullet = bullet;
+        Ok(())
     }
 
     /// World position of the body origin (m).

@@ -223,7 +223,8 @@ impl World {
     ///    start, solve with soft bias, integrate positions, relax; then restitution and store
     ///    impulses;
     /// 3. finalize: write positions and velocities back to the bodies, clear forces;
-    /// 4. continuous: sweep fast bodies against static shapes.
+    /// 4. continuous: sweep fast bodies against static shapes, and fast bullets against
+    ///    dynamic bodies too.
     pub fn step(&mut self, dt: f64) -> Result<(), PhysicsError> {
         check_finite("time step", dt)?;
         if dt <= 0.0 {
@@ -276,64 +277,82 @@ impl World {
     }
 
     /// Moves the fast dynamic bodies (listed by [`World::finalize_bodies`]) back to their first
-    /// time of impact with static shapes.
+    /// time of impact with static shapes; then, as Box2D does, the fast bullets back to theirs
+    /// with static shapes and with the other dynamic bodies at their poses after the step.
     fn solve_continuous(&mut self) {
-        for k in 0..self.fast_bodies.len() {
-            let index = self.fast_bodies[k] as usize;
-            let b = &self.bodies[index];
-            let sweep = Sweep {
-                local_center: b.local_center,
-                c1: b.center0,
-                c2: b.center,
-                q1: b.rot0,
-                q2: b.rot,
-            };
-            let (p1, _) = sweep.at(0.0);
-            let mut swept: Option<Aabb> = None;
-            for &s in &b.shapes {
-                let shape = &self.shapes[s as usize].core;
-                let box1 = shape.aabb(crate::math::Transform { p: p1, q: sweep.q1 });
-                let box2 = shape.aabb(b.transform());
-                let u = box1.union(&box2);
-                swept = Some(swept.map_or(u, |w| w.union(&u)));
+        for bullets in [false, true] {
+            for k in 0..self.fast_bodies.len() {
+                let index = self.fast_bodies[k] as usize;
+                if self.bodies[index].bullet == bullets {
+                    self.sweep_back(index);
+                }
             }
-            let Some(swept) = swept else { continue };
-            self.query_buffer.clear();
-            let buffer = &mut self.query_buffer;
-            self.broad_phase.query(&swept, |s| buffer.push(s));
-            let mut fraction = 1.0;
-            for &other in &self.query_buffer {
-                let o = &self.shapes[other as usize];
-                if self.bodies[o.body as usize].body_type != BodyType::Static {
+        }
+    }
+
+    /// Moves the fast body in slot `index` back to its first time of impact this step.
+    fn sweep_back(&mut self, index: usize) {
+        let b = &self.bodies[index];
+        let sweep = Sweep {
+            local_center: b.local_center,
+            c1: b.center0,
+            c2: b.center,
+            q1: b.rot0,
+            q2: b.rot,
+        };
+        let (p1, _) = sweep.at(0.0);
+        let mut swept: Option<Aabb> = None;
+        for &s in &b.shapes {
+            let shape = &self.shapes[s as usize].core;
+            let box1 = shape.aabb(crate::math::Transform { p: p1, q: sweep.q1 });
+            let box2 = shape.aabb(b.transform());
+            let u = box1.union(&box2);
+            swept = Some(swept.map_or(u, |w| w.union(&u)));
+        }
+        let Some(swept) = swept else { return };
+        self.query_buffer.clear();
+        let buffer = &mut self.query_buffer;
+        self.broad_phase.query(&swept, |s| buffer.push(s));
+        let mut fraction = 1.0;
+        for &other in &self.query_buffer {
+            let o = &self.shapes[other as usize];
+            let ob = &self.bodies[o.body as usize];
+            // Static shapes are placed already; a bullet meets a dynamic body where the step
+            // left it (its own shapes and other bullets excepted).
+            let placed;
+            let fixed = match ob.body_type {
+                BodyType::Static => &o.world,
+                BodyType::Dynamic if b.bullet && !ob.bullet && o.body as usize != index => {
+                    placed = crate::collision::toi::place(&o.core, ob.origin, ob.rot);
+                    &placed
+                }
+                _ => continue,
+            };
+            for &s in &b.shapes {
+                let mine = &self.shapes[s as usize];
+                if !mine.filter.should_collide(&o.filter) {
                     continue;
                 }
-                let fixed = &o.world;
-                for &s in &b.shapes {
-                    let mine = &self.shapes[s as usize];
-                    if !mine.filter.should_collide(&o.filter) {
-                        continue;
-                    }
-                    if let Some(t) = time_of_impact(
-                        fixed,
-                        &mine.core,
-                        &sweep,
-                        b.max_extent,
-                        crate::constants::LINEAR_SLOP,
-                    ) && t < fraction
-                    {
-                        fraction = t;
-                    }
+                if let Some(t) = time_of_impact(
+                    fixed,
+                    &mine.core,
+                    &sweep,
+                    b.max_extent,
+                    crate::constants::LINEAR_SLOP,
+                ) && t < fraction
+                {
+                    fraction = t;
                 }
             }
-            if fraction < 1.0 {
-                let (p, q) = sweep.at(fraction);
-                let b = &mut self.bodies[index];
-                b.origin = p;
-                b.center = p + q.rotate(b.local_center);
-                let delta = q.relative_angle(b.rot);
-                b.angle += delta;
-                b.rot = Rot::from_angle(b.angle);
-            }
+        }
+        if fraction < 1.0 {
+            let (p, q) = sweep.at(fraction);
+            let b = &mut self.bodies[index];
+            b.origin = p;
+            b.center = p + q.rotate(b.local_center);
+            let delta = q.relative_angle(b.rot);
+            b.angle += delta;
+            b.rot = Rot::from_angle(b.angle);
         }
     }
 

@@ -478,6 +478,9 @@ impl Sim {
             &BodyDef {
                 position,
                 linear_velocity: velocity,
+                // A hard throw moves a ball more than its size in a step: swept against the
+                // character's links as well as the ground, it cannot pass through a shin.
+                is_bullet: true,
                 ..BodyDef::default()
             },
             shape,

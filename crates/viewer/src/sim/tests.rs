@@ -55,6 +55,28 @@ fn terrain_changes_live() {
     assert_eq!(sim.projectiles.len(), balls_before + 1);
 }
 
+#[test]
+fn a_hard_throw_hits_the_character_instead_of_passing_through() {
+    let mut sim = Sim::new(Settings::default(), 0.0).expect("sim");
+    sim.step().expect("step");
+    let (com, _) = sim.center_of_mass();
+    // 200 m/s: 0.8 m a step, more than a thigh or the pelvis is wide.
+    sim.throw_ball(
+        com + DVec2::new(3.0, 0.0),
+        DVec2::new(-200.0, 0.0),
+        0.05,
+        0.5,
+    )
+    .expect("ball");
+    let ball = *sim.projectiles.last().expect("thrown");
+    assert_eq!(sim.world.is_bullet(ball), Ok(true));
+    for _ in 0..24 {
+        sim.step().expect("step");
+    }
+    let x = sim.world.body_position(ball).expect("ball").x;
+    assert!(x > com.x - 0.2, "the ball went through the body to {x} m");
+}
+
 /// Walks `sim` until its centre of mass is past `x` (m); panics after `limit` seconds.
 fn walk_past(sim: &mut Sim, x: f64, limit: f64) {
     while sim.center_of_mass().0.x < x {
