@@ -27,7 +27,7 @@ def sweep(scenario, param, start, stop, step, *, ray=None, chunks=None):
     (``terrain.angle_deg``, ``push[0].force``) from ``start`` to ``stop`` by ``step``; returns
     ``{"param", "points", "wall_time"}`` as the command line's JSON."""
     name, text, base = source(scenario)
-    values = _native.sweep_values(param, float(start), float(stop), float(step))
+    values = _native.sweep_values(name, param, float(start), float(stop), float(step))
     _native.sweep_check(name, text, base, param, values)  # here, before any worker starts
     began = time.perf_counter()
     points = spread(_run_chunk, (name, text, base, param), values, ray=ray, chunks=chunks)

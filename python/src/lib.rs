@@ -201,10 +201,18 @@ fn push_map_assemble(
     serde_json::to_string(&map).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
-/// The values of a sweep of `param` over `from..=to` by `step`, as `biped2d sweep` takes them.
+/// The values of a sweep of `param` over `from..=to` by `step`, as `biped2d sweep` takes them;
+/// a bad range raises `ScenarioError` naming the scenario `name` and `param`.
 #[pyfunction]
-fn sweep_values(py: Python<'_>, param: &str, from: f64, to: f64, step: f64) -> PyResult<Vec<f64>> {
-    scenario::sweep_values("<sweep>", param, (from, to, step)).map_err(|e| error(py, e))
+fn sweep_values(
+    py: Python<'_>,
+    name: &str,
+    param: &str,
+    from: f64,
+    to: f64,
+    step: f64,
+) -> PyResult<Vec<f64>> {
+    scenario::sweep_values(name, param, (from, to, step)).map_err(|e| error(py, e))
 }
 
 /// Checks the scenario of every value of a sweep (see `sweep_run`) without running any.

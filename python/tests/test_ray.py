@@ -76,6 +76,7 @@ class OverRay(unittest.TestCase):
         with self.assertRaises(biped2d.ScenarioError) as caught:
             biped2d.sweep(scenario, "duration", 5, 1, 1)
         self.assertEqual(caught.exception.key, "duration")
+        self.assertIn("push.toml", caught.exception.file)
 
 
 if __name__ == "__main__":
