@@ -20,7 +20,7 @@ def _run_chunk(shared, jobs):
     from biped2d import _native as native  # on a Ray worker
 
     text, options = shared
-    return native.push_map_run(text, jobs, **options)
+    return native.push_map_run(text, jobs, options)
 
 
 def push_map(scenario, *, ray=None, durations=(0.1, 0.2, 0.4), phases=6, max_force=2000.0,
@@ -31,8 +31,8 @@ def push_map(scenario, *, ray=None, durations=(0.1, 0.2, 0.4), phases=6, max_for
                "max_force": float(max_force), "force_step": float(force_step),
                "point": (float(point[0]), float(point[1]))}
     _, text, _ = source(scenario)
-    jobs = _native.push_map_jobs(**options)
+    jobs = _native.push_map_jobs(options)
     start = time.perf_counter()
     survived = spread(_run_chunk, (text, options), jobs, ray=ray, chunks=chunks)
     wall = time.perf_counter() - start
-    return json.loads(_native.push_map_assemble(text, survived, wall, **options))
+    return json.loads(_native.push_map_assemble(text, survived, wall, options))

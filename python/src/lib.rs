@@ -92,52 +92,60 @@ fn simulate_many(py: Python<'_>, scenarios: Vec<String>) -> PyResult<Vec<String>
 /// A push job as Python sees it: (duration s, phase, direction +1/-1, force N).
 type Job = (f64, usize, i32, f64);
 
-/// Checked push-map options, as `biped2d pushmap` checks them.
-fn push_options(
+/// Push-map options as `biped2d.push_map` passes them: a dict of `durations` (s), `phases`,
+/// `max_force` (N), `force_step` (N) and `point` (m, in the pushed link's frame).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct PushOptions {
     durations: Vec<f64>,
     phases: usize,
     max_force: f64,
     force_step: f64,
     point: (f64, f64),
-) -> PyResult<scenario::PushMapOptions> {
-    if durations.is_empty() || durations.iter().any(|d| !(d.is_finite() && *d > 0.0)) {
-        return Err(PyValueError::new_err(format!(
-            "durations must be positive seconds, got {durations:?}"
-        )));
+}
+
+impl PushOptions {
+    /// The options checked as `biped2d pushmap` checks them.
+    fn checked(self) -> PyResult<scenario::PushMapOptions> {
+        let PushOptions {
+            durations,
+            phases,
+            max_force,
+            force_step,
+            point,
+        } = self;
+        if durations.is_empty() || durations.iter().any(|d| !(d.is_finite() && *d > 0.0)) {
+            return Err(PyValueError::new_err(format!(
+                "durations must be positive seconds, got {durations:?}"
+            )));
+        }
+        if phases == 0 {
+            return Err(PyValueError::new_err("phases must be at least 1"));
+        }
+        if !(force_step.is_finite() && force_step > 0.0 && max_force.is_finite())
+            || max_force < force_step
+        {
+            return Err(PyValueError::new_err(format!(
+                "force_step {force_step} and max_force {max_force} must be positive, step <= max"
+            )));
+        }
+        check_finite("point", point.0)?;
+        check_finite("point", point.1)?;
+        Ok(scenario::PushMapOptions {
+            durations,
+            phases,
+            max_force,
+            force_step,
+            point: glam::DVec2::new(point.0, point.1),
+            ..scenario::PushMapOptions::default()
+        })
     }
-    if phases == 0 {
-        return Err(PyValueError::new_err("phases must be at least 1"));
-    }
-    if !(force_step.is_finite() && force_step > 0.0 && max_force.is_finite())
-        || max_force < force_step
-    {
-        return Err(PyValueError::new_err(format!(
-            "force_step {force_step} and max_force {max_force} must be positive, step <= max"
-        )));
-    }
-    check_finite("point", point.0)?;
-    check_finite("point", point.1)?;
-    Ok(scenario::PushMapOptions {
-        durations,
-        phases,
-        max_force,
-        force_step,
-        point: glam::DVec2::new(point.0, point.1),
-        ..scenario::PushMapOptions::default()
-    })
 }
 
 /// The runs of a push map, in order: (duration s, phase, direction, force N) each.
 #[pyfunction]
-#[pyo3(signature = (durations, phases, max_force, force_step, point))]
-fn push_map_jobs(
-    durations: Vec<f64>,
-    phases: usize,
-    max_force: f64,
-    force_step: f64,
-    point: (f64, f64),
-) -> PyResult<Vec<Job>> {
-    let o = push_options(durations, phases, max_force, force_step, point)?;
+fn push_map_jobs(options: PushOptions) -> PyResult<Vec<Job>> {
+    let o = options.checked()?;
     Ok(scenario::push_map_jobs(&o)
         .iter()
         .map(|j| (j.duration, j.phase, j.direction, j.force))
@@ -147,20 +155,14 @@ fn push_map_jobs(
 /// Runs push-map jobs of a scenario (path or text) in parallel without the GIL; returns
 /// whether the walker survived each, in order.
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (scenario, jobs, durations, phases, max_force, force_step, point))]
 fn push_map_run(
     py: Python<'_>,
     scenario: &str,
     jobs: Vec<Job>,
-    durations: Vec<f64>,
-    phases: usize,
-    max_force: f64,
-    force_step: f64,
-    point: (f64, f64),
+    options: PushOptions,
 ) -> PyResult<Vec<bool>> {
     let s = load(py, scenario)?;
-    let o = push_options(durations, phases, max_force, force_step, point)?;
+    let o = options.checked()?;
     let jobs: Vec<scenario::PushMapJob> = jobs
         .into_iter()
         .map(|(duration, phase, direction, force)| scenario::PushMapJob {
@@ -181,21 +183,15 @@ fn push_map_run(
 /// The push map (as `biped2d pushmap --out map.json` writes it, JSON text) from the answers
 /// of all its jobs in order.
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (scenario, survived, wall_time, durations, phases, max_force, force_step, point))]
 fn push_map_assemble(
     py: Python<'_>,
     scenario: &str,
     survived: Vec<bool>,
     wall_time: f64,
-    durations: Vec<f64>,
-    phases: usize,
-    max_force: f64,
-    force_step: f64,
-    point: (f64, f64),
+    options: PushOptions,
 ) -> PyResult<String> {
     let s = load(py, scenario)?;
-    let o = push_options(durations, phases, max_force, force_step, point)?;
+    let o = options.checked()?;
     let map =
         scenario::push_map_assemble(&s, &o, &survived, wall_time).map_err(|e| error(py, e))?;
     serde_json::to_string(&map).map_err(|e| PyRuntimeError::new_err(e.to_string()))

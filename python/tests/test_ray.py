@@ -13,6 +13,15 @@ import ray
 import biped2d
 from test_biped2d import ROOT, cli
 
+def cli_json(*args):
+    """What ``biped2d ARGS --out FILE.json`` writes, as a dict."""
+    with tempfile.TemporaryDirectory() as d:
+        out = pathlib.Path(d) / "out.json"
+        subprocess.run([cli(), *args, "--out", str(out)], check=True, capture_output=True,
+                       text=True)
+        return json.loads(out.read_text())
+
+
 OPTIONS = {"durations": (0.1, 0.2), "phases": 2, "max_force": 1200.0, "force_step": 150.0,
            "point": (0.0, 0.24)}
 
@@ -28,14 +37,8 @@ class OverRay(unittest.TestCase):
 
     def test_a_push_map_over_ray_equals_the_command_lines(self):
         scenario = ROOT / "scenarios" / "walk_biped7.toml"
-        with tempfile.TemporaryDirectory() as d:
-            out = pathlib.Path(d) / "map.json"
-            subprocess.run(
-                [cli(), "pushmap", str(scenario), "--durations", "0.1,0.2", "--phases", "2",
-                 "--max-force", "1200", "--force-step", "150", "--point", "0,0.24",
-                 "--out", str(out)],
-                check=True, capture_output=True, text=True)
-            expected = json.loads(out.read_text())
+        expected = cli_json("pushmap", str(scenario), "--durations", "0.1,0.2", "--phases", "2",
+                            "--max-force", "1200", "--force-step", "150", "--point", "0,0.24")
         over_ray = biped2d.push_map(scenario, ray=True, chunks=7, **OPTIONS)
         here = biped2d.push_map(scenario, **OPTIONS)
         for got in (over_ray, here):
@@ -51,13 +54,8 @@ class OverRay(unittest.TestCase):
 
     def test_a_sweep_over_ray_equals_the_command_lines(self):
         scenario = ROOT / "scenarios" / "slope_down.toml"
-        with tempfile.TemporaryDirectory() as d:
-            out = pathlib.Path(d) / "sweep.json"
-            subprocess.run(
-                [cli(), "sweep", str(scenario), "--param", "terrain.angle_deg", "--from", "-25",
-                 "--to", "0", "--step", "5", "--out", str(out)],
-                check=True, capture_output=True, text=True)
-            expected = json.loads(out.read_text())
+        expected = cli_json("sweep", str(scenario), "--param", "terrain.angle_deg", "--from",
+                            "-25", "--to", "0", "--step", "5")
         over_ray = biped2d.sweep(scenario, "terrain.angle_deg", -25, 0, 5, ray=True, chunks=4)
         here = biped2d.sweep(scenario, "terrain.angle_deg", -25, 0, 5)
         for got in (over_ray, here):

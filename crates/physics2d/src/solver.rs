@@ -104,7 +104,7 @@ impl World {
     pub(crate) fn step_context(&self, dt: f64) -> StepContext {
         let def = &self.def;
         let h = dt / f64::from(def.substeps.max(1));
-        let inv_h = crate::softness::inverse_substep(dt, def.substeps);
+        let inv_h = 1.0 / h;
         let contact_hertz = def.contact_hertz_at(dt);
         StepContext {
             h,
