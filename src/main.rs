@@ -391,7 +391,8 @@ fn simulate(path: &Path, json: bool) -> Result<(), Failure> {
         opt(report.cost_of_transport, "")
     );
     say!(
-        "  largest joint error {:.4} m; final gait {}",
+        "  {:.1} % of the time in flight; largest joint error {:.4} m; final gait {}",
+        100.0 * report.flight_fraction,
         report.max_joint_error,
         report.final_gait
     );

@@ -1,5 +1,7 @@
 //! Runs a scenario headless and reports what happened.
 
+use std::collections::BTreeMap;
+
 use glam::DVec2;
 use physics2d::{BodyDef, Circle, Shape, World, samples};
 use serde::Serialize;
@@ -24,6 +26,11 @@ pub struct Sample {
     pub state: usize,
     /// Whether the character has fallen by now.
     pub fallen: bool,
+    /// Every joint's angle (rad, child minus parent), by the character's joint names.
+    pub joints: BTreeMap<String, f64>,
+    /// World angle of the character's push link, its torso (rad, counter-clockwise; 0
+    /// upright, as the link is described; continuous, not wrapped: a tumble passes pi).
+    pub torso_angle: f64,
 }
 
 /// What a run did. Serialises to the JSON that `biped2d simulate --json` prints.
@@ -47,6 +54,9 @@ pub struct Report {
     pub cost_of_transport: Option<f64>,
     /// Largest separation of any joint's two anchors seen (m).
     pub max_joint_error: f64,
+    /// Share of the time until the end or the fall with neither foot on the ground (0..=1):
+    /// a walk's is 0, a run's its flight phases.
+    pub flight_fraction: f64,
     /// Simulated time (s).
     pub sim_time: f64,
     /// Wall-clock time of the run (s); the only field that varies between identical runs.
@@ -110,6 +120,7 @@ pub fn run_observed(
     let mut strikes: Vec<(f64, f64)> = Vec::new();
     let mut fall_time = None;
     let mut energy = 0.0;
+    let mut flight_time = 0.0;
     let mut max_joint_error: f64 = 0.0;
     let mut samples = Vec::new();
     let mut next_sample = 0.0;
@@ -121,6 +132,11 @@ pub fn run_observed(
         // Samples at 0, dt, 2 dt, ...
         if !options.no_samples && t + 1e-9 >= next_sample {
             let (com, vel) = walker.biped().center_of_mass(&world)?;
+            let biped = walker.biped();
+            let mut joints = BTreeMap::new();
+            for (joint, &id) in biped.character().joints.iter().zip(biped.joints()) {
+                joints.insert(joint.name.clone(), world.revolute_angle(id)?);
+            }
             samples.push(Sample {
                 t,
                 com: [com.x, com.y],
@@ -128,6 +144,8 @@ pub fn run_observed(
                 gait: walker.controller().gait().name.clone(),
                 state: walker.controller().state(),
                 fallen: fall_time.is_some(),
+                joints,
+                torso_angle: world.body_angle(biped.push_body())?,
             });
             next_sample += s.sample_interval;
         }
@@ -199,6 +217,9 @@ pub fn run_observed(
         observe(&world, &walker)?;
         max_joint_error = max_joint_error.max(walker.max_joint_separation(&world)?);
         if fall_time.is_none() {
+            if walker.foot_contacts() == [false, false] {
+                flight_time += s.time_step;
+            }
             energy += walker.mechanical_power(&world)? * s.time_step;
             end_com = walker.biped().center_of_mass(&world)?.0;
         }
@@ -237,6 +258,7 @@ pub fn run_observed(
         cost_of_transport: (distance.abs() > 0.1)
             .then(|| energy / (total_mass * gravity * distance.abs())),
         max_joint_error,
+        flight_fraction: if span > 0.0 { flight_time / span } else { 0.0 },
         sim_time,
         wall_time,
         realtime_factor: if wall_time > 0.0 {

@@ -405,6 +405,13 @@ impl Walker {
         &self.observation
     }
 
+    /// Whether each foot (left, right) touched something not of the character after the last
+    /// step (neither before the first).
+    #[must_use]
+    pub fn foot_contacts(&self) -> [bool; 2] {
+        self.observed_contacts
+    }
+
     /// Whether the character has fallen.
     #[must_use]
     pub fn has_fallen(&self) -> bool {
