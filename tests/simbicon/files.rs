@@ -286,3 +286,46 @@ fn bad_standing_settings_are_rejected_by_key() {
     assert_eq!(e.key, "states[0].double_support", "{e}");
     assert!(e.message.contains("hip-knee-ankle"), "{e}");
 }
+
+#[test]
+fn a_scaled_body_is_dynamically_similar_and_its_gaits_scale_with_it() {
+    let human = Character::builtin("human16").expect("human16");
+    let s = 0.7;
+    let small = human.scaled_body(s).expect("scaled");
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+    assert!(small.body_scale == s && close(small.strength, s.powi(4)));
+    assert!(close(small.total_mass(), s.powi(3) * human.total_mass()));
+    for (a, b) in small.links.iter().zip(&human.links) {
+        assert!(close(a.inertia, s.powi(5) * b.inertia), "{}", a.name);
+        assert!(close(a.center.y, s * b.center.y), "{}", a.name);
+    }
+    for (a, b) in small.joints.iter().zip(&human.joints) {
+        assert!(close(a.gains.stiffness, s.powi(4) * b.gains.stiffness));
+        assert!(close(
+            a.gains.damping,
+            s.powi(4) * s.sqrt() * b.gains.damping
+        ));
+    }
+    for bad in [0.4, 2.5, f64::NAN] {
+        let err = human.scaled_body(bad).expect_err("out of range");
+        assert_eq!(err.key, "body_scale");
+    }
+    // The gait for it: times and speeds by sqrt(s), feedback per metre by 1/s.
+    let walk = Gait::builtin_for("human16", "walk").expect("walk");
+    assert_eq!(walk.scaled(1.0, 1.0), walk);
+    let g = walk.scaled(s, s.powi(4));
+    assert!(close(g.initial_speed, s.sqrt() * walk.initial_speed));
+    for (a, b) in g.states.iter().zip(&walk.states) {
+        if let (simbicon::EndCondition::Time(x), simbicon::EndCondition::Time(y))
+        | (
+            simbicon::EndCondition::TimeOrContact(x),
+            simbicon::EndCondition::TimeOrContact(y),
+        ) = (a.end, b.end)
+        {
+            assert!(close(x, s.sqrt() * y));
+        }
+        assert!(close(a.com_distance_gain, b.com_distance_gain / s));
+        assert!(close(a.com_velocity_gain, b.com_velocity_gain / s.sqrt()));
+        assert_eq!(a.targets, b.targets);
+    }
+}

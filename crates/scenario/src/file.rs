@@ -21,6 +21,9 @@ pub const DEFAULT_SUBSTEPS: u32 = 2;
 struct RawScenario {
     duration: f64,
     character: String,
+    leg_scale: Option<f64>,
+    torso_mass_scale: Option<f64>,
+    body_scale: Option<f64>,
     gait: String,
     time_step: Option<f64>,
     substeps: Option<i64>,
@@ -158,6 +161,9 @@ pub struct Scenario {
     /// The character as the file names it: a built-in name, or its file's path resolved
     /// against the scenario's folder.
     pub character_name: String,
+    /// How the named character was reshaped for `character`: `leg_scale`, `torso_mass_scale`
+    /// and `body_scale` ([`Character::reshaped`]; 1 each when the file says nothing).
+    pub reshaping: [f64; 3],
     /// The starting gait.
     pub gait: Gait,
     /// The gait as the file names it, the same way.
@@ -222,6 +228,24 @@ impl Scenario {
     }
 }
 
+/// The scenario's `leg_scale`, `torso_mass_scale` and `body_scale`, checked (0.5 to 2, 1 when
+/// absent).
+fn reshaping(c: &Checker, raw: &RawScenario) -> Result<[f64; 3], LoadError> {
+    let factor = |key: &str, v: Option<f64>| -> Result<f64, LoadError> {
+        let v = c.finite(key, v.unwrap_or(1.0))?;
+        if (0.5..=2.0).contains(&v) {
+            Ok(v)
+        } else {
+            Err(c.error(key, format!("must be between 0.5 and 2, got {v}")))
+        }
+    };
+    Ok([
+        factor("leg_scale", raw.leg_scale)?,
+        factor("torso_mass_scale", raw.torso_mass_scale)?,
+        factor("body_scale", raw.body_scale)?,
+    ])
+}
+
 fn build(file: &str, raw: RawScenario, base: &Path) -> Result<Scenario, LoadError> {
     let c = Checker { file };
     let wrap = |key: &str, e: LoadError| {
@@ -235,6 +259,10 @@ fn build(file: &str, raw: RawScenario, base: &Path) -> Result<Scenario, LoadErro
         ));
     }
     let character = Character::load(&raw.character, base).map_err(|e| wrap("character", e))?;
+    let [leg_scale, torso_mass_scale, body_scale] = reshaping(&c, &raw)?;
+    let character = character
+        .reshaped(leg_scale, torso_mass_scale, body_scale)
+        .map_err(|e| c.error(&e.key, e.message))?;
     let gait = Gait::load(&raw.gait, &character.name, base).map_err(|e| wrap("gait", e))?;
     simbicon::Controller::new(&character, gait.clone(), ControlMode::Servo)
         .map_err(|e| wrap("gait", e))?;
@@ -366,6 +394,7 @@ fn build(file: &str, raw: RawScenario, base: &Path) -> Result<Scenario, LoadErro
         duration,
         character,
         character_name: named(&raw.character),
+        reshaping: [leg_scale, torso_mass_scale, body_scale],
         gait,
         gait_name: named(&raw.gait),
         time_step,

@@ -145,6 +145,15 @@ pub struct Character {
     pub hips: [usize; 2],
     /// Ankle joints, left then right.
     pub ankles: [usize; 2],
+    /// How many times larger in every length than the described body this one is
+    /// ([`Character::scaled_body`]; 1 as read from a file). The controller scales the times,
+    /// speeds and feedback gains of the gaits it runs by it, so one gait drives every size.
+    pub body_scale: f64,
+    /// How many times the described body's joint torques this one needs (1 as read from a
+    /// file): `s^4` for [`Character::scaled_body`], the total mass ratio for
+    /// [`Character::scaled`]. The joints' default gains already include it; the controller
+    /// scales the gaits' gain overrides by it.
+    pub strength: f64,
 }
 
 #[derive(Deserialize)]
@@ -281,22 +290,13 @@ impl Character {
 
     /// A copy with legs `leg_scale` times as long (heights below the hips scale, everything
     /// above moves up with them; leg masses scale with length and inertias with its cube) and
-    /// the root link `torso_mass_scale` times as heavy. For body-proportion experiments; both
-    /// factors must be in 0.5..=2.
+    /// the root link `torso_mass_scale` times as heavy; the joints' default gains and torque
+    /// limits scale with the total mass ([`Character::strength`]). Both factors must be in
+    /// 0.5..=2.
     pub fn scaled(&self, leg_scale: f64, torso_mass_scale: f64) -> Result<Character, LoadError> {
         let file = format!("{} (scaled)", self.name);
-        for (key, v) in [
-            ("leg_scale", leg_scale),
-            ("torso_mass_scale", torso_mass_scale),
-        ] {
-            if !(v.is_finite() && (0.5..=2.0).contains(&v)) {
-                return Err(LoadError::new(
-                    &file,
-                    key,
-                    format!("must be between 0.5 and 2, got {v}"),
-                ));
-            }
-        }
+        check_scale(&file, "leg_scale", leg_scale)?;
+        check_scale(&file, "torso_mass_scale", torso_mass_scale)?;
         let hip_y = self.joints[self.hips[0]].anchor.y;
         let is_leg = |mut i: usize| loop {
             if let Some(j) = self.joints.iter().find(|j| j.child == i) {
@@ -361,6 +361,107 @@ impl Character {
         for j in &mut out.joints {
             j.anchor = map(j.anchor, is_leg(j.child));
         }
+        // The joints carry the body's weight: their gains and limits go with its mass.
+        let ratio = out.total_mass() / self.total_mass();
+        for j in &mut out.joints {
+            j.gains.stiffness *= ratio;
+            j.gains.damping *= ratio;
+            j.gains.max_torque *= ratio;
+        }
+        out.strength *= ratio;
+        Ok(out)
+    }
+}
+
+/// Checks a reshaping factor: finite and in 0.5..=2.
+fn check_scale(file: &str, key: &str, v: f64) -> Result<(), LoadError> {
+    if v.is_finite() && (0.5..=2.0).contains(&v) {
+        Ok(())
+    } else {
+        Err(LoadError::new(
+            file,
+            key,
+            format!("must be between 0.5 and 2, got {v}"),
+        ))
+    }
+}
+
+impl LinkShape {
+    /// The shape with every length `s` times as long.
+    fn scaled(&self, s: f64) -> LinkShape {
+        match self {
+            LinkShape::Box {
+                center,
+                half_extents,
+            } => LinkShape::Box {
+                center: *center * s,
+                half_extents: *half_extents * s,
+            },
+            LinkShape::Capsule {
+                point1,
+                point2,
+                radius,
+            } => LinkShape::Capsule {
+                point1: *point1 * s,
+                point2: *point2 * s,
+                radius: radius * s,
+            },
+            LinkShape::Circle { center, radius } => LinkShape::Circle {
+                center: *center * s,
+                radius: radius * s,
+            },
+            LinkShape::Polygon { points } => LinkShape::Polygon {
+                points: points.iter().map(|p| *p * s).collect(),
+            },
+        }
+    }
+}
+
+impl Character {
+    /// This character reshaped: [`Character::scaled`] by `leg_scale` and `torso_mass_scale`,
+    /// then [`Character::scaled_body`] by `body_scale` (each 0.5..=2; 1 leaves that alone, so
+    /// `(1, 1, 1)` is the character itself).
+    pub fn reshaped(
+        &self,
+        leg_scale: f64,
+        torso_mass_scale: f64,
+        body_scale: f64,
+    ) -> Result<Character, LoadError> {
+        let proportioned = if leg_scale == 1.0 && torso_mass_scale == 1.0 {
+            self.clone()
+        } else {
+            self.scaled(leg_scale, torso_mass_scale)?
+        };
+        if body_scale == 1.0 {
+            Ok(proportioned)
+        } else {
+            proportioned.scaled_body(body_scale)
+        }
+    }
+
+    /// A copy `s` times as large (0.5..=2) and dynamically similar to this one: every length
+    /// times `s`, masses times `s^3`, inertias times `s^5`, and the joints' default gains and
+    /// torque limits as a body of that size needs them to move alike under the same gravity
+    /// (torques `m g L` times `s^4`; time runs `sqrt(s)` times as slow, so kp times `s^4`, kd
+    /// times `s^4.5`). Joint limits and friction stay. The controller scales gaits to match
+    /// (`Gait::scaled`), by the returned character's [`Character::body_scale`].
+    pub fn scaled_body(&self, s: f64) -> Result<Character, LoadError> {
+        check_scale(&format!("{} (scaled)", self.name), "body_scale", s)?;
+        let mut out = self.clone();
+        for link in &mut out.links {
+            link.center *= s;
+            link.shape = link.shape.scaled(s);
+            link.mass *= s.powi(3);
+            link.inertia *= s.powi(5);
+        }
+        for j in &mut out.joints {
+            j.anchor *= s;
+            j.gains.stiffness *= s.powi(4);
+            j.gains.damping *= s.powi(4) * s.sqrt();
+            j.gains.max_torque *= s.powi(4);
+        }
+        out.body_scale *= s;
+        out.strength *= s.powi(4);
         Ok(out)
     }
 }
@@ -562,6 +663,8 @@ fn build(file: &str, raw: RawCharacter) -> Result<Character, LoadError> {
         feet,
         hips,
         ankles,
+        body_scale: 1.0,
+        strength: 1.0,
     })
 }
 

@@ -47,6 +47,27 @@ enum Rule {
     },
 }
 
+/// A gait bound to a character: the gait as given (what [`Controller::gait`] returns), as
+/// scaled to the character's size ([`Gait::scaled`]: what runs), and its states' rules.
+#[derive(Clone, Debug)]
+struct Bound {
+    source: Gait,
+    scaled: Gait,
+    states: Vec<BoundState>,
+}
+
+impl Bound {
+    fn new(character: &Character, gait: Gait) -> Result<Bound, LoadError> {
+        let scaled = gait.scaled(character.body_scale, character.strength);
+        let states = bind(character, &scaled)?;
+        Ok(Bound {
+            source: gait,
+            scaled,
+            states,
+        })
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 struct BoundState {
     rules: Vec<Rule>,
@@ -59,7 +80,10 @@ struct BoundState {
 /// The controller: a gait bound to a character, and the state machine's position.
 #[derive(Clone, Debug)]
 pub struct Controller {
+    /// The gait as given.
     gait: Gait,
+    /// The gait scaled to the character's size: what runs.
+    scaled: Gait,
     bound: Vec<BoundState>,
     /// Joint parents and children, for the root-torque sum.
     root: usize,
@@ -80,12 +104,14 @@ pub struct Controller {
     /// finds, then ramps to the command).
     speed_started: bool,
     /// A gait waiting for the next foot strike, bound.
-    pending: Option<(Gait, Vec<BoundState>)>,
+    pending: Option<Bound>,
     /// The `approach` gait of the pending or running standing gait, bound: it steps to a stop,
     /// and steps when a push is too strong to stand through.
-    approach: Option<(Gait, Vec<BoundState>)>,
+    approach: Option<Bound>,
     /// The character's legs as hip-knee-ankle chains, for double-support states.
     legs: Option<Legs>,
+    /// [`STAND_INSET`] for the character's size (m).
+    stand_inset: f64,
 }
 
 /// Key under which a gait names a joint's target: `swing_hip`, `stance_knee`, `lumbar`, ...
@@ -104,11 +130,12 @@ impl Controller {
         gait: Gait,
         mode: ControlMode,
     ) -> Result<Controller, LoadError> {
-        let bound = bind(character, &gait)?;
-        let approach = load_approach(character, &gait)?;
+        let b = Bound::new(character, gait)?;
+        let approach = load_approach(character, &b.source)?;
         Ok(Controller {
-            bound,
-            gait,
+            bound: b.states,
+            gait: b.source,
+            scaled: b.scaled,
             root: character.root,
             joint_parent: character.joints.iter().map(|j| j.parent).collect(),
             joint_child: character.joints.iter().map(|j| j.child).collect(),
@@ -124,6 +151,7 @@ impl Controller {
             pending: None,
             approach,
             legs: Legs::of(character),
+            stand_inset: STAND_INSET * character.body_scale,
         })
     }
 
@@ -140,39 +168,49 @@ impl Controller {
     /// of 0, and waits for a slow strike; asked for while already standing in it, it is only
     /// replaced (edited settings take effect at once).
     pub fn set_gait(&mut self, character: &Character, gait: Gait) -> Result<(), LoadError> {
-        let bound = bind(character, &gait)?;
-        let approach = load_approach(character, &gait)?;
+        let b = Bound::new(character, gait)?;
+        let approach = load_approach(character, &b.source)?;
         let standing_in_it =
-            self.gait.name == gait.name && self.bound[self.state].double_support.is_some();
-        if gait.start_on_strike && !standing_in_it {
-            self.pending = Some((gait, bound));
+            self.gait.name == b.source.name && self.bound[self.state].double_support.is_some();
+        if b.source.start_on_strike && !standing_in_it {
+            self.pending = Some(b);
             self.approach = approach;
-            if let Some((g, b)) = self.approach.clone()
-                && self.gait.name != g.name
+            if let Some(a) = self.approach.clone()
+                && self.gait.name != a.source.name
             {
-                self.switch(g, b);
+                self.switch(a);
             }
             return Ok(());
         }
         self.pending = None;
         self.approach = approach;
-        self.switch(gait, bound);
+        self.switch(b);
         Ok(())
     }
 
     /// The gait waiting for the next foot strike, if any.
     #[must_use]
     pub fn pending_gait(&self) -> Option<&Gait> {
-        self.pending.as_ref().map(|(g, _)| g)
+        self.pending.as_ref().map(|b| &b.source)
     }
 
-    fn switch(&mut self, gait: Gait, bound: Vec<BoundState>) {
+    /// The running gait, bound.
+    fn current(&self) -> Bound {
+        Bound {
+            source: self.gait.clone(),
+            scaled: self.scaled.clone(),
+            states: self.bound.clone(),
+        }
+    }
+
+    fn switch(&mut self, to: Bound) {
+        let gait = &to.scaled;
         let stance = self.stance();
         let was_standing = self.bound[self.state].double_support.is_some();
         // Gaits of the same shape (walk, in place, run: two states per stance) carry the phase
         // over: the same state, the time spent in it kept. Others start at the first state of
         // the current stance.
-        let same_shape = gait.states.len() == self.gait.states.len()
+        let same_shape = gait.states.len() == self.scaled.states.len()
             && gait
                 .states
                 .get(self.state)
@@ -185,22 +223,23 @@ impl Controller {
                 .unwrap_or(0);
             self.time_in_state = 0.0;
         }
-        self.bound = bound;
-        self.gait = gait;
+        self.bound = to.states;
+        self.gait = to.source;
+        self.scaled = to.scaled;
         self.speed_offset = 0.0;
         self.speed_started = false;
         // From standing (a step to catch a push, or walking off) there is no swing hip target to
         // carry over: speed tracking starts from the speed it finds.
-        if !was_standing && self.gait.takes_speed && self.gait.speed.ramp > 0.0 {
+        if !was_standing && self.scaled.takes_speed && self.scaled.speed.ramp > 0.0 {
             // Bumpless transfer: keep the swing hip's world target where it was.
             let fb = self.feedback;
-            let st = &self.gait.states[self.state];
+            let st = &self.scaled.states[self.state];
             let base = self.bound[self.state].rules.iter().find_map(|r| match r {
                 Rule::SwingHip { base, .. } => Some(*base),
                 _ => None,
             });
             if let Some(base) = base {
-                let limit = self.gait.speed.integral_limit;
+                let limit = self.scaled.speed.integral_limit;
                 self.speed_offset =
                     (fb.swing_hip_target - base - st.com_distance_gain * fb.distance)
                         .clamp(-limit, limit);
@@ -231,7 +270,7 @@ impl Controller {
     /// The standing leg.
     #[must_use]
     pub fn stance(&self) -> Side {
-        self.gait.states[self.state].stance
+        self.scaled.states[self.state].stance
     }
 
     /// Servo or torque.
@@ -249,10 +288,10 @@ impl Controller {
     /// gait does.
     pub fn set_desired_speed(&mut self, speed: f64) -> bool {
         self.desired_speed = speed;
-        if self.gait.speed.ramp == 0.0 {
+        if self.scaled.speed.ramp == 0.0 {
             self.tracked_speed = speed;
         }
-        self.gait.takes_speed
+        self.scaled.takes_speed
     }
 
     /// The commanded forward speed (m/s); used only by gaits that take one.
@@ -280,8 +319,8 @@ impl Controller {
         // Stepping to a stop before a stand: the approach gait runs at speed 0.
         let stopping = self.stopping();
         let desired_speed = if stopping { 0.0 } else { self.desired_speed };
-        if self.gait.takes_speed {
-            let mut sp = self.gait.speed;
+        if self.scaled.takes_speed {
+            let mut sp = self.scaled.speed;
             if stopping {
                 sp.ramp = sp.stop_ramp;
             }
@@ -303,11 +342,11 @@ impl Controller {
                     .clamp(-sp.integral_limit, sp.integral_limit);
             }
         }
-        let st = &self.gait.states[self.state];
+        let st = &self.scaled.states[self.state];
         let swing = st.stance.other();
         let contact = obs.foot_contact[swing.index()];
-        let quicken = if self.gait.takes_speed {
-            1.0 + self.gait.speed.cadence * self.tracked_speed.max(0.0)
+        let quicken = if self.scaled.takes_speed {
+            1.0 + self.scaled.speed.cadence * self.tracked_speed.max(0.0)
         } else {
             1.0
         };
@@ -333,13 +372,13 @@ impl Controller {
                 Side::Right
             };
             if pose.must_step
-                && let Some((gait, bound)) = self.approach.clone()
+                && let Some(a) = self.approach.clone()
             {
                 // Too strong a push to stand through: step with the front foot (forwards or
                 // back behind the other), and stand again once slow.
                 self.set_double_support_stance(front.other());
-                self.pending = Some((self.gait.clone(), self.bound.clone()));
-                self.switch(gait, bound);
+                self.pending = Some(self.current());
+                self.switch(a);
                 self.compute(obs, None);
                 return Some((from, self.state));
             }
@@ -350,24 +389,29 @@ impl Controller {
             stand_pose = Some(pose);
         }
         // A waiting gait takes over when the swing foot strikes.
-        let slow_enough = self.pending.as_ref().is_some_and(|(g, _)| {
-            obs.com_velocity.x.abs() < g.start_below_speed
-                && (!g.states.iter().any(|s| s.double_support.is_some())
+        let slow_enough = self.pending.as_ref().is_some_and(|b| {
+            obs.com_velocity.x.abs() < b.scaled.start_below_speed
+                && (!b.scaled.states.iter().any(|s| s.double_support.is_some())
                     || self
                         .legs
                         .as_ref()
-                        .is_some_and(|l| l.can_stand(obs, STAND_INSET)))
+                        .is_some_and(|l| l.can_stand(obs, self.stand_inset)))
         });
         if contact
             && slow_enough
-            && let Some((gait, bound)) = self.pending.take()
+            && let Some(b) = self.pending.take()
         {
             let from = self.state;
             // The striking foot becomes the stance foot of the new gait.
             let new_stance = swing;
             stand_pose = None;
-            self.switch(gait, bound);
-            if let Some(i) = self.gait.states.iter().position(|s| s.stance == new_stance) {
+            self.switch(b);
+            if let Some(i) = self
+                .scaled
+                .states
+                .iter()
+                .position(|s| s.stance == new_stance)
+            {
                 self.state = i;
             }
             change = Some((from, self.state));
@@ -388,7 +432,7 @@ impl Controller {
 
     /// In a double-support state: moves to its twin with `stance` standing, if there is one.
     fn set_double_support_stance(&mut self, stance: Side) {
-        if self.gait.states[self.state].stance == stance {
+        if self.scaled.states[self.state].stance == stance {
             return;
         }
         if let Some(i) = self
@@ -410,33 +454,33 @@ impl Controller {
     /// This step's commands; `stand_pose` is the standing pose if [`Controller::update`] has
     /// already computed it for the current state.
     fn compute(&mut self, obs: &Observation, stand_pose: Option<StandPose>) {
-        let st = &self.gait.states[self.state];
+        let st = &self.scaled.states[self.state];
         let bound = &self.bound[self.state];
         let stance = bound.stance.index();
         let d = obs.com.x - obs.ankles[stance].x;
         let v = obs.com_velocity.x;
         // Gaits that take a speed feed back the speed error instead of the speed.
-        let v_error = v - if self.gait.takes_speed {
+        let v_error = v - if self.scaled.takes_speed {
             self.tracked_speed
         } else {
             0.0
         };
-        let speed_offset = if self.gait.takes_speed {
+        let speed_offset = if self.scaled.takes_speed {
             self.speed_offset
         } else {
             0.0
         };
         let correction = st.com_distance_gain * d + st.com_velocity_gain * v_error + speed_offset;
         let ankle_correction = st.ankle_com_distance_gain * d + st.ankle_com_velocity_gain * v;
-        let (lo, hi) = self.gait.swing_hip_limits;
+        let (lo, hi) = self.scaled.swing_hip_limits;
         let root = self.root;
         // The torso leans with the desired speed as it ramps up, but not while slowing down
         // (a speed above a lower command, or stepping to a stop): a lean forwards there would
         // push the wrong way, and a gait switch from a walk would pitch the torso at once.
         let stopping = self.stopping();
         let lean_speed = self.tracked_speed.min(self.desired_speed.max(0.0));
-        let torso_target = if self.gait.takes_speed && !stopping {
-            bound.torso_target - self.gait.speed.lean * lean_speed
+        let torso_target = if self.scaled.takes_speed && !stopping {
+            bound.torso_target - self.scaled.speed.lean * lean_speed
         } else {
             bound.torso_target
         };
@@ -581,10 +625,7 @@ impl Rule {
 }
 
 /// The bound `approach` gait of a gait that names one; it must take a speed.
-fn load_approach(
-    character: &Character,
-    gait: &Gait,
-) -> Result<Option<(Gait, Vec<BoundState>)>, LoadError> {
+fn load_approach(character: &Character, gait: &Gait) -> Result<Option<Bound>, LoadError> {
     let Some(name) = &gait.approach else {
         return Ok(None);
     };
@@ -601,8 +642,7 @@ fn load_approach(
             format!("gait {name:?} takes no speed, so it cannot step to a stop"),
         ));
     }
-    let bound = bind(character, &approach)?;
-    Ok(Some((approach, bound)))
+    Bound::new(character, approach).map(Some)
 }
 
 fn pd(g: Gains, error: f64, rate: f64) -> f64 {

@@ -236,6 +236,48 @@ const BUILTIN: &[(&str, &str)] = &[
 ];
 
 impl Gait {
+    /// The gait for a body `s` times as large as the one it was made for whose joints need
+    /// `torque` times the torques ([`crate::Character::body_scale`], [`crate::Character::strength`]).
+    /// For a dynamically similar body ([`crate::Character::scaled_body`]: `torque = s^4`) under
+    /// the same gravity, lengths go as `s`, times and speeds as `sqrt(s)`: durations and speeds
+    /// scale so, feedback gains per metre by `1/s` and per m/s by `1/sqrt(s)`, gain overrides
+    /// kp by `torque` and kd by `torque sqrt(s)`; angles stay. The controller calls it for the
+    /// character it binds to; `(1, 1)` gives the gait unchanged.
+    #[must_use]
+    pub fn scaled(&self, s: f64, torque: f64) -> Gait {
+        if s == 1.0 && torque == 1.0 {
+            return self.clone();
+        }
+        let time = s.sqrt();
+        let mut g = self.clone();
+        for st in &mut g.states {
+            st.end = match st.end {
+                EndCondition::Time(d) => EndCondition::Time(d * time),
+                EndCondition::TimeOrContact(d) => EndCondition::TimeOrContact(d * time),
+                other => other,
+            };
+            st.com_distance_gain /= s;
+            st.com_velocity_gain /= time;
+            st.ankle_com_distance_gain /= s;
+            st.ankle_com_velocity_gain /= time;
+            for o in st.gains.values_mut() {
+                o.kp *= torque;
+                o.kd *= torque * time;
+            }
+            if let Some(ds) = &mut st.double_support {
+                ds.com_stiffness /= s;
+                ds.com_damping /= time;
+                ds.step_margin *= s;
+            }
+        }
+        g.initial_speed *= time;
+        g.start_below_speed *= time;
+        g.speed.integral_gain /= s;
+        g.speed.lean /= time;
+        g.speed.cadence /= time;
+        g
+    }
+
     /// Names of the built-in gaits, as files (`walk`, `human16_walk`, ...).
     #[must_use]
     pub fn builtin_names() -> Vec<&'static str> {

@@ -225,7 +225,14 @@ struct RawSettings {
     desired_speed: f64,
     leg_scale: f64,
     torso_mass_scale: f64,
+    /// Absent in sessions saved before the key existed: 1.
+    #[serde(default = "one")]
+    body_scale: f64,
     terrain: toml::Table,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 #[derive(Serialize, Deserialize, Clone, Copy)]
@@ -378,6 +385,7 @@ fn raw_settings(s: &Settings) -> Result<RawSettings, String> {
         desired_speed: s.desired_speed,
         leg_scale: s.leg_scale,
         torso_mass_scale: s.torso_mass_scale,
+        body_scale: s.body_scale,
         terrain: s.terrain.to_table(s.friction),
     })
 }
@@ -487,6 +495,7 @@ fn settings(c: &Checker, key: &str, raw: RawSettings) -> Result<Settings, LoadEr
         desired_speed: c.finite(&k("desired_speed"), raw.desired_speed)?,
         leg_scale: scale("leg_scale", raw.leg_scale)?,
         torso_mass_scale: scale("torso_mass_scale", raw.torso_mass_scale)?,
+        body_scale: scale("body_scale", raw.body_scale)?,
     })
 }
 

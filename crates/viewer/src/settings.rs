@@ -28,6 +28,8 @@ pub struct Settings {
     pub leg_scale: f64,
     /// Torso (root link) mass factor (0.5..=2).
     pub torso_mass_scale: f64,
+    /// Size factor of the whole body (0.5..=2; see `Character::scaled_body`).
+    pub body_scale: f64,
 }
 
 impl Default for Settings {
@@ -44,6 +46,7 @@ impl Default for Settings {
             desired_speed: 0.0,
             leg_scale: 1.0,
             torso_mass_scale: 1.0,
+            body_scale: 1.0,
         }
     }
 }
@@ -56,6 +59,15 @@ impl Settings {
         t.insert("duration".into(), duration.into());
         t.insert("character".into(), self.character.clone().into());
         t.insert("gait".into(), self.gait.clone().into());
+        for (key, v) in [
+            ("leg_scale", self.leg_scale),
+            ("torso_mass_scale", self.torso_mass_scale),
+            ("body_scale", self.body_scale),
+        ] {
+            if v != 1.0 {
+                t.insert(key.into(), v.into());
+            }
+        }
         t.insert("time_step".into(), self.time_step.into());
         t.insert("substeps".into(), i64::from(self.substeps).into());
         t.insert("control".into(), control_name(self.control).into());
@@ -89,8 +101,9 @@ impl Settings {
             substeps: s.substeps,
             control: s.control,
             desired_speed: 0.0,
-            leg_scale: 1.0,
-            torso_mass_scale: 1.0,
+            leg_scale: s.reshaping[0],
+            torso_mass_scale: s.reshaping[1],
+            body_scale: s.reshaping[2],
         }
     }
 }

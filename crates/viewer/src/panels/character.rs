@@ -84,29 +84,42 @@ impl CharacterPanel {
         changed
     }
 
-    /// Leg length and torso mass, as factors of the character's own.
+    /// Leg length, torso mass and the whole body's size, as factors of the character's own.
     fn proportions(ui: &mut egui::Ui, sim: &mut Sim, log: &mut Log) {
         ui.horizontal(|ui| {
             let mut legs = sim.settings.leg_scale;
             let mut torso = sim.settings.torso_mass_scale;
+            let mut size = sim.settings.body_scale;
             let a = ui.add(
                 egui::DragValue::new(&mut legs)
                     .range(0.5..=2.0)
                     .speed(0.01)
                     .prefix("legs x"),
             );
-            let b = ui.add(
-                egui::DragValue::new(&mut torso)
-                    .range(0.5..=2.0)
-                    .speed(0.01)
-                    .prefix("torso mass x"),
-            );
-            if (a.changed() || b.changed())
-                && (legs != sim.settings.leg_scale || torso != sim.settings.torso_mass_scale)
+            let b = ui
+                .add(
+                    egui::DragValue::new(&mut torso)
+                        .range(0.5..=2.0)
+                        .speed(0.01)
+                        .prefix("torso x"),
+                )
+                .on_hover_text("torso (root link) mass, times the character's own");
+            let c = ui
+                .add(
+                    egui::DragValue::new(&mut size)
+                        .range(0.5..=2.0)
+                        .speed(0.01)
+                        .prefix("size x"),
+                )
+                .on_hover_text("every length, times the character's own (masses go as its cube)");
+            let s = &sim.settings;
+            if (a.changed() || b.changed() || c.changed())
+                && (legs != s.leg_scale || torso != s.torso_mass_scale || size != s.body_scale)
             {
                 let settings = Settings {
                     leg_scale: legs,
                     torso_mass_scale: torso,
+                    body_scale: size,
                     ..sim.settings.clone()
                 };
                 log.result(sim.apply_settings(settings));

@@ -101,10 +101,11 @@ pub const HISTORY_SECONDS: f64 = 10.0;
 
 fn load(settings: &Settings) -> Result<(Character, Gait), scenario::Error> {
     let base = std::path::Path::new(".");
-    let mut character = Character::load(&settings.character, base)?;
-    if settings.leg_scale != 1.0 || settings.torso_mass_scale != 1.0 {
-        character = character.scaled(settings.leg_scale, settings.torso_mass_scale)?;
-    }
+    let character = Character::load(&settings.character, base)?.reshaped(
+        settings.leg_scale,
+        settings.torso_mass_scale,
+        settings.body_scale,
+    )?;
     let gait = Gait::load(&settings.gait, &character.name, base)?;
     Ok((character, gait))
 }

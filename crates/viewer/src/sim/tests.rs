@@ -196,6 +196,8 @@ fn saved_settings_read_back_as_a_scenario() {
             count: 10,
         },
         gait: "in_place".into(),
+        leg_scale: 1.1,
+        body_scale: 0.8,
         ..Settings::default()
     };
     let text = settings.to_scenario_toml(12.0).expect("writes");
@@ -205,6 +207,15 @@ fn saved_settings_read_back_as_a_scenario() {
     assert_eq!(s.gait.name, "in_place");
     assert_eq!(s.duration, 12.0);
     assert_eq!(s.substeps, settings.substeps);
+    assert_eq!(s.reshaping, [1.1, 1.0, 0.8]);
+    // And back: the same settings, the same body.
+    let again = Settings::from_scenario(&s, &s.character_name, &s.gait_name);
+    assert_eq!(
+        (again.leg_scale, again.torso_mass_scale, again.body_scale),
+        (1.1, 1.0, 0.8)
+    );
+    let sim = Sim::new(again, 0.0).expect("sim");
+    assert_eq!(sim.walker.biped().character(), &s.character);
 }
 
 #[test]
@@ -233,6 +244,21 @@ fn body_proportions_rebuild_the_character() {
     );
     let mass = |s: &Sim| s.walker.biped().character().total_mass();
     assert!(mass(&long) > mass(&normal));
+    // A smaller body: 0.8 times as tall, 0.512 times as heavy, and it walks.
+    let mut small = Sim::new(
+        Settings {
+            body_scale: 0.8,
+            ..Settings::default()
+        },
+        0.0,
+    )
+    .expect("sim");
+    assert!((mass(&small) - 0.512 * mass(&normal)).abs() < 1e-9);
+    assert!((pelvis(&small) - 0.8 * pelvis(&normal)).abs() < 0.02);
+    while small.world.time() < 10.0 {
+        small.step().expect("step");
+    }
+    assert!(small.fell_at.is_none() && small.center_of_mass().0.x > 6.0);
 }
 
 #[test]
