@@ -80,11 +80,8 @@ struct BoundState {
 /// The controller: a gait bound to a character, and the state machine's position.
 #[derive(Clone, Debug)]
 pub struct Controller {
-    /// The gait as given.
-    gait: Gait,
-    /// The gait scaled to the character's size: what runs.
-    scaled: Gait,
-    bound: Vec<BoundState>,
+    /// The running gait, bound.
+    current: Bound,
     /// Joint parents and children, for the root-torque sum.
     root: usize,
     joint_parent: Vec<usize>,
@@ -133,9 +130,7 @@ impl Controller {
         let b = Bound::new(character, gait)?;
         let approach = load_approach(character, &b.source)?;
         Ok(Controller {
-            bound: b.states,
-            gait: b.source,
-            scaled: b.scaled,
+            current: b,
             root: character.root,
             joint_parent: character.joints.iter().map(|j| j.parent).collect(),
             joint_child: character.joints.iter().map(|j| j.child).collect(),
@@ -170,13 +165,13 @@ impl Controller {
     pub fn set_gait(&mut self, character: &Character, gait: Gait) -> Result<(), LoadError> {
         let b = Bound::new(character, gait)?;
         let approach = load_approach(character, &b.source)?;
-        let standing_in_it =
-            self.gait.name == b.source.name && self.bound[self.state].double_support.is_some();
+        let standing_in_it = self.current.source.name == b.source.name
+            && self.current.states[self.state].double_support.is_some();
         if b.source.start_on_strike && !standing_in_it {
             self.pending = Some(b);
             self.approach = approach;
             if let Some(a) = self.approach.clone()
-                && self.gait.name != a.source.name
+                && self.current.source.name != a.source.name
             {
                 self.switch(a);
             }
@@ -194,23 +189,14 @@ impl Controller {
         self.pending.as_ref().map(|b| &b.source)
     }
 
-    /// The running gait, bound.
-    fn current(&self) -> Bound {
-        Bound {
-            source: self.gait.clone(),
-            scaled: self.scaled.clone(),
-            states: self.bound.clone(),
-        }
-    }
-
     fn switch(&mut self, to: Bound) {
         let gait = &to.scaled;
         let stance = self.stance();
-        let was_standing = self.bound[self.state].double_support.is_some();
+        let was_standing = self.current.states[self.state].double_support.is_some();
         // Gaits of the same shape (walk, in place, run: two states per stance) carry the phase
         // over: the same state, the time spent in it kept. Others start at the first state of
         // the current stance.
-        let same_shape = gait.states.len() == self.scaled.states.len()
+        let same_shape = gait.states.len() == self.current.scaled.states.len()
             && gait
                 .states
                 .get(self.state)
@@ -223,23 +209,25 @@ impl Controller {
                 .unwrap_or(0);
             self.time_in_state = 0.0;
         }
-        self.bound = to.states;
-        self.gait = to.source;
-        self.scaled = to.scaled;
+        self.current = to;
         self.speed_offset = 0.0;
         self.speed_started = false;
         // From standing (a step to catch a push, or walking off) there is no swing hip target to
         // carry over: speed tracking starts from the speed it finds.
-        if !was_standing && self.scaled.takes_speed && self.scaled.speed.ramp > 0.0 {
+        if !was_standing && self.current.scaled.takes_speed && self.current.scaled.speed.ramp > 0.0
+        {
             // Bumpless transfer: keep the swing hip's world target where it was.
             let fb = self.feedback;
-            let st = &self.scaled.states[self.state];
-            let base = self.bound[self.state].rules.iter().find_map(|r| match r {
-                Rule::SwingHip { base, .. } => Some(*base),
-                _ => None,
-            });
+            let st = &self.current.scaled.states[self.state];
+            let base = self.current.states[self.state]
+                .rules
+                .iter()
+                .find_map(|r| match r {
+                    Rule::SwingHip { base, .. } => Some(*base),
+                    _ => None,
+                });
             if let Some(base) = base {
-                let limit = self.scaled.speed.integral_limit;
+                let limit = self.current.scaled.speed.integral_limit;
                 self.speed_offset =
                     (fb.swing_hip_target - base - st.com_distance_gain * fb.distance)
                         .clamp(-limit, limit);
@@ -252,7 +240,7 @@ impl Controller {
     /// The gait being run.
     #[must_use]
     pub fn gait(&self) -> &Gait {
-        &self.gait
+        &self.current.source
     }
 
     /// Index of the current state.
@@ -270,7 +258,7 @@ impl Controller {
     /// The standing leg.
     #[must_use]
     pub fn stance(&self) -> Side {
-        self.scaled.states[self.state].stance
+        self.current.scaled.states[self.state].stance
     }
 
     /// Servo or torque.
@@ -288,10 +276,10 @@ impl Controller {
     /// gait does.
     pub fn set_desired_speed(&mut self, speed: f64) -> bool {
         self.desired_speed = speed;
-        if self.scaled.speed.ramp == 0.0 {
+        if self.current.scaled.speed.ramp == 0.0 {
             self.tracked_speed = speed;
         }
-        self.scaled.takes_speed
+        self.current.scaled.takes_speed
     }
 
     /// The commanded forward speed (m/s); used only by gaits that take one.
@@ -319,8 +307,8 @@ impl Controller {
         // Stepping to a stop before a stand: the approach gait runs at speed 0.
         let stopping = self.stopping();
         let desired_speed = if stopping { 0.0 } else { self.desired_speed };
-        if self.scaled.takes_speed {
-            let mut sp = self.scaled.speed;
+        if self.current.scaled.takes_speed {
+            let mut sp = self.current.scaled.speed;
             if stopping {
                 sp.ramp = sp.stop_ramp;
             }
@@ -342,11 +330,11 @@ impl Controller {
                     .clamp(-sp.integral_limit, sp.integral_limit);
             }
         }
-        let st = &self.scaled.states[self.state];
+        let st = &self.current.scaled.states[self.state];
         let swing = st.stance.other();
         let contact = obs.foot_contact[swing.index()];
-        let quicken = if self.scaled.takes_speed {
-            1.0 + self.scaled.speed.cadence * self.tracked_speed.max(0.0)
+        let quicken = if self.current.scaled.takes_speed {
+            1.0 + self.current.scaled.speed.cadence * self.tracked_speed.max(0.0)
         } else {
             1.0
         };
@@ -360,11 +348,16 @@ impl Controller {
         let mut change = None;
         // Standing: this step's pose, computed once for the stepping test and the commands.
         let mut stand_pose = None;
-        if let Some(law) = self.bound[self.state].double_support
+        if let Some(law) = self.current.states[self.state].double_support
             && let Some(legs) = &self.legs
         {
             let from = self.state;
-            let pose = legs.stand(obs, self.root, self.bound[self.state].torso_target, &law);
+            let pose = legs.stand(
+                obs,
+                self.root,
+                self.current.states[self.state].torso_target,
+                &law,
+            );
             // The front foot is the stance foot, so that walking off swings the rear one.
             let front = if obs.ankles[0].x >= obs.ankles[1].x {
                 Side::Left
@@ -377,7 +370,7 @@ impl Controller {
                 // Too strong a push to stand through: step with the front foot (forwards or
                 // back behind the other), and stand again once slow.
                 self.set_double_support_stance(front.other());
-                self.pending = Some(self.current());
+                self.pending = Some(self.current.clone());
                 self.switch(a);
                 self.compute(obs, None);
                 return Some((from, self.state));
@@ -407,6 +400,7 @@ impl Controller {
             stand_pose = None;
             self.switch(b);
             if let Some(i) = self
+                .current
                 .scaled
                 .states
                 .iter()
@@ -432,11 +426,12 @@ impl Controller {
 
     /// In a double-support state: moves to its twin with `stance` standing, if there is one.
     fn set_double_support_stance(&mut self, stance: Side) {
-        if self.scaled.states[self.state].stance == stance {
+        if self.current.scaled.states[self.state].stance == stance {
             return;
         }
         if let Some(i) = self
-            .gait
+            .current
+            .scaled
             .states
             .iter()
             .position(|s| s.stance == stance && s.double_support.is_some())
@@ -454,33 +449,33 @@ impl Controller {
     /// This step's commands; `stand_pose` is the standing pose if [`Controller::update`] has
     /// already computed it for the current state.
     fn compute(&mut self, obs: &Observation, stand_pose: Option<StandPose>) {
-        let st = &self.scaled.states[self.state];
-        let bound = &self.bound[self.state];
+        let st = &self.current.scaled.states[self.state];
+        let bound = &self.current.states[self.state];
         let stance = bound.stance.index();
         let d = obs.com.x - obs.ankles[stance].x;
         let v = obs.com_velocity.x;
         // Gaits that take a speed feed back the speed error instead of the speed.
-        let v_error = v - if self.scaled.takes_speed {
+        let v_error = v - if self.current.scaled.takes_speed {
             self.tracked_speed
         } else {
             0.0
         };
-        let speed_offset = if self.scaled.takes_speed {
+        let speed_offset = if self.current.scaled.takes_speed {
             self.speed_offset
         } else {
             0.0
         };
         let correction = st.com_distance_gain * d + st.com_velocity_gain * v_error + speed_offset;
         let ankle_correction = st.ankle_com_distance_gain * d + st.ankle_com_velocity_gain * v;
-        let (lo, hi) = self.scaled.swing_hip_limits;
+        let (lo, hi) = self.current.scaled.swing_hip_limits;
         let root = self.root;
         // The torso leans with the desired speed as it ramps up, but not while slowing down
         // (a speed above a lower command, or stepping to a stop): a lean forwards there would
         // push the wrong way, and a gait switch from a walk would pitch the torso at once.
         let stopping = self.stopping();
         let lean_speed = self.tracked_speed.min(self.desired_speed.max(0.0));
-        let torso_target = if self.scaled.takes_speed && !stopping {
-            bound.torso_target - self.scaled.speed.lean * lean_speed
+        let torso_target = if self.current.scaled.takes_speed && !stopping {
+            bound.torso_target - self.current.scaled.speed.lean * lean_speed
         } else {
             bound.torso_target
         };
