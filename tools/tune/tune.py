@@ -332,6 +332,41 @@ def score_in_place(character, gait_path, walk, moments, stands):
     return total
 
 
+def crouch_speed(report, t0, t1):
+    """Mean speed over t0..t1 (s) and how bent the straighter knee is on average then (rad,
+    negative is flexion), or None after a fall."""
+    if report is None or report["fell"]:
+        return None
+    inside = [q for q in report["samples"] if t0 - 1e-9 <= q["t"] <= t1 + 1e-9]
+    knee = sum(max(q["joints"]["left_knee"], q["joints"]["right_knee"]) for q in inside)
+    return mean_speed(report, t0, t1), knee / len(inside)
+
+
+def band(v, lo, hi, slack):
+    """1 inside lo..hi, falling to 0 at `slack` outside."""
+    return max(0.0, 1.0 - max(lo - v, v - hi, 0.0) / slack)
+
+
+def score_crouch(character, gait_path, moments):
+    """A crouch walk: from rest and switched from the walk at `moments` moments of the stride,
+    the mean speed over the last 5 s inside 0.6-1.4 m/s, the straighter knee bent by 0.35 rad or
+    more on average; back to the walk without a fall."""
+    total = 0.0
+    runs = [simulate(scenario(character, gait_path, 15, "sample_interval = 0.05\n"))]
+    for k in range(moments):
+        t = 6.01 + 0.8 * k / moments
+        runs.append(simulate(scenario(character, "walk", 20, f'sample_interval = 0.05\n'
+                                      f'[[command]]\ntime = {t}\ngait = {json.dumps(gait_path)}\n')))
+    for r in runs:
+        got = crouch_speed(r, r["sim_time"] - 5.0, r["sim_time"]) if r else None
+        if got is not None:
+            v, knee = got
+            total += band(v, 0.6, 1.4, 0.5) * (0.5 + 0.5 * band(-knee, 0.35, 3.0, 0.2))
+    total = 10 * total / len(runs)
+    total += 3 * switch_survival(character, gait_path, "walk", max(moments, 1), 12)
+    return total
+
+
 def evaluate(job):
     mode, character, x, rest, gains, header, tune_gains, a = job
     with temp_toml(gait_text(x, rest, gains, header, tune_gains)) as path:
@@ -339,6 +374,8 @@ def evaluate(job):
             return score_rough(character, path)
         if mode == "in_place":
             return score_in_place(character, path, a["walk"], a["in_place"], a["stands"])
+        if mode == "crouch":
+            return score_crouch(character, path, a["switches"])
         duration0 = round(min(max(x[0], PARAMS[0][3]), PARAMS[0][4]), 3)
         return score_walk(character, path, duration0, a["switches"], a["in_place"], a["stands"],
                           a["slopes"], a["slope_starts"])
@@ -346,7 +383,7 @@ def evaluate(job):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("mode", choices=["rough", "walk", "in_place"])
+    ap.add_argument("mode", choices=["rough", "walk", "in_place", "crouch"])
     ap.add_argument("character", choices=sorted(MASS))
     ap.add_argument("--start", required=True, help="gait file to start from")
     ap.add_argument("--gains", action="store_true", help="also tune kp of torso, swing hip, knees")
@@ -379,7 +416,7 @@ def main():
         for key, scale, *_ in SPEED:
             x0.append(header[key])
             scales.append(scale)
-    else:
+    elif a.mode != "crouch":
         header = None
     counts = {"walk": a.walk, "switches": a.switches, "in_place": a.in_place, "stands": a.stands,
               "slopes": a.slopes, "slope_starts": a.slope_starts}

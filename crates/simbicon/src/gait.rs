@@ -213,6 +213,10 @@ const BUILTIN: &[(&str, &str)] = &[
         "crouch_walk",
         include_str!("../data/gaits/crouch_walk.toml"),
     ),
+    (
+        "paper_crouch_walk",
+        include_str!("../data/gaits/paper_crouch_walk.toml"),
+    ),
     ("in_place", include_str!("../data/gaits/in_place.toml")),
     ("backwards", include_str!("../data/gaits/backwards.toml")),
     ("stand", include_str!("../data/gaits/stand.toml")),
@@ -232,6 +236,10 @@ const BUILTIN: &[(&str, &str)] = &[
     (
         "human16_rough",
         include_str!("../data/gaits/human16_rough.toml"),
+    ),
+    (
+        "human16_crouch_walk",
+        include_str!("../data/gaits/human16_crouch_walk.toml"),
     ),
 ];
 
