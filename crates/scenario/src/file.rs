@@ -228,24 +228,6 @@ impl Scenario {
     }
 }
 
-/// The scenario's `leg_scale`, `torso_mass_scale` and `body_scale`, checked (0.5 to 2, 1 when
-/// absent).
-fn reshaping(c: &Checker, raw: &RawScenario) -> Result<[f64; 3], LoadError> {
-    let factor = |key: &str, v: Option<f64>| -> Result<f64, LoadError> {
-        let v = c.finite(key, v.unwrap_or(1.0))?;
-        if (0.5..=2.0).contains(&v) {
-            Ok(v)
-        } else {
-            Err(c.error(key, format!("must be between 0.5 and 2, got {v}")))
-        }
-    };
-    Ok([
-        factor("leg_scale", raw.leg_scale)?,
-        factor("torso_mass_scale", raw.torso_mass_scale)?,
-        factor("body_scale", raw.body_scale)?,
-    ])
-}
-
 fn build(file: &str, raw: RawScenario, base: &Path) -> Result<Scenario, LoadError> {
     let c = Checker { file };
     let wrap = |key: &str, e: LoadError| {
@@ -259,7 +241,9 @@ fn build(file: &str, raw: RawScenario, base: &Path) -> Result<Scenario, LoadErro
         ));
     }
     let character = Character::load(&raw.character, base).map_err(|e| wrap("character", e))?;
-    let [leg_scale, torso_mass_scale, body_scale] = reshaping(&c, &raw)?;
+    // `reshaped` checks each factor (0.5 to 2) and names it: the key of this file.
+    let [leg_scale, torso_mass_scale, body_scale] =
+        [raw.leg_scale, raw.torso_mass_scale, raw.body_scale].map(|v| v.unwrap_or(1.0));
     let character = character
         .reshaped(leg_scale, torso_mass_scale, body_scale)
         .map_err(|e| c.error(&e.key, e.message))?;
