@@ -89,6 +89,31 @@ fn check(file: &str) {
                 "mean speed {speed} m/s over the last 5 s"
             );
         }
+        "walk_speeds.toml" => {
+            let r = report(file);
+            assert!(!r.fell, "fell at {:?}", r.fall_time);
+            assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+            for (end, command) in [
+                (10.0, 1.03),
+                (25.0, 0.5),
+                (40.0, 1.5),
+                (55.0, 0.0),
+                (70.0, -0.5),
+            ] {
+                let last: Vec<_> = r
+                    .samples
+                    .iter()
+                    .filter(|s| s.t >= end - 5.0 - 1e-9 && s.t <= end + 1e-9)
+                    .collect();
+                let (a, b) = (last[0], last[last.len() - 1]);
+                let speed = (b.com[0] - a.com[0]) / (b.t - a.t);
+                assert!(
+                    (speed - command).abs() <= 0.1,
+                    "{command} m/s: mean speed {speed} m/s over {} to {end} s",
+                    end - 5.0
+                );
+            }
+        }
         "stand.toml" => {
             let r = report(file);
             assert!(!r.fell, "fell at {:?}", r.fall_time);

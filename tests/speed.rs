@@ -1,15 +1,15 @@
-//! Speed commands: the stepping-in-place gaits take a desired speed (scenario `command.speed`,
-//! the viewer's slider) and track it. Figure: the mean speed over the last 5 s of a 15 s segment
-//! is within 0.1 m/s of the command, at the default time step.
+//! Speed commands: the default walk and the stepping-in-place gaits take a desired speed
+//! (scenario `command.speed`, the viewer's slider) and track it. Figure: the mean speed over the
+//! last 5 s of a 15 s segment is within 0.1 m/s of the command, at the default time step.
 
 use std::path::Path;
 
 use scenario::{Report, RunOptions, Scenario, run};
 
-/// Runs `character` stepping in place with speed commands `(time, speed)` for `duration` s.
-fn report(character: &str, commands: &[(f64, f64)], duration: f64) -> Report {
+/// Runs `character`'s `gait` with speed commands `(time, speed)` for `duration` s.
+fn report(character: &str, gait: &str, commands: &[(f64, f64)], duration: f64) -> Report {
     let mut text = format!(
-        "duration = {duration}\ncharacter = \"{character}\"\ngait = \"in_place\"\nsample_interval = 0.1\n"
+        "duration = {duration}\ncharacter = \"{character}\"\ngait = \"{gait}\"\nsample_interval = 0.1\n"
     );
     for (t, v) in commands {
         text.push_str(&format!("[[command]]\ntime = {t}\nspeed = {v}\n"));
@@ -29,50 +29,73 @@ fn mean_speed(r: &Report, t0: f64, t1: f64) -> f64 {
     (b.com[0] - a.com[0]) / (b.t - a.t)
 }
 
-fn tracks(character: &str, speeds: &[f64]) {
+fn tracks(character: &str, gait: &str, speeds: &[f64]) {
     for &v in speeds {
-        let r = report(character, &[(0.0, v)], 15.0);
+        let r = report(character, gait, &[(0.0, v)], 15.0);
         assert!(
             !r.fell,
-            "{character} at {v} m/s fell at {:?} s",
+            "{character} {gait} at {v} m/s fell at {:?} s",
             r.fall_time
         );
         let mean = mean_speed(&r, 10.0, 15.0);
-        println!("{character}: command {v:5.2} m/s, last 5 s {mean:6.3} m/s");
+        println!("{character} {gait}: command {v:5.2} m/s, last 5 s {mean:6.3} m/s");
         assert!(
             (mean - v).abs() <= 0.1,
-            "{character}: command {v} m/s, mean {mean} m/s"
+            "{character} {gait}: command {v} m/s, mean {mean} m/s"
         );
     }
 }
 
+const SPEEDS: [f64; 5] = [-0.5, 0.0, 0.5, 1.0, 1.5];
+
 #[test]
 fn biped7_tracks_speeds_from_minus_half_to_one_and_a_half() {
-    tracks("biped7", &[-0.5, 0.0, 0.5, 1.0, 1.5]);
+    tracks("biped7", "in_place", &SPEEDS);
 }
 
 #[test]
 fn human16_tracks_speeds_from_minus_half_to_one_and_a_half() {
-    tracks("human16", &[-0.5, 0.0, 0.5, 1.0, 1.5]);
+    tracks("human16", "in_place", &SPEEDS);
+}
+
+#[test]
+fn biped7_walk_tracks_speeds_from_minus_half_to_one_and_a_half() {
+    tracks("biped7", "walk", &SPEEDS);
+}
+
+/// Speeds the walk was not tuned on.
+#[test]
+fn biped7_walk_tracks_speeds_between_the_tuned_ones() {
+    tracks("biped7", "walk", &[-0.25, 0.25, 0.75, 1.25]);
 }
 
 /// Regression: human16 used to fall when asked for 0.5 m/s at some moments of its step (the
-/// shipped speed_command scenario at t = 5 s). The command may come at any moment.
+/// shipped speed_command scenario at t = 5 s). The command may come at any moment: to the
+/// stepping gait at rest, and to the walk walking at its own pace.
 #[test]
 fn a_command_at_any_moment_of_the_step_is_followed() {
-    for character in ["biped7", "human16"] {
+    for (character, gait, from) in [
+        ("biped7", "in_place", Some(0.0)),
+        ("human16", "in_place", Some(0.0)),
+        ("biped7", "walk", None),
+    ] {
         for k in 0..10 {
             let t = 5.0 + 0.1 * f64::from(k);
-            let r = report(character, &[(0.0, 0.0), (t, 0.5)], 20.0);
+            let commands: Vec<_> = from
+                .map(|v| (0.0, v))
+                .into_iter()
+                .chain([(t, 0.5)])
+                .collect();
+            let r = report(character, gait, &commands, 20.0);
             assert!(
                 !r.fell,
-                "{character}: 0.5 m/s asked at {t} s: fell at {:?}",
+                "{character} {gait}: 0.5 m/s asked at {t} s: fell at {:?}",
                 r.fall_time
             );
             let mean = mean_speed(&r, 15.0, 20.0);
             assert!(
                 (mean - 0.5).abs() <= 0.1,
-                "{character} at {t} s: {mean} m/s"
+                "{character} {gait} at {t} s: {mean} m/s"
             );
         }
     }
@@ -82,30 +105,34 @@ fn a_command_at_any_moment_of_the_step_is_followed() {
 fn commands_can_change_at_any_time() {
     // 15 s segments, up and down again.
     let plan = [0.5, 1.0, 1.5, 1.0, 0.0, 0.5];
-    for character in ["biped7", "human16"] {
+    for (character, gait) in [
+        ("biped7", "in_place"),
+        ("human16", "in_place"),
+        ("biped7", "walk"),
+    ] {
         let commands: Vec<(f64, f64)> = plan
             .iter()
             .enumerate()
             .map(|(i, &v)| (15.0 * i as f64, v))
             .collect();
-        let r = report(character, &commands, 15.0 * plan.len() as f64);
+        let r = report(character, gait, &commands, 15.0 * plan.len() as f64);
         for (i, &v) in plan.iter().enumerate() {
             let end = 15.0 * (i + 1) as f64;
             if r.fell {
                 println!(
-                    "{character}: segment {i} ({v} m/s) mean {:.3}",
+                    "{character} {gait}: segment {i} ({v} m/s) mean {:.3}",
                     mean_speed(&r, end - 5.0, end)
                 );
             }
         }
-        assert!(!r.fell, "{character} fell at {:?} s", r.fall_time);
+        assert!(!r.fell, "{character} {gait} fell at {:?} s", r.fall_time);
         for (i, &v) in plan.iter().enumerate() {
             let end = 15.0 * (i + 1) as f64;
             let mean = mean_speed(&r, end - 5.0, end);
-            println!("{character}: segment {i}, command {v} m/s, last 5 s {mean:.3} m/s");
+            println!("{character} {gait}: segment {i}, command {v} m/s, last 5 s {mean:.3} m/s");
             assert!(
                 (mean - v).abs() <= 0.1,
-                "{character} segment {i}: {mean} vs {v}"
+                "{character} {gait} segment {i}: {mean} vs {v}"
             );
         }
     }

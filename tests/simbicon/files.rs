@@ -134,6 +134,16 @@ fn bad_gait_files_name_the_key() {
     assert_eq!(e.key, "states[0].targets.stance_hip", "{e}");
     let e = gait(&good.replace("duration = 0.3\n", "")).expect_err("missing duration");
     assert_eq!(e.key, "states[0].duration", "{e}");
+    for (line, key) in [
+        ("speed_integral_band = 0.0", "speed_integral_band"),
+        ("speed_integral_band = -0.2", "speed_integral_band"),
+        ("speed_cruise = nan", "speed_cruise"),
+        ("speed_feedforward = inf", "speed_feedforward"),
+    ] {
+        let e = gait(&good.replace("symmetric = true", &format!("symmetric = true\n{line}")))
+            .expect_err(line);
+        assert_eq!(e.key, key, "{e}");
+    }
     // A target the character has no joint for is caught when binding.
     let g = gait(&good.replace("swing_hip = 0.4", "swing_tail = 0.4")).expect("parses");
     let biped = Character::builtin("biped7").expect("biped7");
@@ -165,9 +175,12 @@ fn a_saved_gait_reads_back_the_same() {
         assert_eq!(again.approach, g.approach);
         assert_eq!(again.speed, g.speed);
     }
-    let in_place = Gait::builtin_for("human16", "in_place").expect("builtin");
-    let again = Gait::from_toml("saved.toml", &in_place.to_toml()).expect("parses");
-    assert_eq!(again.speed, in_place.speed);
+    for (character, name) in [("human16", "in_place"), ("biped7", "walk")] {
+        let g = Gait::builtin_for(character, name).expect("builtin");
+        let again = Gait::from_toml("saved.toml", &g.to_toml()).expect("parses");
+        assert_eq!(again.speed, g.speed, "{character} {name}");
+        assert_eq!(again.takes_speed, g.takes_speed);
+    }
 }
 
 #[test]
@@ -246,7 +259,7 @@ fn bad_standing_settings_are_rejected_by_key() {
     // The approach must exist, bind to the character and take a speed.
     let biped = Character::builtin("biped7").expect("biped7");
     for (approach, says) in [
-        ("walk", "takes no speed"),
+        ("run", "takes no speed"),
         ("no_such_gait.toml", "cannot read"),
     ] {
         let g = Gait::from_toml(

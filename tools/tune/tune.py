@@ -55,12 +55,15 @@ GAINS = [
     ("swing_hip", 50.0, 80.0, 600.0),
     ("stance_knee", 50.0, 150.0, 900.0),
 ]
-# in_place: the speed-tracking settings (speed_ramp and speed_stop_ramp stay as in the start)
+# in_place and walk --speeds: the speed-tracking settings (speed_ramp, speed_stop_ramp and
+# speed_cruise stay as in the start)
 SPEED = [
     ("speed_integral_gain", 0.1, 0.0, 1.5),
-    ("speed_integral_limit", 0.1, 0.05, 0.8),
+    ("speed_integral_limit", 0.1, 0.0, 0.8),
+    ("speed_integral_band", 0.1, 0.05, 2.0),
     ("speed_lean", 0.05, 0.0, 0.4),
     ("speed_cadence", 0.1, 0.0, 1.0),
+    ("speed_feedforward", 0.1, -0.5, 1.5),
 ]
 MASS = {"biped7": 90.0, "human16": 70.0}
 
@@ -201,12 +204,12 @@ def score_rough(character, gait_path):
 
 
 def score_walk(character, gait_path, duration0, switches, in_place, stands, slopes=False,
-               slope_starts=1):
+               slope_starts=1, speeds=False):
     """Flat-ground speed near 1.05 m/s, cost of transport below 0.44, pushes of 1.05 and 0.7
     times 1.5 times the authors' demo (per kilogram) survived at 6 moments of the step both
     ways, gait switches to in_place, crouch_walk, run and rough (and back from rough) survived
     at `switches` moments of the stride, walk -> in_place at `in_place` more, and walk -> stand
-    (entered within 2.8 s) -> walk at `stands` moments."""
+    (entered within 2.8 s) -> walk at `stands` moments; with `speeds`, also `score_speeds`."""
     r = simulate(scenario(character, gait_path, 30))
     if r is None or r["fell"]:
         return -100.0
@@ -245,6 +248,38 @@ def score_walk(character, gait_path, duration0, switches, in_place, stands, slop
                          for a, b in pairs) / len(pairs)
     total += 5 * switch_survival(character, gait_path, "in_place", in_place, 12)
     total += 10 * stand_and_walk_again(character, gait_path, "stand", stands)
+    if speeds:
+        total += score_speeds(character, gait_path, duration0)
+    return total
+
+
+def score_speeds(character, gait_path, duration0):
+    """A walk that takes speed commands: tracks -0.5, 0, 0.5, 1.0 and 1.5 m/s from rest (15 s
+    each), a plan of changing commands, and takes the pushes of `score_walk` (at 1.05 times
+    1.5 times the demo) while asked for 0.5 and 1.5 m/s."""
+    total = 0.0
+    for v in (-0.5, 0.0, 0.5, 1.0, 1.5):
+        r = simulate(scenario(character, gait_path, 15,
+                              f"sample_interval = 0.1\n[[command]]\ntime = 0.0\nspeed = {v}\n"))
+        total += 2 * tracking(r, [(v, 15.0)])[0]
+    plan = [0.5, 1.0, 1.5, 1.0, 0.0, 0.5]
+    r = simulate(scenario(character, gait_path, 15 * len(plan), "sample_interval = 0.1\n" + "".join(
+        f"[[command]]\ntime = {15.0 * i}\nspeed = {v}\n" for i, v in enumerate(plan))))
+    total += 3 * sum(tracking(r, [(v, 15.0 * (i + 1)) for i, v in enumerate(plan)])) / len(plan)
+    scale = MASS[character] / 90.0
+    passed = runs = 0
+    for speed in (0.5, 1.5):
+        for duration, force in ((0.1, 1271), (0.2, 665), (0.4, 333)):
+            for phase in range(6):
+                for direction in (1, -1):
+                    push = (f"[[command]]\ntime = 0.0\nspeed = {speed}\n"
+                            f"[[push]]\ntime = 4.0\nstate = 0\ndelay = {duration0 * phase / 6}\n"
+                            f"force = [{direction * force * 1.05 * scale}, 0.0]\n"
+                            f"duration = {duration}\n")
+                    rr = simulate(scenario(character, gait_path, 15.5 + duration, push))
+                    passed += rr is not None and not rr["fell"]
+                    runs += 1
+    total += 10 * passed / runs
     return total
 
 
@@ -378,7 +413,7 @@ def evaluate(job):
             return score_crouch(character, path, a["switches"])
         duration0 = round(min(max(x[0], PARAMS[0][3]), PARAMS[0][4]), 3)
         return score_walk(character, path, duration0, a["switches"], a["in_place"], a["stands"],
-                          a["slopes"], a["slope_starts"])
+                          a["slopes"], a["slope_starts"], a["speeds"])
 
 
 def main():
@@ -399,6 +434,11 @@ def main():
                     help="walk: also 20 m up 3 and 5 degrees and down 10")
     ap.add_argument("--slope-starts", type=int, default=1,
                     help="walk: with --slopes, start each slope at this many places")
+    ap.add_argument("--speeds", action="store_true",
+                    help="walk: a speed-taking walk (the start's header kept): also tune its "
+                         "speed settings against speed commands and pushes while commanded")
+    ap.add_argument("--speed-only", action="store_true",
+                    help="walk --speeds: tune only the speed settings, the table kept")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--ray", nargs="?", const=True, default=None, metavar="ADDRESS",
                     help="score each generation as Ray tasks: a local Ray, or the cluster at "
@@ -412,16 +452,20 @@ def main():
             scales.append(scale)
     # walk and rough candidates get a plain header; in_place keeps the start's (takes_speed,
     # ramps) and tunes the speed-tracking settings too.
-    if a.mode == "in_place":
+    if a.mode == "in_place" or a.speeds:
         for key, scale, *_ in SPEED:
-            x0.append(header[key])
+            # absent keys: the gait's defaults (a band of 2 m/s integrates every error)
+            x0.append(header.get(key, 2.0 if key == "speed_integral_band" else 0.0))
             scales.append(scale)
     elif a.mode != "crouch":
         header = None
     counts = {"walk": a.walk, "switches": a.switches, "in_place": a.in_place, "stands": a.stands,
-              "slopes": a.slopes, "slope_starts": a.slope_starts}
+              "slopes": a.slopes, "slope_starts": a.slope_starts, "speeds": a.speeds}
+    if a.speed_only:
+        scales[:len(scales) - len(SPEED)] = [0.0] * (len(scales) - len(SPEED))
     x0, scales = np.array(x0), np.array(scales)
-    es = cma.CMAEvolutionStrategy([0.0] * len(x0), a.sigma,
+    free = np.flatnonzero(scales)
+    es = cma.CMAEvolutionStrategy([0.0] * len(free), a.sigma,
                                   {"popsize": 12, "seed": a.seed, "verb_disp": 0})
     best = (-np.inf, None)
     out = f"tuned_{a.mode}_{a.character}.toml"
@@ -441,7 +485,11 @@ def main():
             return list(pool.map(evaluate, jobs))
     for gen in range(a.generations):
         zs = es.ask()
-        xs = [list(x0 + scales * np.array(z)) for z in zs]
+        xs = []
+        for z in zs:
+            step = np.zeros(len(x0))
+            step[free] = z
+            xs.append(list(x0 + scales * step))
         scores = score_all([(a.mode, a.character, x, rest, gains, header, a.gains, counts)
                             for x in xs])
         es.tell(zs, [-s for s in scores])

@@ -6,7 +6,10 @@
 //!   servo: `tau = kp (target - angle) - kd rate`;
 //! - the swing hip tracks a *world* angle of the swing thigh with balance feedback
 //!   `theta_d = theta_d0 + c_d d + c_v v`, where `d` is the horizontal distance from the stance
-//!   ankle to the whole-body centre of mass and `v` its horizontal velocity;
+//!   ankle to the whole-body centre of mass and `v` its horizontal velocity; a gait that takes
+//!   a desired speed `v_d` ([`crate::SpeedTracking`]) feeds back `v - (v_d - v_cruise)` instead,
+//!   where `v_cruise` is the speed its table walks at by itself, and adds
+//!   `k_ff (v_cruise - v_d)` and an integral of the speed error;
 //! - the torso (the root link) tracks a world angle, and the stance hip carries that torque:
 //!   `tau_stance_hip = -tau_torso - tau_swing_hip` (minus any other joint's torque on the root).
 //!
@@ -91,8 +94,8 @@ pub struct Controller {
     mode: ControlMode,
     commands: Vec<JointCommand>,
     feedback: Feedback,
-    /// The speed asked for (m/s).
-    desired_speed: f64,
+    /// The speed asked for (m/s); without one a gait runs at its cruise speed.
+    command: Option<f64>,
     /// The desired speed the feedback uses, moving towards the command (m/s).
     tracked_speed: f64,
     /// Integral speed correction of the swing hip (rad).
@@ -139,7 +142,7 @@ impl Controller {
             mode,
             commands: vec![JointCommand::Torque(0.0); character.joints.len()],
             feedback: Feedback::default(),
-            desired_speed: 0.0,
+            command: None,
             tracked_speed: 0.0,
             speed_offset: 0.0,
             speed_started: false,
@@ -227,10 +230,13 @@ impl Controller {
                     _ => None,
                 });
             if let Some(base) = base {
-                let limit = self.current.scaled.speed.integral_limit;
-                self.speed_offset =
-                    (fb.swing_hip_target - base - st.com_distance_gain * fb.distance)
-                        .clamp(-limit, limit);
+                // With the desired speed at the speed found, the velocity term is c_v cruise.
+                let sp = self.current.scaled.speed;
+                self.speed_offset = (fb.swing_hip_target
+                    - base
+                    - st.com_distance_gain * fb.distance
+                    - st.com_velocity_gain * sp.cruise)
+                    .clamp(-sp.integral_limit, sp.integral_limit);
                 self.tracked_speed = fb.velocity;
                 self.speed_started = true;
             }
@@ -275,17 +281,18 @@ impl Controller {
     /// Sets the desired forward speed (m/s) for gaits that take one; returns whether the current
     /// gait does.
     pub fn set_desired_speed(&mut self, speed: f64) -> bool {
-        self.desired_speed = speed;
+        self.command = Some(speed);
         if self.current.scaled.speed.ramp == 0.0 {
             self.tracked_speed = speed;
         }
         self.current.scaled.takes_speed
     }
 
-    /// The commanded forward speed (m/s); used only by gaits that take one.
+    /// The commanded forward speed (m/s), or without a command the gait's cruise speed
+    /// ([`crate::SpeedTracking::cruise`]); used only by gaits that take one.
     #[must_use]
     pub fn desired_speed(&self) -> f64 {
-        self.desired_speed
+        self.command.unwrap_or(self.current.scaled.speed.cruise)
     }
 
     /// The desired speed the feedback uses now (m/s): the command, reached at the gait's ramp.
@@ -306,7 +313,7 @@ impl Controller {
         self.time_in_state += dt;
         // Stepping to a stop before a stand: the approach gait runs at speed 0.
         let stopping = self.stopping();
-        let desired_speed = if stopping { 0.0 } else { self.desired_speed };
+        let desired_speed = if stopping { 0.0 } else { self.desired_speed() };
         if self.current.scaled.takes_speed {
             let mut sp = self.current.scaled.speed;
             if stopping {
@@ -326,15 +333,20 @@ impl Controller {
             // while the speed lags a moving target).
             if self.tracked_speed == desired_speed {
                 let error = obs.com_velocity.x - self.tracked_speed;
-                self.speed_offset = (self.speed_offset + sp.integral_gain * error * dt)
-                    .clamp(-sp.integral_limit, sp.integral_limit);
+                // Only errors inside the band are integrated: a push's large error is the
+                // balance feedback's to correct, and would wind the integral up against it.
+                if error.abs() < sp.integral_band {
+                    self.speed_offset = (self.speed_offset + sp.integral_gain * error * dt)
+                        .clamp(-sp.integral_limit, sp.integral_limit);
+                }
             }
         }
         let st = &self.current.scaled.states[self.state];
         let swing = st.stance.other();
         let contact = obs.foot_contact[swing.index()];
         let quicken = if self.current.scaled.takes_speed {
-            1.0 + self.current.scaled.speed.cadence * self.tracked_speed.max(0.0)
+            let sp = self.current.scaled.speed;
+            (1.0 + sp.cadence * (self.tracked_speed.max(0.0) - sp.cruise)).max(0.5)
         } else {
             1.0
         };
@@ -456,12 +468,13 @@ impl Controller {
         let v = obs.com_velocity.x;
         // Gaits that take a speed feed back the speed error instead of the speed.
         let v_error = v - if self.current.scaled.takes_speed {
-            self.tracked_speed
+            self.tracked_speed - self.current.scaled.speed.cruise
         } else {
             0.0
         };
         let speed_offset = if self.current.scaled.takes_speed {
-            self.speed_offset
+            let sp = self.current.scaled.speed;
+            self.speed_offset + sp.feedforward * (sp.cruise - self.tracked_speed)
         } else {
             0.0
         };
@@ -473,9 +486,10 @@ impl Controller {
         // (a speed above a lower command, or stepping to a stop): a lean forwards there would
         // push the wrong way, and a gait switch from a walk would pitch the torso at once.
         let stopping = self.stopping();
-        let lean_speed = self.tracked_speed.min(self.desired_speed.max(0.0));
+        let sp = self.current.scaled.speed;
+        let lean_speed = self.tracked_speed.min(self.desired_speed().max(sp.cruise)) - sp.cruise;
         let torso_target = if self.current.scaled.takes_speed && !stopping {
-            bound.torso_target - self.current.scaled.speed.lean * lean_speed
+            bound.torso_target - sp.lean * lean_speed
         } else {
             bound.torso_target
         };

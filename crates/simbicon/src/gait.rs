@@ -128,6 +128,9 @@ pub struct SpeedTracking {
     pub integral_gain: f64,
     /// Largest magnitude of that shift (rad).
     pub integral_limit: f64,
+    /// Only speed errors smaller than this are integrated (m/s; infinite: all): the larger
+    /// errors of a push are left to the balance feedback.
+    pub integral_band: f64,
     /// Torso lean per m/s of desired speed (rad s/m); positive leans forward (clockwise for a
     /// character facing +x). Only while speeding up: slowing down, the lean follows the lower
     /// command.
@@ -135,6 +138,14 @@ pub struct SpeedTracking {
     /// Quicker steps with speed: timed states last `duration / (1 + cadence * v)` for a desired
     /// forward speed v (s/m; 0 keeps the durations).
     pub cadence: f64,
+    /// The speed the gait's table walks at by itself (m/s): its velocity feedback acts on
+    /// `v - (v_desired - cruise)`, so at a command of `cruise` it is the table's own feedback,
+    /// and without a command the desired speed is `cruise`. 0 for stepping in place.
+    pub cruise: f64,
+    /// Swing hip shift per m/s of desired speed below `cruise` (rad s/m): where the table's own
+    /// `c_v` is too weak to set the speed, this places the foot for the command at once and
+    /// leaves the integral only a trim.
+    pub feedforward: f64,
 }
 
 #[derive(Deserialize)]
@@ -158,9 +169,15 @@ struct RawGait {
     #[serde(default)]
     speed_integral_limit: Option<f64>,
     #[serde(default)]
+    speed_integral_band: Option<f64>,
+    #[serde(default)]
     speed_lean: Option<f64>,
     #[serde(default)]
     speed_cadence: Option<f64>,
+    #[serde(default)]
+    speed_cruise: Option<f64>,
+    #[serde(default)]
+    speed_feedforward: Option<f64>,
     #[serde(default)]
     start_on_strike: bool,
     #[serde(default)]
@@ -281,8 +298,11 @@ impl Gait {
         g.initial_speed *= time;
         g.start_below_speed *= time;
         g.speed.integral_gain /= s;
+        g.speed.integral_band *= time;
         g.speed.lean /= time;
         g.speed.cadence /= time;
+        g.speed.cruise *= time;
+        g.speed.feedforward /= time;
         g
     }
 
@@ -343,7 +363,7 @@ impl Gait {
     pub fn to_toml(&self) -> String {
         let mut s = format!(
             "name = {:?}\ninitial_speed = {}\nswing_hip_limits = [{}, {}]\ntakes_speed = {}\n\
-             speed_ramp = {}\nspeed_stop_ramp = {}\nspeed_integral_gain = {}\nspeed_integral_limit = {}\nspeed_lean = {}\nspeed_cadence = {}\nstart_on_strike = {}\n{}",
+             speed_ramp = {}\nspeed_stop_ramp = {}\nspeed_integral_gain = {}\nspeed_integral_limit = {}\nspeed_lean = {}\nspeed_cadence = {}\nspeed_cruise = {}\nspeed_feedforward = {}\nstart_on_strike = {}\n{}",
             self.name,
             self.initial_speed,
             self.swing_hip_limits.0,
@@ -355,6 +375,8 @@ impl Gait {
             self.speed.integral_limit,
             self.speed.lean,
             self.speed.cadence,
+            self.speed.cruise,
+            self.speed.feedforward,
             self.start_on_strike,
             if self.start_below_speed.is_finite() {
                 format!("start_below_speed = {}\n", self.start_below_speed)
@@ -362,6 +384,12 @@ impl Gait {
                 String::new()
             },
         );
+        if self.speed.integral_band.is_finite() {
+            s.push_str(&format!(
+                "speed_integral_band = {}\n",
+                self.speed.integral_band
+            ));
+        }
         if let Some(a) = &self.approach {
             s.push_str(&format!("approach = {a:?}\n"));
         }
@@ -560,8 +588,14 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
                 raw.speed_integral_limit.unwrap_or(0.0),
                 "rad",
             )?,
+            integral_band: match raw.speed_integral_band {
+                Some(v) => c.positive("speed_integral_band", v, "m/s")?,
+                None => f64::INFINITY,
+            },
             lean: c.finite("speed_lean", raw.speed_lean.unwrap_or(0.0))?,
             cadence: c.non_negative("speed_cadence", raw.speed_cadence.unwrap_or(0.0), "s/m")?,
+            cruise: c.finite("speed_cruise", raw.speed_cruise.unwrap_or(0.0))?,
+            feedforward: c.finite("speed_feedforward", raw.speed_feedforward.unwrap_or(0.0))?,
         },
         start_on_strike: raw.start_on_strike,
         start_below_speed: match raw.start_below_speed {

@@ -20,7 +20,7 @@
 //! substeps = 2
 //! control = "servo"
 //! seed = 0
-//! desired_speed = 0.0             # m/s
+//! desired_speed = 0.5             # m/s; absent: each gait's cruise speed
 //! leg_scale = 1.0
 //! torso_mass_scale = 1.0
 //!
@@ -222,7 +222,9 @@ struct RawSettings {
     substeps: u32,
     control: RawControl,
     seed: u64,
-    desired_speed: f64,
+    /// Absent: no speed asked for, each gait at its cruise speed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    desired_speed: Option<f64>,
     leg_scale: f64,
     torso_mass_scale: f64,
     /// Absent in sessions saved before the key existed: 1.
@@ -492,7 +494,10 @@ fn settings(c: &Checker, key: &str, raw: RawSettings) -> Result<Settings, LoadEr
         time_step,
         substeps: raw.substeps,
         control: control(raw.control),
-        desired_speed: c.finite(&k("desired_speed"), raw.desired_speed)?,
+        desired_speed: raw
+            .desired_speed
+            .map(|v| c.finite(&k("desired_speed"), v))
+            .transpose()?,
         leg_scale: scale("leg_scale", raw.leg_scale)?,
         torso_mass_scale: scale("torso_mass_scale", raw.torso_mass_scale)?,
         body_scale: scale("body_scale", raw.body_scale)?,

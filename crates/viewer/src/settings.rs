@@ -22,8 +22,9 @@ pub struct Settings {
     pub substeps: u32,
     /// Servo or torque control.
     pub control: ControlMode,
-    /// Desired forward speed (m/s) for gaits that take one.
-    pub desired_speed: f64,
+    /// Desired forward speed (m/s) for gaits that take one; `None` runs each gait at its
+    /// cruise speed ([`simbicon::SpeedTracking::cruise`]) until a speed is asked for.
+    pub desired_speed: Option<f64>,
     /// Leg length factor (0.5..=2; see `Character::scaled`).
     pub leg_scale: f64,
     /// Torso (root link) mass factor (0.5..=2).
@@ -43,7 +44,7 @@ impl Default for Settings {
             time_step: scenario::DEFAULT_TIME_STEP,
             substeps: scenario::DEFAULT_SUBSTEPS,
             control: ControlMode::Servo,
-            desired_speed: 0.0,
+            desired_speed: None,
             leg_scale: 1.0,
             torso_mass_scale: 1.0,
             body_scale: 1.0,
@@ -100,7 +101,7 @@ impl Settings {
             time_step: s.time_step,
             substeps: s.substeps,
             control: s.control,
-            desired_speed: 0.0,
+            desired_speed: None,
             leg_scale: s.reshaping[0],
             torso_mass_scale: s.reshaping[1],
             body_scale: s.reshaping[2],

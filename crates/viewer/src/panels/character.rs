@@ -59,7 +59,7 @@ impl CharacterPanel {
         }
         let changed = changed || chosen.is_some();
         if sim.walker.controller().gait().takes_speed {
-            let mut speed = sim.settings.desired_speed;
+            let mut speed = sim.walker.controller().desired_speed();
             if ui
                 .add(egui::Slider::new(&mut speed, -0.5..=1.5).text("desired m/s"))
                 .changed()

@@ -152,9 +152,9 @@ impl Sim {
             origin,
             speed,
         })?;
-        walker
-            .controller_mut()
-            .set_desired_speed(settings.desired_speed);
+        if let Some(speed) = settings.desired_speed {
+            walker.controller_mut().set_desired_speed(speed);
+        }
         let watched_joint = character.hips[0];
         Ok(Sim {
             settings,
@@ -266,7 +266,7 @@ impl Sim {
                 true
             }
             Input::Speed { speed } => {
-                self.settings.desired_speed = *speed;
+                self.settings.desired_speed = Some(*speed);
                 self.walker.controller_mut().set_desired_speed(*speed);
                 true
             }

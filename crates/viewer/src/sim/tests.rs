@@ -181,7 +181,7 @@ fn the_history_keeps_the_commanded_speed_and_restarts_for_another_joint() {
     sim.step().expect("step");
     assert_eq!(sim.history.len(), 1);
     // A gait that takes no speed plots no command.
-    sim.set_gait("walk").expect("walk");
+    sim.set_gait("run").expect("run");
     sim.step().expect("step");
     assert!(sim.history.back().is_some_and(|h| h.commanded.is_nan()));
 }
