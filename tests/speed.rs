@@ -137,3 +137,22 @@ fn commands_can_change_at_any_time() {
         }
     }
 }
+
+/// Without a command a speed-taking gait aims at its cruise speed; a command stands across gait
+/// switches, also through a gait that does not take it.
+#[test]
+fn a_command_stands_across_gait_switches() {
+    use simbicon::{Character, ControlMode, Controller, Gait};
+    let biped = Character::builtin("biped7").expect("biped7");
+    let gait = |name: &str| Gait::builtin_for("biped7", name).expect("builtin");
+    let mut c = Controller::new(&biped, gait("walk"), ControlMode::Servo).expect("binds");
+    assert_eq!(c.desired_speed(), c.gait().speed.cruise);
+    assert!(c.gait().speed.cruise > 1.0, "the walk cruises near 1 m/s");
+    c.set_gait(&biped, gait("in_place")).expect("in place");
+    assert_eq!(c.desired_speed(), 0.0, "stepping in place cruises at 0");
+    assert!(c.set_desired_speed(0.5));
+    c.set_gait(&biped, gait("run")).expect("run");
+    assert!(!c.set_desired_speed(0.7), "the run takes no speed");
+    c.set_gait(&biped, gait("walk")).expect("walk");
+    assert_eq!(c.desired_speed(), 0.7);
+}

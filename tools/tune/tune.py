@@ -254,14 +254,18 @@ def score_walk(character, gait_path, duration0, switches, in_place, stands, slop
 
 
 def score_speeds(character, gait_path, duration0):
-    """A walk that takes speed commands: tracks -0.5, 0, 0.5, 1.0 and 1.5 m/s from rest (15 s
-    each), a plan of changing commands, and takes the pushes of `score_walk` (at 1.05 times
-    1.5 times the demo) while asked for 0.5 and 1.5 m/s."""
+    """A walk that takes speed commands: tracks -0.5 to 1.5 m/s by 0.25 from the start (15 s
+    each; the cost of transport at 1 m/s below 0.44, weighed thrice the walk's), a plan of changing commands, and takes
+    the pushes of `score_walk` (at 1.05 times 1.5 times the demo) while asked for 0.5 and
+    1.5 m/s."""
     total = 0.0
-    for v in (-0.5, 0.0, 0.5, 1.0, 1.5):
+    speeds = [-0.5 + 0.25 * k for k in range(9)]
+    for v in speeds:
         r = simulate(scenario(character, gait_path, 15,
                               f"sample_interval = 0.1\n[[command]]\ntime = 0.0\nspeed = {v}\n"))
-        total += 2 * tracking(r, [(v, 15.0)])[0]
+        total += 10 / len(speeds) * tracking(r, [(v, 15.0)])[0]
+        if v == 1.0 and r is not None and not r["fell"]:
+            total -= 30 * max(0.0, r["cost_of_transport"] - 0.44)
     plan = [0.5, 1.0, 1.5, 1.0, 0.0, 0.5]
     r = simulate(scenario(character, gait_path, 15 * len(plan), "sample_interval = 0.1\n" + "".join(
         f"[[command]]\ntime = {15.0 * i}\nspeed = {v}\n" for i, v in enumerate(plan))))

@@ -230,12 +230,14 @@ impl Controller {
                     _ => None,
                 });
             if let Some(base) = base {
-                // With the desired speed at the speed found, the velocity term is c_v cruise.
+                // With the desired speed at the speed found, the velocity term is c_v cruise
+                // and the feedforward k_ff (cruise - v).
                 let sp = self.current.scaled.speed;
                 self.speed_offset = (fb.swing_hip_target
                     - base
                     - st.com_distance_gain * fb.distance
-                    - st.com_velocity_gain * sp.cruise)
+                    - st.com_velocity_gain * sp.cruise
+                    - sp.feedforward * (sp.cruise - fb.velocity))
                     .clamp(-sp.integral_limit, sp.integral_limit);
                 self.tracked_speed = fb.velocity;
                 self.speed_started = true;

@@ -135,8 +135,9 @@ pub struct SpeedTracking {
     /// character facing +x). Only while speeding up: slowing down, the lean follows the lower
     /// command.
     pub lean: f64,
-    /// Quicker steps with speed: timed states last `duration / (1 + cadence * v)` for a desired
-    /// forward speed v (s/m; 0 keeps the durations).
+    /// Quicker steps with speed: timed states last `duration / (1 + cadence (v - cruise))` for
+    /// a desired forward speed v (backwards counts as 0), at most twice as long (s/m; 0 keeps
+    /// the durations).
     pub cadence: f64,
     /// The speed the gait's table walks at by itself (m/s): its velocity feedback acts on
     /// `v - (v_desired - cruise)`, so at a command of `cruise` it is the table's own feedback,
