@@ -156,3 +156,38 @@ fn a_command_stands_across_gait_switches() {
     c.set_gait(&biped, gait("walk")).expect("walk");
     assert_eq!(c.desired_speed(), 0.7);
 }
+
+/// biped7's walk follows 0.5 and 1.0 m/s within 0.15 m/s over random ground of +-0.06 m (8
+/// seeds) and 5 degrees up. (1.5 m/s falls on seed 2; 10 degrees down it runs at 1.3 m/s.)
+#[test]
+fn biped7_walk_follows_commands_on_uneven_ground() {
+    let ground = |seed: u64| {
+        format!(
+            "seed = {seed}\n[terrain]\nkind = \"random\"\nstart = 2.0\nmax_height = 0.06\n\
+             min_length = 0.5\nmax_length = 1.0\n"
+        )
+    };
+    let mut cases: Vec<(String, f64)> = Vec::new();
+    for v in [0.5, 1.0] {
+        cases.extend((1..=8).map(|seed| (ground(seed), v)));
+    }
+    cases.push((
+        "[terrain]\nkind = \"slope\"\nstart = 2.0\nangle_deg = 5.0\n".into(),
+        1.0,
+    ));
+    for (terrain, v) in cases {
+        // `seed` and `[terrain]` first: the command's table would take the seed.
+        let text = format!(
+            "duration = 15.0\ncharacter = \"biped7\"\ngait = \"walk\"\nsample_interval = 0.1\n\
+             {terrain}[[command]]\ntime = 0.0\nspeed = {v}\n"
+        );
+        let s = Scenario::from_toml("ground.toml", &text, Path::new(".")).expect("scenario");
+        let r = run(&s, RunOptions::default()).expect("runs");
+        assert!(!r.fell, "{v} m/s over {terrain}: fell at {:?}", r.fall_time);
+        let mean = mean_speed(&r, 10.0, 15.0);
+        assert!(
+            (mean - v).abs() <= 0.15,
+            "{v} m/s over {terrain}: {mean} m/s"
+        );
+    }
+}

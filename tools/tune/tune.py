@@ -204,12 +204,13 @@ def score_rough(character, gait_path):
 
 
 def score_walk(character, gait_path, duration0, switches, in_place, stands, slopes=False,
-               slope_starts=1, speeds=False):
+               slope_starts=1, speeds=None):
     """Flat-ground speed near 1.05 m/s, cost of transport below 0.44, pushes of 1.05 and 0.7
     times 1.5 times the authors' demo (per kilogram) survived at 6 moments of the step both
     ways, gait switches to in_place, crouch_walk, run and rough (and back from rough) survived
     at `switches` moments of the stride, walk -> in_place at `in_place` more, and walk -> stand
-    (entered within 2.8 s) -> walk at `stands` moments; with `speeds`, also `score_speeds`."""
+    (entered within 2.8 s) -> walk at `stands` moments; with `speeds` (a cost-of-transport
+    weight), also `score_speeds`."""
     r = simulate(scenario(character, gait_path, 30))
     if r is None or r["fell"]:
         return -100.0
@@ -248,16 +249,16 @@ def score_walk(character, gait_path, duration0, switches, in_place, stands, slop
                          for a, b in pairs) / len(pairs)
     total += 5 * switch_survival(character, gait_path, "in_place", in_place, 12)
     total += 10 * stand_and_walk_again(character, gait_path, "stand", stands)
-    if speeds:
-        total += score_speeds(character, gait_path, duration0)
+    if speeds is not None:
+        total += score_speeds(character, gait_path, duration0, speeds)
     return total
 
 
-def score_speeds(character, gait_path, duration0):
+def score_speeds(character, gait_path, duration0, cot_weight=30.0):
     """A walk that takes speed commands: tracks -0.5 to 1.5 m/s by 0.25 from the start (15 s
-    each; the cost of transport at 1 m/s below 0.44, weighed thrice the walk's), a plan of changing commands, and takes
-    the pushes of `score_walk` (at 1.05 times 1.5 times the demo) while asked for 0.5 and
-    1.5 m/s."""
+    each; the cost of transport at 1 m/s below 0.44, `cot_weight` per unit above), a plan of
+    changing commands, and takes the pushes of `score_walk` (at 1.05 times 1.5 times the demo)
+    while asked for 0.5 and 1.5 m/s."""
     total = 0.0
     speeds = [-0.5 + 0.25 * k for k in range(9)]
     for v in speeds:
@@ -265,7 +266,7 @@ def score_speeds(character, gait_path, duration0):
                               f"sample_interval = 0.1\n[[command]]\ntime = 0.0\nspeed = {v}\n"))
         total += 10 / len(speeds) * tracking(r, [(v, 15.0)])[0]
         if v == 1.0 and r is not None and not r["fell"]:
-            total -= 30 * max(0.0, r["cost_of_transport"] - 0.44)
+            total -= cot_weight * max(0.0, r["cost_of_transport"] - 0.44)
     plan = [0.5, 1.0, 1.5, 1.0, 0.0, 0.5]
     r = simulate(scenario(character, gait_path, 15 * len(plan), "sample_interval = 0.1\n" + "".join(
         f"[[command]]\ntime = {15.0 * i}\nspeed = {v}\n" for i, v in enumerate(plan))))
@@ -441,6 +442,9 @@ def main():
     ap.add_argument("--speeds", action="store_true",
                     help="walk: a speed-taking walk (the start's header kept): also tune its "
                          "speed settings against speed commands and pushes while commanded")
+    ap.add_argument("--cot-weight", type=float, default=30.0,
+                    help="walk --speeds: score lost per unit of cost of transport above 0.44 "
+                         "at 1 m/s")
     ap.add_argument("--speed-only", action="store_true",
                     help="walk --speeds: tune only the speed settings, the table kept")
     ap.add_argument("--seed", type=int, default=1)
@@ -464,7 +468,8 @@ def main():
     elif a.mode != "crouch":
         header = None
     counts = {"walk": a.walk, "switches": a.switches, "in_place": a.in_place, "stands": a.stands,
-              "slopes": a.slopes, "slope_starts": a.slope_starts, "speeds": a.speeds}
+              "slopes": a.slopes, "slope_starts": a.slope_starts,
+              "speeds": a.cot_weight if a.speeds else None}
     if a.speed_only:
         scales[:len(scales) - len(SPEED)] = [0.0] * (len(scales) - len(SPEED))
     x0, scales = np.array(x0), np.array(scales)
