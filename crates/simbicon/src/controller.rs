@@ -281,7 +281,7 @@ impl Controller {
     }
 
     /// Sets the desired forward speed (m/s) for gaits that take one; returns whether the current
-    /// gait does.
+    /// gait does. The command stands across gait switches until it is replaced.
     pub fn set_desired_speed(&mut self, speed: f64) -> bool {
         self.command = Some(speed);
         if self.current.scaled.speed.ramp == 0.0 {
