@@ -229,19 +229,7 @@ def score_walk(character, gait_path, duration0, switches, in_place, stands, slop
                     need = start + 20.0 * np.cos(np.radians(angle))
                     part = min(max(rr["distance"], 0.0) / need, 1.0)
                     total += 3 * (min(part, 0.9) if rr["fell"] else part) / slope_starts
-    scale = MASS[character] / 90.0
-    passed = runs = 0
-    for duration, force in ((0.1, 1271), (0.2, 665), (0.4, 333)):
-        for phase in range(6):
-            for direction in (1, -1):
-                for factor in (1.05, 0.7):
-                    push = (f"[[push]]\ntime = 4.0\nstate = 0\ndelay = {duration0 * phase / 6}\n"
-                            f"force = [{direction * force * factor * scale}, 0.0]\n"
-                            f"duration = {duration}\n")
-                    rr = simulate(scenario(character, gait_path, 15.5 + duration, push))
-                    passed += rr is not None and not rr["fell"]
-                    runs += 1
-    total += 10 * passed / runs
+    total += 10 * pushes_survived(character, gait_path, duration0, (1.05, 0.7))
     if switches:
         pairs = [(gait_path, to) for to in ("in_place", "crouch_walk", "run", "rough")]
         pairs.append(("rough", gait_path))
@@ -271,21 +259,30 @@ def score_speeds(character, gait_path, duration0, cot_weight=30.0):
     r = simulate(scenario(character, gait_path, 15 * len(plan), "sample_interval = 0.1\n" + "".join(
         f"[[command]]\ntime = {15.0 * i}\nspeed = {v}\n" for i, v in enumerate(plan))))
     total += 3 * sum(tracking(r, [(v, 15.0 * (i + 1)) for i, v in enumerate(plan)])) / len(plan)
+    total += 5 * sum(pushes_survived(character, gait_path, duration0, (1.05,),
+                                     f"[[command]]\ntime = 0.0\nspeed = {speed}\n")
+                     for speed in (0.5, 1.5))
+    return total
+
+
+def pushes_survived(character, gait_path, duration0, factors, extra=""):
+    """Fraction survived of horizontal torso pushes of 0.1, 0.2 and 0.4 s at `factors` times 1.5
+    times the authors' demo (per kilogram), at 6 moments of state 0 (lasting `duration0` s),
+    both ways; `extra` scenario text (e.g. a speed command) goes before each push."""
     scale = MASS[character] / 90.0
     passed = runs = 0
-    for speed in (0.5, 1.5):
-        for duration, force in ((0.1, 1271), (0.2, 665), (0.4, 333)):
-            for phase in range(6):
-                for direction in (1, -1):
-                    push = (f"[[command]]\ntime = 0.0\nspeed = {speed}\n"
-                            f"[[push]]\ntime = 4.0\nstate = 0\ndelay = {duration0 * phase / 6}\n"
-                            f"force = [{direction * force * 1.05 * scale}, 0.0]\n"
+    for duration, force in ((0.1, 1271), (0.2, 665), (0.4, 333)):
+        for phase in range(6):
+            for direction in (1, -1):
+                for factor in factors:
+                    push = (f"{extra}[[push]]\ntime = 4.0\nstate = 0\n"
+                            f"delay = {duration0 * phase / 6}\n"
+                            f"force = [{direction * force * factor * scale}, 0.0]\n"
                             f"duration = {duration}\n")
                     rr = simulate(scenario(character, gait_path, 15.5 + duration, push))
                     passed += rr is not None and not rr["fell"]
                     runs += 1
-    total += 10 * passed / runs
-    return total
+    return passed / runs
 
 
 def switch_survival(character, start, to, moments, duration, first=6.01):
