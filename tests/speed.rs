@@ -1,6 +1,7 @@
-//! Speed commands: the default walk and the stepping-in-place gaits take a desired speed
-//! (scenario `command.speed`, the viewer's slider) and track it. Figure: the mean speed over the
-//! last 5 s of a 15 s segment is within 0.1 m/s of the command, at the default time step.
+//! Speed commands: biped7's walk and the stepping-in-place gaits take a desired speed (scenario
+//! `command.speed`, the viewer's slider) and track it. Figure: the mean speed over the last 5 s
+//! of a 15 s segment is within 0.1 m/s of the command, at the default time step. (human16's walk
+//! takes no speed yet.)
 
 use std::path::Path;
 
