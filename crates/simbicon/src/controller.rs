@@ -468,17 +468,17 @@ impl Controller {
         let stance = bound.stance.index();
         let d = obs.com.x - obs.ankles[stance].x;
         let v = obs.com_velocity.x;
-        // Gaits that take a speed feed back the speed error instead of the speed.
-        let v_error = v - if self.current.scaled.takes_speed {
-            self.tracked_speed - self.current.scaled.speed.cruise
+        let sp = self.current.scaled.speed;
+        let takes_speed = self.current.scaled.takes_speed;
+        // Gaits that take a speed feed back the speed error (relative to their cruise speed)
+        // instead of the speed, and add the feedforward and the integral.
+        let (v_error, speed_offset) = if takes_speed {
+            (
+                v - (self.tracked_speed - sp.cruise),
+                self.speed_offset + sp.feedforward * (sp.cruise - self.tracked_speed),
+            )
         } else {
-            0.0
-        };
-        let speed_offset = if self.current.scaled.takes_speed {
-            let sp = self.current.scaled.speed;
-            self.speed_offset + sp.feedforward * (sp.cruise - self.tracked_speed)
-        } else {
-            0.0
+            (v, 0.0)
         };
         let correction = st.com_distance_gain * d + st.com_velocity_gain * v_error + speed_offset;
         let ankle_correction = st.ankle_com_distance_gain * d + st.ankle_com_velocity_gain * v;
@@ -488,9 +488,8 @@ impl Controller {
         // (a speed above a lower command, or stepping to a stop): a lean forwards there would
         // push the wrong way, and a gait switch from a walk would pitch the torso at once.
         let stopping = self.stopping();
-        let sp = self.current.scaled.speed;
         let lean_speed = self.tracked_speed.min(self.desired_speed().max(sp.cruise)) - sp.cruise;
-        let torso_target = if self.current.scaled.takes_speed && !stopping {
+        let torso_target = if takes_speed && !stopping {
             bound.torso_target - sp.lean * lean_speed
         } else {
             bound.torso_target

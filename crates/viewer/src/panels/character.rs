@@ -90,27 +90,19 @@ impl CharacterPanel {
             let mut legs = sim.settings.leg_scale;
             let mut torso = sim.settings.torso_mass_scale;
             let mut size = sim.settings.body_scale;
-            let a = ui.add(
-                egui::DragValue::new(&mut legs)
-                    .range(0.5..=2.0)
-                    .speed(0.01)
-                    .prefix("legs x"),
-            );
-            let b = ui
-                .add(
-                    egui::DragValue::new(&mut torso)
+            // A reshaping factor, 0.5 to 2.
+            let factor = |ui: &mut egui::Ui, value: &mut f64, prefix: &str| {
+                ui.add(
+                    egui::DragValue::new(value)
                         .range(0.5..=2.0)
                         .speed(0.01)
-                        .prefix("torso x"),
+                        .prefix(prefix),
                 )
+            };
+            let a = factor(ui, &mut legs, "legs x");
+            let b = factor(ui, &mut torso, "torso x")
                 .on_hover_text("torso (root link) mass, times the character's own");
-            let c = ui
-                .add(
-                    egui::DragValue::new(&mut size)
-                        .range(0.5..=2.0)
-                        .speed(0.01)
-                        .prefix("size x"),
-                )
+            let c = factor(ui, &mut size, "size x")
                 .on_hover_text("every length, times the character's own (masses go as its cube)");
             let s = &sim.settings;
             if (a.changed() || b.changed() || c.changed())
