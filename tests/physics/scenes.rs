@@ -33,11 +33,10 @@ fn largest_drift(w: &World, bodies: &[BodyId], start: &[DVec2]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Builds the 15-box stack at `origin`, lets it settle for 1 s, then runs 10 s more. Returns
-/// (largest settling movement in the first second, largest drift after 10 s more, largest
-/// excursion during those 10 s) (m).
-fn stack_at(origin: DVec2) -> (f64, f64, f64) {
-    let mut w = stacking_world();
+/// Builds the 15-box stack at `origin` in `w`, lets it settle for 1 s, then runs `seconds`
+/// more. Returns (largest settling movement in the first second, largest drift at the end,
+/// largest excursion after settling) (m).
+fn stack_at(mut w: World, origin: DVec2, seconds: f64) -> (f64, f64, f64) {
     let ground = samples::box_ground(&mut w, origin.x, 20.0, 0.6).expect("ground");
     w.set_transform(ground, DVec2::new(origin.x, origin.y - 1.0), 0.0)
         .expect("move");
@@ -47,7 +46,7 @@ fn stack_at(origin: DVec2) -> (f64, f64, f64) {
     let settled = positions(&w, &boxes);
     let settle = largest_drift(&w, &boxes, &start);
     let mut sway: f64 = 0.0;
-    run(&mut w, DT, 10.0, |w| {
+    run(&mut w, DT, seconds, |w| {
         sway = sway.max(largest_drift(w, &boxes, &settled))
     });
     (settle, largest_drift(&w, &boxes, &settled), sway)
@@ -55,7 +54,7 @@ fn stack_at(origin: DVec2) -> (f64, f64, f64) {
 
 #[test]
 fn vertical_stack_of_15_stands_for_10_s() {
-    let (settle, drift, sway) = stack_at(DVec2::ZERO);
+    let (settle, drift, sway) = stack_at(stacking_world(), DVec2::ZERO, 10.0);
     eprintln!(
         "vertical stack: settles {settle:.4} m (contact compression), drifts {drift:.4} m in 10 s, sways up to {sway:.4} m"
     );
@@ -67,13 +66,30 @@ fn vertical_stack_of_15_stands_for_10_s() {
 
 #[test]
 fn far_from_origin_stack_stands() {
-    let (settle, drift, sway) = stack_at(DVec2::new(1.0e5, -8.0e4));
+    let (settle, drift, sway) = stack_at(stacking_world(), DVec2::new(1.0e5, -8.0e4), 10.0);
     eprintln!(
         "vertical stack at (1e5, -8e4): settles {settle:.4} m, drifts {drift:.4} m in 10 s, sways up to {sway:.4} m"
     );
     assert!(settle < 0.04, "the stack sank {settle} m while settling");
     assert!(drift < 0.01, "drift {drift} m over 1 cm");
     assert!(sway < 0.02, "sway {sway} m over 2 cm");
+}
+
+/// Box2D v3.2's Vertical Stack holds at its default step, 60 Hz x 4 sub-steps; so does ours
+/// (a default world: 30 Hz contacts, which compress by 7.2 cm under 15 boxes, as Box2D's do).
+/// Kept manifolds keep their anchors between moving bodies for this: with anchors that
+/// followed the bodies, the top leaned 0.56 m in these 20 s.
+#[test]
+fn vertical_stack_of_15_stands_for_20_s_at_the_default_step() {
+    for origin in [DVec2::ZERO, DVec2::new(1.0e5, -8.0e4)] {
+        let (settle, drift, sway) = stack_at(world(), origin, 20.0);
+        eprintln!(
+            "vertical stack at {origin}, 60 Hz x 4: settles {settle:.4} m, drifts {drift:.4} m in 20 s, sways up to {sway:.4} m"
+        );
+        assert!(settle < 0.08, "the stack sank {settle} m while settling");
+        assert!(drift < 0.01, "drift {drift} m over 1 cm");
+        assert!(sway < 0.02, "sway {sway} m over 2 cm");
+    }
 }
 
 #[test]

@@ -51,11 +51,13 @@ pub struct WorldDef {
     pub enable_warm_starting: bool,
     /// Sweep fast dynamic bodies against static shapes so they cannot tunnel.
     pub enable_continuous: bool,
-    /// Manifold reuse (m, >= 0): a contact's manifold is kept, its points moving with the
+    /// Manifold reuse (m, >= 0): a contact's manifold is kept, its separations following the
     /// bodies, until some point of one shape has moved by this much relative to the other
     /// since the narrow phase last ran on the pair (see `collision::reuse`; Jolt's body pair
-    /// cache). 0 runs the narrow phase on every pair every step. The default, 0.001 m, is a
-    /// fifth of the linear slop.
+    /// cache). Between two moving bodies the kept manifold keeps its normal and the points
+    /// the solver pushes at, as Box2D v3.2's recycled contacts do (its distance: 0.05 m).
+    /// 0 runs the narrow phase on every pair every step. The default, 0.001 m, is a fifth of
+    /// the linear slop.
     pub contact_reuse_distance: f64,
 }
 

@@ -9,7 +9,7 @@ use glam::DVec2;
 use physics2d::samples::{self, RagdollOptions};
 use physics2d::{Circle, Shape, ShapeDef, World, WorldDef};
 
-const GOLDEN_HASH: u64 = 0x5dd9_61ed_66e0_89ca;
+const GOLDEN_HASH: u64 = 0x9e50_364a_c868_a95c;
 
 /// The determinism scene: ground, a pyramid, three ragdolls and ten bouncing balls.
 fn scene() -> World {

@@ -230,7 +230,7 @@ fn collide_polygons(a: &Polygon, b: &Polygon, m: &mut Manifold) {
         return;
     }
     let flip;
-    if separation_b > separation_a + 0.1 * LINEAR_SLOP {
+    if separation_b > separation_a {
         flip = true;
         let search = b.normals[edge_b];
         edge_a = (0..a.count)
@@ -312,6 +312,38 @@ mod tests {
         for p in m.points() {
             assert!((p.separation + 0.01).abs() < 1e-12);
         }
+    }
+
+    /// Two 2 mm cards leaning on each other at 25 degrees, the top corner of one just inside the
+    /// face of the other: the reference face is the one of larger separation (Box2D v3.2), the
+    /// other card's face, even by much less than the linear slop. (Preferring A's face unless
+    /// B's were 0.5 mm better, as Box2D v3.0 did, took the first card's own side as the normal:
+    /// on Box2D's card house the manifolds then differed from Box2D's.)
+    #[test]
+    fn the_reference_face_is_the_one_of_larger_separation() {
+        let lean = 25f64.to_radians();
+        let a = Polygon::make_box(0.001, 0.2)
+            .expect("card")
+            .transformed(DVec2::ZERO, Rot::from_angle(-lean));
+        let corner = Rot::from_angle(-lean).rotate(DVec2::new(0.001, 0.2));
+        // The corner 0.2 mm inside card B's left face, 0.5 mm below B's top end.
+        let on_b = DVec2::new(-0.001 + 0.0002, 0.1995);
+        let center_b = corner - Rot::from_angle(lean).rotate(on_b);
+        let b = Polygon::make_box(0.001, 0.2)
+            .expect("card")
+            .transformed(center_b, Rot::from_angle(lean));
+        let (_, separation_a) = find_max_separation(&a, &b);
+        let (edge_b, separation_b) = find_max_separation(&b, &a);
+        eprintln!("separations: A's faces {separation_a}, B's faces {separation_b}");
+        assert!(separation_b > separation_a && separation_b < separation_a + 0.1 * LINEAR_SLOP);
+        let m = collide(&Core::Polygon(a), &Core::Polygon(b));
+        assert!(m.count >= 1);
+        assert!(
+            (m.normal + b.normals[edge_b]).length() < 1e-12,
+            "{:?}",
+            m.normal
+        );
+        assert!((m.points()[0].separation + 0.0002).abs() < 1e-9, "{m:?}");
     }
 
     #[test]

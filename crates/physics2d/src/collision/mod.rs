@@ -95,6 +95,10 @@ impl Aabb {
 pub(crate) struct ManifoldPoint {
     /// World point midway between the surfaces (m).
     pub point: DVec2,
+    /// Where the solver pushes on body A and on body B: the point relative to each body's
+    /// centre of mass, in world axes (m). Set from `point` when the narrow phase ran; a kept
+    /// manifold keeps them (see `collision::reuse`).
+    pub anchors: [DVec2; 2],
     /// Signed distance between the surfaces (m): negative when overlapping.
     pub separation: f64,
     /// Feature id that keeps the point matched across steps for warm starting.
@@ -119,6 +123,14 @@ impl Manifold {
     pub(crate) fn clear(&mut self) {
         self.count = 0;
         self.normal = DVec2::ZERO;
+    }
+
+    /// Sets every point's anchors from its `point` for bodies whose centres of mass are at
+    /// `centers` (m).
+    pub(crate) fn anchor_at(&mut self, centers: [DVec2; 2]) {
+        for p in &mut self.points[..self.count] {
+            p.anchors = centers.map(|center| p.point - center);
+        }
     }
 
     pub(crate) fn push(&mut self, point: DVec2, separation: f64, id: u16) {

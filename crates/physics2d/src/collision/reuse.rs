@@ -1,14 +1,23 @@
-//! Manifold reuse across steps, after Jolt's body pair cache (`mUseBodyPairContactCache`, on
-//! by default there: a manifold is reused while the bodies moved less than 1 mm and 2 degrees
-//! relative to each other).
+//! Manifold reuse across steps, after Jolt's body pair cache (`mUseBodyPairContactCache`: a
+//! manifold is reused while the bodies moved less than 1 mm and 2 degrees relative to each
+//! other) and Box2D v3.2's contact recycling (`b2CollideTask`).
 //!
 //! A manifold depends only on where the two shapes are relative to each other. While that has
-//! hardly changed since the manifold was computed, its points are kept as points fixed to the
-//! bodies, each point's two surface points (one on each shape, along the normal) carried along
-//! with their bodies, and the separation measured between them at the current poses. The
-//! narrow phase runs again once some point of one shape has moved, relative to the other
-//! shape, by as much as the world's `contact_reuse_distance` (1 mm by default, a fifth of the
-//! linear slop) since it last ran.
+//! hardly changed since the manifold was computed, it is kept: each point's two surface points
+//! (one on each shape, along the normal) are carried along with their bodies and the
+//! separation is measured between them at the current poses. The narrow phase runs again once
+//! some point of one shape has moved, relative to the other shape, by as much as the world's
+//! `contact_reuse_distance` (1 mm by default, a fifth of the linear slop) since it last ran.
+//!
+//! Between two moving bodies the kept manifold also keeps its normal and its anchors (where
+//! the solver pushes, relative to each body's centre of mass, in world axes), as Box2D's
+//! recycled contacts do and as every sub-step of a step does. Anchors that followed the bodies
+//! would move each box's push point with its neighbour's tilt; on compliant contacts that
+//! feeds a lean: the 15-box stack at 60 Hz x 4 sub-steps (30 Hz contacts) leaned 0.56 m in
+//! 20 s that way, and Box2D's with its recycling turned off falls (2.5 m in 20 s); with kept
+//! anchors the top box stays within 1 mm (Box2D's, recycling on, within 1 cm). Against a static body the normal turns with body A and the
+//! anchors follow the points, as a new manifold's would (a foot rolling on the ground pushes
+//! where it touches).
 //!
 //! What this can miss, within that distance: a corner that came within the speculative
 //! distance (0.02 m) since (it is still at least 0.019 m away), a point that slid along a face
@@ -101,16 +110,29 @@ impl PairCache {
         2.0 * (moved.length_squared() + reach * reach * chord2) < distance * distance
     }
 
-    /// Rewrites the normal and every point and separation of `m` (which the cache holds) for
-    /// body A at `xa` and B at `xb`; ids and impulses stay.
+    /// Rewrites every point and separation of `m` (which the cache holds) for body A at `xa`
+    /// and B at `xb`; ids and impulses stay. Given `centers` (the bodies' centres of mass, m),
+    /// the normal turns with A and the anchors follow the points, as a new manifold's would;
+    /// without, the normal and the anchors stay as the narrow phase left them.
     #[inline]
-    pub(crate) fn refresh(&self, m: &mut Manifold, xa: Transform, xb: Transform) {
-        let normal = xa.q.rotate(self.normal);
-        m.normal = normal;
+    pub(crate) fn refresh(
+        &self,
+        m: &mut Manifold,
+        xa: Transform,
+        xb: Transform,
+        centers: Option<[DVec2; 2]>,
+    ) {
+        if centers.is_some() {
+            m.normal = xa.q.rotate(self.normal);
+        }
+        let normal = m.normal;
         for (p, [on_a, on_b]) in m.points[..m.count].iter_mut().zip(self.points) {
             let (pa, pb) = (xa.apply(on_a), xb.apply(on_b));
             p.point = 0.5 * (pa + pb);
             p.separation = (pb - pa).dot(normal);
+        }
+        if let Some(centers) = centers {
+            m.anchor_at(centers);
         }
     }
 }
@@ -151,7 +173,7 @@ mod tests {
         let reach = 0.37;
         assert!(cache.holds(xa.inv_mul(moved), 7.1, reach, 1e-3));
         let mut kept = m0;
-        cache.refresh(&mut kept, xa, moved);
+        cache.refresh(&mut kept, xa, moved, Some([xa.p, moved.p]));
         let fresh = manifold(&ground, xa, &block, moved);
         assert_eq!(kept.count, fresh.count);
         assert!((kept.normal - fresh.normal).length() < 1e-12);
@@ -159,6 +181,37 @@ mod tests {
             assert_eq!(k.id, f.id);
             assert!((k.separation - f.separation).abs() < 1e-9, "{k:?} {f:?}");
             assert!((k.point - f.point).length() < 2e-4, "{k:?} {f:?}");
+            assert_eq!(k.anchors, [k.point - xa.p, k.point - moved.p]);
+        }
+    }
+
+    #[test]
+    fn between_moving_bodies_the_normal_and_anchors_stay_and_separations_follow() {
+        let lower = Core::Polygon(Polygon::make_box(0.5, 0.5).expect("box"));
+        let upper = Core::Polygon(Polygon::make_box(0.5, 0.5).expect("box"));
+        let xa = Transform::new(DVec2::ZERO, 0.0);
+        let start = Transform::new(DVec2::new(0.02, 0.995), 0.0);
+        let mut m0 = manifold(&lower, xa, &upper, start);
+        m0.anchor_at([xa.p, start.p]);
+        let mut cache = PairCache::default();
+        cache.record(&m0, xa, start, xa.inv_mul(start));
+        // The lower box tilts by 0.4 mrad and the upper one slides 0.2 mm on it.
+        let (tilted, slid) = (
+            Transform::new(DVec2::ZERO, 0.0004),
+            Transform::new(DVec2::new(0.0202, 0.9951), 0.0004),
+        );
+        assert!(cache.holds(tilted.inv_mul(slid), 0.71, 0.71, 1e-3));
+        let mut kept = m0;
+        cache.refresh(&mut kept, tilted, slid, None);
+        let fresh = manifold(&lower, tilted, &upper, slid);
+        assert_eq!(kept.normal, m0.normal);
+        assert!(
+            (fresh.normal - m0.normal).length() > 3e-4,
+            "the fresh normal turned"
+        );
+        for ((k, f), k0) in kept.points().iter().zip(fresh.points()).zip(m0.points()) {
+            assert_eq!(k.anchors, k0.anchors);
+            assert!((k.separation - f.separation).abs() < 1e-6, "{k:?} {f:?}");
         }
     }
 

@@ -69,10 +69,9 @@ pub(crate) struct ContactConstraint {
     pub moves: [bool; 2],
 }
 
-/// What prepare needs of a body: centre of mass (m), velocities and inverse mass.
+/// What prepare needs of a body: velocities and inverse mass.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ContactBody {
-    pub center: DVec2,
     pub v: DVec2,
     pub w: f64,
     pub inv_mass: f64,
@@ -84,7 +83,6 @@ impl ContactBody {
     /// What `prepare` needs of body `b`.
     pub(crate) fn of(b: &Body) -> ContactBody {
         ContactBody {
-            center: b.center,
             v: b.linear_velocity,
             w: b.angular_velocity,
             inv_mass: b.inv_mass,
@@ -114,8 +112,7 @@ impl ContactConstraint {
         let mut normal_arms = [(0.0, 0.0); 2];
         let mut pair = [0.0; 3];
         for (i, (cp, mp)) in points.iter_mut().zip(m.points()).enumerate() {
-            let ra = mp.point - a.center;
-            let rb = mp.point - b.center;
+            let [ra, rb] = mp.anchors;
             let rna = cross(ra, normal);
             let rnb = cross(rb, normal);
             let k_normal =
