@@ -44,6 +44,9 @@ fn shape(world: &mut b::World, body: b::BodyId, def: &b::ShapeDef, s: SceneShape
         SceneShape::Segment { a, b: end } => {
             body.create_segment(def, &b::Segment::new(v(a), v(end))?)?;
         }
+        SceneShape::Quad { corners } => {
+            body.create_polygon(def, &b::Polygon::from_points(corners.map(v), 0.0)?)?;
+        }
     }
     Ok(())
 }
@@ -87,6 +90,7 @@ impl Box2d {
                         body.position.y as f32,
                     ))
                     .linear_velocity(v(body.velocity))
+                    .angle(body.angle as f32)
                     .enable_sleep(false)
                     .build()?,
             )?;

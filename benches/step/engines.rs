@@ -277,6 +277,7 @@ impl Rapier {
             };
             let mut builder = builder
                 .translation(v(b.position))
+                .rotation(b.angle as f32)
                 .linvel(v(b.velocity))
                 .can_sleep(false);
             let mut density = b.density as f32;
@@ -300,6 +301,9 @@ impl Rapier {
                     r::ColliderBuilder::cuboid(half.x as f32, half.y as f32).translation(v(center))
                 }
                 SceneShape::Segment { a, b } => r::ColliderBuilder::segment(v(a), v(b)),
+                SceneShape::Quad { corners } => {
+                    r::ColliderBuilder::convex_hull(&corners.map(v)).expect("convex quad")
+                }
             }
             .density(density)
             .friction(b.friction as f32)

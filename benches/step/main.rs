@@ -49,12 +49,13 @@ fn ragdolls(count: usize) -> Scene {
 }
 
 /// `scene` mirrored left to right, so that it is built from right to left: its bodies'
-/// positions and velocities (its shapes must be symmetric, like boxes, and it must have no
-/// joints).
+/// positions, angles and velocities (its shapes must be symmetric, like boxes, and it must have
+/// no joints).
 fn mirrored(mut scene: Scene) -> Scene {
     assert!(scene.joints.is_empty(), "mirrored: joints are not mirrored");
     for b in &mut scene.bodies {
         b.position.x = -b.position.x;
+        b.angle = -b.angle;
         b.velocity.x = -b.velocity.x;
     }
     scene
@@ -193,6 +194,81 @@ fn physics(c: &mut Criterion) {
     }
 }
 
+/// How far the dynamic bodies of `scene` move while `engine` runs it for `seconds` at
+/// `stepping`: the largest movement of a body from its start, and from where it stood after
+/// the first second (m).
+fn movement(
+    engine: &mut impl Engine,
+    scene: &Scene,
+    stepping: Stepping,
+    seconds: f64,
+) -> (f64, f64) {
+    let dynamic: Vec<usize> = (0..scene.bodies.len())
+        .filter(|&i| scene.bodies[i].body_type == physics2d::BodyType::Dynamic)
+        .collect();
+    let largest = |from: &[(DVec2, f64)], now: &[(DVec2, f64)]| {
+        dynamic
+            .iter()
+            .map(|&i| (now[i].0 - from[i].0).length())
+            .fold(0.0, f64::max)
+    };
+    let start = engine.poses();
+    let mut settled = start.clone();
+    let (mut from_start, mut after_settling) = (0.0f64, 0.0f64);
+    let second = (1.0 / stepping.dt).round() as usize;
+    for step in 1..=(seconds / stepping.dt).round() as usize {
+        engine.step();
+        let now = engine.poses();
+        from_start = from_start.max(largest(&start, &now));
+        if step == second {
+            settled = now;
+        } else if step > second {
+            after_settling = after_settling.max(largest(&settled, &now));
+        }
+    }
+    (from_start, after_settling)
+}
+
+/// Box2D's stacking samples (`samples::Scene::vertical_stack`, `card_house`, `arch`) at the
+/// default step, 60 Hz x 4, in each engine: how far their bodies move.
+fn hard_scenes() {
+    let mut stack = Scene::default();
+    stack.box_ground(0.0, 20.0, 0.6);
+    stack.vertical_stack(DVec2::ZERO, 15);
+    let mut cards = Scene::default();
+    cards.card_house();
+    let mut arch = Scene::default();
+    arch.arch();
+    let stepping = Stepping {
+        dt: 1.0 / 60.0,
+        substeps: 4,
+    };
+    println!(
+        "hard scenes at 60 Hz x 4, largest movement of a body from its start / after the first second (physics2d | rapier2d | Box2D):"
+    );
+    for (name, scene, seconds) in [
+        ("vertical_stack_15", stack, 20.0),
+        ("card_house", cards, 10.0),
+        ("arch", arch, 10.0),
+    ] {
+        let ours = movement(&mut Ours::new(&scene, stepping), &scene, stepping, seconds);
+        let rapier = movement(
+            &mut Rapier::new(&scene, stepping),
+            &scene,
+            stepping,
+            seconds,
+        );
+        let box2d = movement(&mut Box2d::new(&scene, stepping), &scene, stepping, seconds);
+        let cell = |(a, b): (f64, f64)| format!("{a:7.4} / {b:7.4} m");
+        println!(
+            "  {name:<18} {seconds:2} s: {} | {} | {}",
+            cell(ours),
+            cell(rapier),
+            cell(box2d)
+        );
+    }
+}
+
 /// human16 walking with its default gait in servo mode on flat ground, `substeps` per `dt`.
 fn walker(dt: f64, substeps: u32) -> (World, Walker) {
     let mut world = World::new(WorldDef {
@@ -282,6 +358,9 @@ fn main() {
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2))
         .configure_from_args();
+    if selected("hard_scenes") {
+        hard_scenes();
+    }
     physics(&mut c);
     walking(&mut c);
     c.final_summary();

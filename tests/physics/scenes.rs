@@ -92,6 +92,50 @@ fn vertical_stack_of_15_stands_for_20_s_at_the_default_step() {
     }
 }
 
+/// Box2D's Arch at the default step: its stones slide 0.31 m in the first second as they close
+/// the joints (Box2D's slide as far), then it stands: no body moves 1 cm in the 9 s after.
+#[test]
+fn the_arch_stands_once_its_joints_have_closed() {
+    let mut scene = samples::Scene::default();
+    let stones = scene.arch();
+    let mut w = world();
+    let built = scene.build(&mut w).expect("arch");
+    let bodies: Vec<BodyId> = stones.iter().map(|&i| built.bodies[i]).collect();
+    let start = positions(&w, &bodies);
+    run(&mut w, DT, 1.0, |_| {});
+    let settle = largest_drift(&w, &bodies, &start);
+    let settled = positions(&w, &bodies);
+    let mut creep: f64 = 0.0;
+    run(&mut w, DT, 9.0, |w| {
+        creep = creep.max(largest_drift(w, &bodies, &settled))
+    });
+    eprintln!("arch: moves {settle:.4} m in the first second, then at most {creep:.4} m in 9 s");
+    assert!(
+        creep < 0.01,
+        "a stone moved {creep} m after the first second"
+    );
+}
+
+/// Box2D's Card House is built as its sample builds it: 15 pairs of cards at +-25 degrees and
+/// 10 flat cards, 2 mm thick. (It does not hold yet at the default step: BENCHMARKS.md.)
+#[test]
+fn the_card_house_is_built_as_box2d_builds_it() {
+    let mut scene = samples::Scene::default();
+    let cards = scene.card_house();
+    let mut w = world();
+    let built = scene.build(&mut w).expect("card house");
+    assert_eq!(cards.len(), 40);
+    let lean = 25f64.to_radians();
+    let angle = |i: usize| w.body_angle(built.bodies[i]).expect("card");
+    let leaning = cards
+        .iter()
+        .filter(|&&i| (angle(i).abs() - lean).abs() < 1e-12);
+    let flat = cards
+        .iter()
+        .filter(|&&i| (angle(i) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    assert_eq!((leaning.count(), flat.count()), (30, 10));
+}
+
 #[test]
 fn pyramid_of_base_20_stands() {
     let mut w = stacking_world();

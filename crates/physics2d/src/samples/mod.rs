@@ -1,5 +1,5 @@
 //! Scene builders shared by the tests, the benchmarks and the tools: ground, stacks, pyramids,
-//! chains, a joint grid and a 16-link human ragdoll.
+//! chains, a joint grid, Box2D's card house and arch, and a 16-link human ragdoll.
 //!
 //! They live outside the engine proper (they use only the public API), as Box2D's `shared/`
 //! folder does, so every consumer builds exactly the same scene.
@@ -90,11 +90,7 @@ pub fn vertical_stack(
     count: usize,
 ) -> Result<Vec<BodyId>, PhysicsError> {
     let mut scene = Scene::default();
-    for i in 0..count {
-        let offset = if i % 2 == 0 { -0.01 } else { 0.01 };
-        let p = origin + DVec2::new(offset, 0.5 + i as f64);
-        scene.dynamic_box(p, 0.5, 1.0, 0.3);
-    }
+    scene.vertical_stack(origin, count);
     Ok(scene.build(world)?.bodies)
 }
 

@@ -45,6 +45,11 @@ pub enum SceneShape {
         /// Second end (m).
         b: DVec2,
     },
+    /// A convex quadrilateral: the hull of four corners (m).
+    Quad {
+        /// Corners (m), in any order.
+        corners: [DVec2; 4],
+    },
 }
 
 impl SceneShape {
@@ -69,6 +74,9 @@ impl SceneShape {
                 a: a + offset,
                 b: b + offset,
             },
+            SceneShape::Quad { corners } => SceneShape::Quad {
+                corners: corners.map(|c| c + offset),
+            },
         }
     }
 
@@ -91,6 +99,7 @@ impl SceneShape {
                 point1: a,
                 point2: b,
             }),
+            SceneShape::Quad { corners } => Shape::Polygon(Polygon::new(&corners, 0.0)?),
         })
     }
 }
@@ -100,8 +109,10 @@ impl SceneShape {
 pub struct SceneBody {
     /// Static, kinematic or dynamic.
     pub body_type: BodyType,
-    /// Position of the body origin (m); the body starts at angle 0.
+    /// Position of the body origin (m).
     pub position: DVec2,
+    /// Angle of the body (rad, counter-clockwise).
+    pub angle: f64,
     /// Initial velocity (m/s).
     pub velocity: DVec2,
     /// The body's shape, in its frame.
@@ -123,6 +134,7 @@ impl SceneBody {
         SceneBody {
             body_type,
             position,
+            angle: 0.0,
             velocity: DVec2::ZERO,
             shape,
             friction: 0.6,
@@ -192,6 +204,7 @@ impl Scene {
             let id = world.create_body(&BodyDef {
                 body_type: b.body_type,
                 position: b.position,
+                angle: b.angle,
                 linear_velocity: b.velocity,
                 ..BodyDef::default()
             })?;

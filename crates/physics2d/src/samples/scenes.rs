@@ -94,6 +94,137 @@ impl Scene {
         out
     }
 
+    /// See [`super::vertical_stack`]: `count` unit boxes (density 1, friction 0.3) on
+    /// `origin`, shifted 1 cm left and right in turn, bottom first. Returns their indices.
+    pub fn vertical_stack(&mut self, origin: DVec2, count: usize) -> Vec<usize> {
+        (0..count)
+            .map(|i| {
+                let offset = if i % 2 == 0 { -0.01 } else { 0.01 };
+                let p = origin + DVec2::new(offset, 0.5 + i as f64);
+                self.dynamic_box(p, 0.5, 1.0, 0.3)
+            })
+            .collect()
+    }
+
+    /// Box2D's Card House (its `sample_stacking.cpp`, from PEEL): cards 2 mm thick and 0.4 m
+    /// tall (density 1, friction 0.7) leaning at 25 degrees in pairs, five pairs at the bottom,
+    /// one fewer on each of the five storeys, flat cards across each storey's pairs, on the
+    /// static box ground of [`Scene::box_ground`]. Returns the cards' indices.
+    pub fn card_house(&mut self) -> Vec<usize> {
+        self.box_ground(0.0, 40.0, 0.7);
+        let (half_height, half_thickness) = (0.2, 0.001);
+        let lean = 25f64.to_radians();
+        let card = |scene: &mut Scene, position: DVec2, angle: f64| {
+            scene.add_body(SceneBody {
+                angle,
+                friction: 0.7,
+                ..SceneBody::new(
+                    BodyType::Dynamic,
+                    position,
+                    SceneShape::Box {
+                        center: DVec2::ZERO,
+                        half: DVec2::new(half_thickness, half_height),
+                    },
+                )
+            })
+        };
+        let mut cards = Vec::new();
+        let (mut x0, mut y) = (0.0, half_height - 0.02);
+        for pairs in (1..=5).rev() {
+            let mut x = x0;
+            for i in 0..pairs {
+                if i != pairs - 1 {
+                    let flat = DVec2::new(x + 0.25, y + half_height - 0.015);
+                    cards.push(card(self, flat, 0.5 * std::f64::consts::PI));
+                }
+                cards.push(card(self, DVec2::new(x, y), -lean));
+                x += 0.175;
+                cards.push(card(self, DVec2::new(x, y), lean));
+                x += 0.175;
+            }
+            y += 2.0 * half_height - 0.03;
+            x0 += 0.175;
+        }
+        cards
+    }
+
+    /// Box2D's Arch (its `sample_stacking.cpp`): 17 stones (quadrilaterals, density 1, friction
+    /// 0.6) about 4 m wide at the foot and 11 m tall with four 4 x 1 m boxes on the keystone,
+    /// on a static segment at `y = 0`. Returns the stones' and the boxes' indices.
+    pub fn arch(&mut self) -> Vec<usize> {
+        // Box2D's corner points at a quarter scale: inner and outer edges of the left half.
+        const INNER: [[f64; 2]; 9] = [
+            [16.0, 0.0],
+            [14.93803712795643, 5.133601056842984],
+            [13.79871746027416, 10.24928069555078],
+            [12.56252963284711, 15.34107019122473],
+            [11.20040987372525, 20.39856541571217],
+            [9.66521217819836, 25.40369899225096],
+            [7.87179930638133, 30.3179337000085],
+            [5.635199558196225, 35.03820717801641],
+            [2.405937953536585, 39.09554102558315],
+        ];
+        const OUTER: [[f64; 2]; 9] = [
+            [24.0, 0.0],
+            [22.33619528222415, 6.02299846205841],
+            [20.54936888969905, 12.00964361211476],
+            [18.60854610798073, 17.9470321677465],
+            [16.46769273811807, 23.81367936585418],
+            [14.05325025774858, 29.57079353071012],
+            [11.23551045834022, 35.13775818285372],
+            [7.752568160730571, 40.30450679009583],
+            [3.016931552701656, 44.28891593799322],
+        ];
+        let at = |p: [f64; 2]| 0.25 * DVec2::new(p[0], p[1]);
+        let (inner, outer) = (INNER.map(at), OUTER.map(at));
+        let mirror = |p: DVec2| DVec2::new(-p.x, p.y);
+        self.add_body(SceneBody {
+            friction: 0.6,
+            ..SceneBody::new(
+                BodyType::Static,
+                DVec2::ZERO,
+                SceneShape::Segment {
+                    a: DVec2::new(-100.0, 0.0),
+                    b: DVec2::new(100.0, 0.0),
+                },
+            )
+        });
+        let stone = |scene: &mut Scene, corners: [DVec2; 4]| {
+            scene.add_body(SceneBody {
+                friction: 0.6,
+                ..SceneBody::new(BodyType::Dynamic, DVec2::ZERO, SceneShape::Quad { corners })
+            })
+        };
+        let mut out = Vec::new();
+        for i in 0..8 {
+            out.push(stone(
+                self,
+                [inner[i], outer[i], outer[i + 1], inner[i + 1]],
+            ));
+        }
+        for i in 0..8 {
+            let corners = [outer[i], inner[i], inner[i + 1], outer[i + 1]].map(mirror);
+            out.push(stone(self, corners));
+        }
+        let key = [inner[8], outer[8], mirror(outer[8]), mirror(inner[8])];
+        out.push(stone(self, key));
+        for i in 0..4 {
+            let position = DVec2::new(0.0, 0.5 + outer[8].y + i as f64);
+            out.push(self.add_body(SceneBody {
+                friction: 0.6,
+                ..SceneBody::new(
+                    BodyType::Dynamic,
+                    position,
+                    SceneShape::Box {
+                        center: DVec2::ZERO,
+                        half: DVec2::new(2.0, 0.5),
+                    },
+                )
+            }));
+        }
+        out
+    }
+
     /// See [`super::ball_and_chain`]. Returns (link indices, joint indices, ball index).
     pub fn ball_and_chain(
         &mut self,
