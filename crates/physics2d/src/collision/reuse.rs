@@ -15,9 +15,9 @@
 //! would move each box's push point with its neighbour's tilt; on compliant contacts that
 //! feeds a lean: the 15-box stack at 60 Hz x 4 sub-steps (30 Hz contacts) leaned 0.56 m in
 //! 20 s that way, and Box2D's with its recycling turned off falls (2.5 m in 20 s); with kept
-//! anchors the top box stays within 1 mm (Box2D's, recycling on, within 1 cm). Against a static body the normal turns with body A and the
-//! anchors follow the points, as a new manifold's would (a foot rolling on the ground pushes
-//! where it touches).
+//! anchors the top box stays within 1 mm (Box2D's, recycling on, within 1.4 cm). Against a
+//! static body the normal turns with body A and the anchors follow the points, as a new
+//! manifold's would (a foot rolling on the ground pushes where it touches).
 //!
 //! What this can miss, within that distance: a corner that came within the speculative
 //! distance (0.02 m) since (it is still at least 0.019 m away), a point that slid along a face

@@ -94,8 +94,9 @@ impl Scene {
         out
     }
 
-    /// See [`super::vertical_stack`]: `count` unit boxes (density 1, friction 0.3) on
-    /// `origin`, shifted 1 cm left and right in turn, bottom first. Returns their indices.
+    /// See [`super::vertical_stack`]: `count` unit boxes (density 1, friction 0.3), the bottom
+    /// one resting on `y = origin.y`, shifted 1 cm left and right of `origin.x` in turn, bottom
+    /// first. Returns their indices.
     pub fn vertical_stack(&mut self, origin: DVec2, count: usize) -> Vec<usize> {
         (0..count)
             .map(|i| {
