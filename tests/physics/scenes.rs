@@ -33,10 +33,11 @@ fn largest_drift(w: &World, bodies: &[BodyId], start: &[DVec2]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Builds the 15-box stack at `origin` in `w`, lets it settle for 1 s, then runs `seconds`
-/// more. Returns (largest settling movement in the first second, largest drift at the end,
-/// largest excursion after settling) (m).
-fn stack_at(mut w: World, origin: DVec2, seconds: f64) -> (f64, f64, f64) {
+/// Builds the 15-box stack at `origin` in `w`, lets it settle for 1 s (it must sink less than
+/// `sink` m into its compliant contacts), then runs `seconds` more, in which no box may end
+/// 1 cm from where it settled nor sway 2 cm away (the tall stack rocks slightly on its
+/// contacts without creeping).
+fn stack_stands(mut w: World, origin: DVec2, seconds: f64, sink: f64) {
     let ground = samples::box_ground(&mut w, origin.x, 20.0, 0.6).expect("ground");
     w.set_transform(ground, DVec2::new(origin.x, origin.y - 1.0), 0.0)
         .expect("move");
@@ -49,30 +50,24 @@ fn stack_at(mut w: World, origin: DVec2, seconds: f64) -> (f64, f64, f64) {
     run(&mut w, DT, seconds, |w| {
         sway = sway.max(largest_drift(w, &boxes, &settled))
     });
-    (settle, largest_drift(&w, &boxes, &settled), sway)
+    let drift = largest_drift(&w, &boxes, &settled);
+    eprintln!(
+        "vertical stack at {origin}, {} sub-steps: settles {settle:.4} m (contact compression), drifts {drift:.4} m in {seconds} s, sways up to {sway:.4} m",
+        w.def().substeps
+    );
+    assert!(settle < sink, "the stack sank {settle} m while settling");
+    assert!(drift < 0.01, "drift {drift} m over 1 cm");
+    assert!(sway < 0.02, "sway {sway} m over 2 cm");
 }
 
 #[test]
 fn vertical_stack_of_15_stands_for_10_s() {
-    let (settle, drift, sway) = stack_at(stacking_world(), DVec2::ZERO, 10.0);
-    eprintln!(
-        "vertical stack: settles {settle:.4} m (contact compression), drifts {drift:.4} m in 10 s, sways up to {sway:.4} m"
-    );
-    assert!(settle < 0.04, "the stack sank {settle} m while settling");
-    assert!(drift < 0.01, "drift {drift} m over 1 cm");
-    // The tall stack rocks slightly on its compliant contacts without creeping.
-    assert!(sway < 0.02, "sway {sway} m over 2 cm");
+    stack_stands(stacking_world(), DVec2::ZERO, 10.0, 0.04);
 }
 
 #[test]
 fn far_from_origin_stack_stands() {
-    let (settle, drift, sway) = stack_at(stacking_world(), DVec2::new(1.0e5, -8.0e4), 10.0);
-    eprintln!(
-        "vertical stack at (1e5, -8e4): settles {settle:.4} m, drifts {drift:.4} m in 10 s, sways up to {sway:.4} m"
-    );
-    assert!(settle < 0.04, "the stack sank {settle} m while settling");
-    assert!(drift < 0.01, "drift {drift} m over 1 cm");
-    assert!(sway < 0.02, "sway {sway} m over 2 cm");
+    stack_stands(stacking_world(), DVec2::new(1.0e5, -8.0e4), 10.0, 0.04);
 }
 
 /// Box2D v3.2's Vertical Stack holds at its default step, 60 Hz x 4 sub-steps; so does ours
@@ -82,13 +77,7 @@ fn far_from_origin_stack_stands() {
 #[test]
 fn vertical_stack_of_15_stands_for_20_s_at_the_default_step() {
     for origin in [DVec2::ZERO, DVec2::new(1.0e5, -8.0e4)] {
-        let (settle, drift, sway) = stack_at(world(), origin, 20.0);
-        eprintln!(
-            "vertical stack at {origin}, 60 Hz x 4: settles {settle:.4} m, drifts {drift:.4} m in 20 s, sways up to {sway:.4} m"
-        );
-        assert!(settle < 0.08, "the stack sank {settle} m while settling");
-        assert!(drift < 0.01, "drift {drift} m over 1 cm");
-        assert!(sway < 0.02, "sway {sway} m over 2 cm");
+        stack_stands(world(), origin, 20.0, 0.08);
     }
 }
 
