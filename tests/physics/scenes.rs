@@ -33,6 +33,30 @@ fn largest_drift(w: &World, bodies: &[BodyId], start: &[DVec2]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// How `bodies` move in `w`: the largest movement in a first second of settling, then, over
+/// `seconds` more, the largest excursion from where they settled and where they end (m).
+struct Settling {
+    settle: f64,
+    excursion: f64,
+    drift: f64,
+}
+
+fn settle_then_watch(w: &mut World, bodies: &[BodyId], seconds: f64) -> Settling {
+    let start = positions(w, bodies);
+    run(w, DT, 1.0, |_| {});
+    let settled = positions(w, bodies);
+    let settle = largest_drift(w, bodies, &start);
+    let mut excursion: f64 = 0.0;
+    run(w, DT, seconds, |w| {
+        excursion = excursion.max(largest_drift(w, bodies, &settled))
+    });
+    Settling {
+        settle,
+        excursion,
+        drift: largest_drift(w, bodies, &settled),
+    }
+}
+
 /// Builds the 15-box stack at `origin` in `w`, lets it settle for 1 s (it must sink less than
 /// `sink` m into its compliant contacts), then runs `seconds` more, in which no box may end
 /// 1 cm from where it settled nor sway 2 cm away (the tall stack rocks slightly on its
@@ -42,15 +66,11 @@ fn stack_stands(mut w: World, origin: DVec2, seconds: f64, sink: f64) {
     w.set_transform(ground, DVec2::new(origin.x, origin.y - 1.0), 0.0)
         .expect("move");
     let boxes = samples::vertical_stack(&mut w, origin, 15).expect("stack");
-    let start = positions(&w, &boxes);
-    run(&mut w, DT, 1.0, |_| {});
-    let settled = positions(&w, &boxes);
-    let settle = largest_drift(&w, &boxes, &start);
-    let mut sway: f64 = 0.0;
-    run(&mut w, DT, seconds, |w| {
-        sway = sway.max(largest_drift(w, &boxes, &settled))
-    });
-    let drift = largest_drift(&w, &boxes, &settled);
+    let Settling {
+        settle,
+        excursion: sway,
+        drift,
+    } = settle_then_watch(&mut w, &boxes, seconds);
     eprintln!(
         "vertical stack at {origin}, {} sub-steps: settles {settle:.4} m (contact compression), drifts {drift:.4} m in {seconds} s, sways up to {sway:.4} m",
         w.def().substeps
@@ -90,14 +110,11 @@ fn the_arch_stands_once_its_joints_have_closed() {
     let mut w = world();
     let built = scene.build(&mut w).expect("arch");
     let bodies: Vec<BodyId> = stones.iter().map(|&i| built.bodies[i]).collect();
-    let start = positions(&w, &bodies);
-    run(&mut w, DT, 1.0, |_| {});
-    let settle = largest_drift(&w, &bodies, &start);
-    let settled = positions(&w, &bodies);
-    let mut creep: f64 = 0.0;
-    run(&mut w, DT, 9.0, |w| {
-        creep = creep.max(largest_drift(w, &bodies, &settled))
-    });
+    let Settling {
+        settle,
+        excursion: creep,
+        ..
+    } = settle_then_watch(&mut w, &bodies, 9.0);
     eprintln!("arch: moves {settle:.4} m in the first second, then at most {creep:.4} m in 9 s");
     assert!(
         creep < 0.01,
@@ -130,14 +147,11 @@ fn pyramid_of_base_20_stands() {
     let mut w = stacking_world();
     samples::box_ground(&mut w, 0.0, 40.0, 0.6).expect("ground");
     let boxes = samples::pyramid(&mut w, DVec2::ZERO, 20, 0.5, 0.0).expect("pyramid");
-    let start = positions(&w, &boxes);
-    run(&mut w, DT, 1.0, |_| {});
-    let settle = largest_drift(&w, &boxes, &start);
-    let settled = positions(&w, &boxes);
-    let mut creep: f64 = 0.0;
-    run(&mut w, DT, 10.0, |w| {
-        creep = creep.max(largest_drift(w, &boxes, &settled))
-    });
+    let Settling {
+        settle,
+        excursion: creep,
+        ..
+    } = settle_then_watch(&mut w, &boxes, 10.0);
     eprintln!(
         "pyramid 20: settles {settle:.4} m, then moves at most {creep:.4} m in 10 s, penetration {:.4} m",
         w.max_penetration()

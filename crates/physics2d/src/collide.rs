@@ -132,7 +132,7 @@ impl World {
             let pose = xa.inv_mul(xb);
             let (reach_a, reach_b) = (shapes[a].reach, shapes[b].reach);
             let (body_a, body_b) = (&bodies[c.body_a as usize], &bodies[c.body_b as usize]);
-            let centers = [body_a.center, body_b.center];
+            let centers = || [body_a.center, body_b.center];
             if c.cache.holds(pose, reach_a, reach_b, reuse_distance) {
                 // The bodies hardly moved relative to each other since the narrow phase last
                 // ran on them: its normal stays, its separations follow the bodies, and so do
@@ -140,7 +140,7 @@ impl World {
                 let against_static =
                     body_a.body_type == BodyType::Static || body_b.body_type == BodyType::Static;
                 c.cache
-                    .refresh(&mut c.manifold, xa, xb, against_static.then_some(centers));
+                    .refresh(&mut c.manifold, xa, xb, against_static.then(centers));
                 #[cfg(test)]
                 {
                     *reused += 1;
@@ -161,7 +161,7 @@ impl World {
                 let old = &old[..c.manifold.count];
                 collide_into(&shapes[a].world, &shapes[b].world, &mut c.manifold);
                 let m = &mut c.manifold;
-                m.anchor_at(centers);
+                m.anchor_at(centers());
                 for p in &mut m.points[..m.count] {
                     if let Some(&(_, normal, tangent)) = old.iter().find(|o| o.0 == p.id) {
                         p.normal_impulse = normal;

@@ -179,17 +179,7 @@ impl Scene {
         let at = |p: [f64; 2]| 0.25 * DVec2::new(p[0], p[1]);
         let (inner, outer) = (INNER.map(at), OUTER.map(at));
         let mirror = |p: DVec2| DVec2::new(-p.x, p.y);
-        self.add_body(SceneBody {
-            friction: 0.6,
-            ..SceneBody::new(
-                BodyType::Static,
-                DVec2::ZERO,
-                SceneShape::Segment {
-                    a: DVec2::new(-100.0, 0.0),
-                    b: DVec2::new(100.0, 0.0),
-                },
-            )
-        });
+        self.flat_ground(100.0, 0.6);
         let stone = |scene: &mut Scene, corners: [DVec2; 4]| {
             scene.add_body(SceneBody {
                 friction: 0.6,
