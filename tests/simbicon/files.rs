@@ -175,12 +175,39 @@ fn a_saved_gait_reads_back_the_same() {
         assert_eq!(again.approach, g.approach);
         assert_eq!(again.speed, g.speed);
     }
-    for (character, name) in [("human16", "in_place"), ("biped7", "walk")] {
+    for (character, name) in [
+        ("human16", "in_place"),
+        ("biped7", "walk"),
+        ("biped7", "backwards"),
+    ] {
         let g = Gait::builtin_for(character, name).expect("builtin");
         let again = Gait::from_toml("saved.toml", &g.to_toml()).expect("parses");
         assert_eq!(again.speed, g.speed, "{character} {name}");
         assert_eq!(again.takes_speed, g.takes_speed);
     }
+}
+
+#[test]
+fn a_gait_with_its_own_speed_takes_no_command() {
+    let biped = Character::builtin("biped7").expect("biped7");
+    let backwards = Gait::builtin_for("biped7", "backwards").expect("backwards");
+    assert_eq!(backwards.speed.fixed, Some(-0.4));
+    assert!(backwards.takes_speed && !backwards.takes_commands());
+    let mut c = Controller::new(&biped, backwards, ControlMode::Servo).expect("controller");
+    assert!(!c.set_desired_speed(1.0), "the command is not taken");
+    assert_eq!(c.desired_speed(), -0.4);
+    // Its own speed needs speed tracking.
+    let text = include_str!("../../crates/simbicon/data/gaits/paper_walk.toml").replacen(
+        "symmetric = true",
+        "symmetric = true\nspeed_fixed = -0.4",
+        1,
+    );
+    let e = Gait::from_toml("x.toml", &text).expect_err("no takes_speed");
+    assert_eq!(
+        (e.file.as_str(), e.key.as_str()),
+        ("x.toml", "speed_fixed"),
+        "{e}"
+    );
 }
 
 #[test]

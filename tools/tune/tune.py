@@ -90,9 +90,10 @@ def read_start(path):
     return x, rest, gains, header
 
 
-def gait_text(x, rest, gains, header=None, tune_gains=False):
+def gait_text(x, rest, gains, header=None, tune_gains=False, timed=False):
     """The gait file of parameter vector `x`: PARAMS, then GAINS' kp with `tune_gains`, then
-    SPEED's values if `x` is longer; other top-level keys come from `header`."""
+    SPEED's values if `x` is longer; other top-level keys come from `header`. State 1 ends on
+    contact, or with `timed` (a run) after state 0's duration too."""
     v = {p[0]: round(min(max(xi, p[3]), p[4]), 3) for p, xi in zip(PARAMS, x)}
     g = dict(gains)
     n = len(PARAMS)
@@ -109,7 +110,8 @@ def gait_text(x, rest, gains, header=None, tune_gains=False):
         gains_line = "gains = { " + ", ".join(
             f"{k} = {{ kp = {o['kp']}, kd = {o['kd']} }}" for k, o in g.items()) + " }\n"
     t = "".join(f"{k} = {toml_value(val)}\n" for k, val in head.items())
-    for i, end in ((0, 'end = "time"\nduration = %s\n' % v["dur0"]), (1, 'end = "contact"\n')):
+    timed_end = 'end = "time"\nduration = %s\n' % v["dur0"]
+    for i, end in ((0, timed_end), (1, timed_end if timed else 'end = "contact"\n')):
         targets = {k: v[f"{short}{i}"] for short, k in
                    (("tor", "torso"), ("swh", "swing_hip"), ("swk", "swing_knee"),
                     ("swa", "swing_ankle"), ("stk", "stance_knee"), ("sta", "stance_ankle"))}
@@ -285,14 +287,16 @@ def pushes_survived(character, gait_path, duration0, factors, extra=""):
     return passed / runs
 
 
-def switch_survival(character, start, to, moments, duration, first=6.01):
+def switch_survival(character, start, to, moments, duration, first=6.01, speed=None):
     """Fraction of `duration` s runs of gait `start`, switched to `to` at `moments` moments of
-    the stride (first + 0.8 k / moments s), that did not fall (0 for no moments)."""
+    the stride (first + 0.8 k / moments s), asked for `speed` (m/s) then if given, that did
+    not fall (0 for no moments)."""
     passed = 0
+    command = "" if speed is None else f"speed = {speed}\n"
     for k in range(moments):
         t = first + 0.8 * k / moments
         rr = simulate(scenario(character, start, duration,
-                               f'[[command]]\ntime = {t}\ngait = "{to}"\n'))
+                               f'[[command]]\ntime = {t}\ngait = "{to}"\n{command}'))
         passed += rr is not None and not rr["fell"]
     return passed / moments if moments else 0.0
 
@@ -332,10 +336,11 @@ def tracking(report, segments):
             for v, end in segments]
 
 
-def score_in_place(character, gait_path, walk, moments, stands):
+def score_in_place(character, gait_path, walk, moments, stands, sources=(), source_speed=None):
     """A speed-taking stepping gait, also the approach of the stand: tracks -0.5, 0, 0.5, 1.0 and
     1.5 m/s from rest (15 s each), 0.5 m/s asked for at 5 moments, a plan of changing commands;
-    `walk` -> it at `moments` moments of the stride; walk -> stand (with it as the approach,
+    `walk` -> it at `moments` moments of the stride, and each of `sources` -> it (asked for
+    `source_speed` then, if given) at as many; walk -> stand (with it as the approach,
     entered within 2.8 s) -> walk at `stands` moments; stepping in place at rest -> stand
     (entered within 1.5 s, then still) at 5 moments."""
     total = 0.0
@@ -353,6 +358,8 @@ def score_in_place(character, gait_path, walk, moments, stands):
         f"[[command]]\ntime = {15.0 * i}\nspeed = {v}\n" for i, v in enumerate(plan))))
     total += 3 * sum(tracking(r, [(v, 15.0 * (i + 1)) for i, v in enumerate(plan)])) / len(plan)
     total += 5 * switch_survival(character, walk, gait_path, moments, 14)
+    for source in sources:
+        total += 5 * switch_survival(character, source, gait_path, moments, 14, speed=source_speed)
     stand_text = open(os.path.join(ROOT, "crates", "simbicon", "data", "gaits", "stand.toml")).read()
     with temp_toml(stand_text.replace('approach = "in_place"',
                                       f"approach = {json.dumps(gait_path)}")) as stand:
@@ -404,13 +411,42 @@ def score_crouch(character, gait_path, moments):
     return total
 
 
+RUN_SOURCES = ("walk", "crouch_walk", "in_place", "backwards", "stand")
+
+
+def score_run(character, gait_path, moments):
+    """A run: from rest (initial speed 0, 15 s) and switched from each of RUN_SOURCES at
+    `moments` moments of the stride (20 s), the speed over the last 5 s inside 1.6-3.0 m/s and
+    at least 5 % of the run in flight (no foot down); back to the walk without a fall."""
+    runs = [simulate(scenario(character, gait_path, 15,
+                              "initial_speed = 0.0\nsample_interval = 0.05\n"))]
+    for source in RUN_SOURCES:
+        for k in range(moments):
+            t = 6.01 + 0.8 * k / moments
+            runs.append(simulate(scenario(character, source, 20, f'sample_interval = 0.05\n'
+                                          f'[[command]]\ntime = {t}\ngait = {json.dumps(gait_path)}\n')))
+    total = 0.0
+    for r in runs:
+        if r is None or r["fell"]:
+            continue
+        t1 = r["sim_time"]
+        total += (band(mean_speed(r, t1 - 5.0, t1), 1.6, 3.0, 0.4)
+                  * (0.5 + 0.5 * band(r["flight_fraction"], 0.05, 1.0, 0.05)))
+    total = 10 * total / len(runs)
+    total += 3 * switch_survival(character, gait_path, "walk", max(moments, 1), 12)
+    return total
+
+
 def evaluate(job):
     mode, character, x, rest, gains, header, tune_gains, a = job
-    with temp_toml(gait_text(x, rest, gains, header, tune_gains)) as path:
+    with temp_toml(gait_text(x, rest, gains, header, tune_gains, a["timed"])) as path:
         if mode == "rough":
             return score_rough(character, path)
         if mode == "in_place":
-            return score_in_place(character, path, a["walk"], a["in_place"], a["stands"])
+            return score_in_place(character, path, a["walk"], a["in_place"], a["stands"],
+                                  a["sources"], a["source_speed"])
+        if mode == "run":
+            return score_run(character, path, a["switches"])
         if mode == "crouch":
             return score_crouch(character, path, a["switches"])
         duration0 = round(min(max(x[0], PARAMS[0][3]), PARAMS[0][4]), 3)
@@ -420,7 +456,7 @@ def evaluate(job):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("mode", choices=["rough", "walk", "in_place", "crouch"])
+    ap.add_argument("mode", choices=["rough", "walk", "in_place", "crouch", "run"])
     ap.add_argument("character", choices=sorted(MASS))
     ap.add_argument("--start", required=True, help="gait file to start from")
     ap.add_argument("--gains", action="store_true", help="also tune kp of torso, swing hip, knees")
@@ -432,6 +468,10 @@ def main():
     ap.add_argument("--stands", type=int, default=40,
                     help="walk, in_place: moments of walk -> stand")
     ap.add_argument("--walk", default="walk", help="in_place: the walk it is switched from")
+    ap.add_argument("--from", dest="sources", default="",
+                    help="in_place: more gaits it is switched from, comma-separated")
+    ap.add_argument("--from-speed", type=float, default=None,
+                    help="in_place: the speed (m/s) asked for on those switches")
     ap.add_argument("--slopes", action="store_true",
                     help="walk: also 20 m up 3 and 5 degrees and down 10")
     ap.add_argument("--slope-starts", type=int, default=1,
@@ -462,9 +502,11 @@ def main():
             # absent keys: the gait's defaults (a band of 2 m/s integrates every error)
             x0.append(header.get(key, 2.0 if key == "speed_integral_band" else 0.0))
             scales.append(scale)
-    elif a.mode != "crouch":
+    elif a.mode not in ("crouch", "run"):
         header = None
-    counts = {"walk": a.walk, "switches": a.switches, "in_place": a.in_place, "stands": a.stands,
+    timed = tomllib.load(open(a.start, "rb"))["states"][1]["end"] == "time"
+    counts = {"timed": timed, "sources": [g for g in a.sources.split(",") if g],
+              "source_speed": a.from_speed, "walk": a.walk, "switches": a.switches, "in_place": a.in_place, "stands": a.stands,
               "slopes": a.slopes, "slope_starts": a.slope_starts,
               "speeds": a.cot_weight if a.speeds else None}
     if a.speed_only:
@@ -503,7 +545,7 @@ def main():
             if s > best[0]:
                 best = (s, x)
                 with open(out, "w") as f:
-                    f.write(gait_text(x, rest, gains, header, a.gains))
+                    f.write(gait_text(x, rest, gains, header, a.gains, timed))
         print(f"generation {gen}: best of generation {max(scores):.3f}, "
               f"best so far {best[0]:.3f} ({out})", flush=True)
 

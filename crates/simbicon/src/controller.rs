@@ -196,6 +196,15 @@ impl Controller {
         let gait = &to.scaled;
         let stance = self.stance();
         let was_standing = self.current.states[self.state].double_support.is_some();
+        // A speed-taking gait hands its desired speed on; from another the new one starts at the
+        // speed it finds.
+        let was_tracking = self.current.scaled.takes_speed && self.speed_started && !was_standing;
+        // The swing hip's last world target before the limits clip it: carried over clipped,
+        // a target held at a limit would wind the new gait's offset up to its own limit.
+        let last_target = swing_hip_base(&self.current.states[self.state])
+            .map_or(self.feedback.swing_hip_target, |b| {
+                b + self.feedback.swing_hip_correction
+            });
         // Gaits of the same shape (walk, in place, run: two states per stance) carry the phase
         // over: the same state, the time spent in it kept. Others start at the first state of
         // the current stance.
@@ -222,24 +231,22 @@ impl Controller {
             // Bumpless transfer: keep the swing hip's world target where it was.
             let fb = self.feedback;
             let st = &self.current.scaled.states[self.state];
-            let base = self.current.states[self.state]
-                .rules
-                .iter()
-                .find_map(|r| match r {
-                    Rule::SwingHip { base, .. } => Some(*base),
-                    _ => None,
-                });
-            if let Some(base) = base {
-                // With the desired speed at the speed found, the velocity term is c_v cruise
-                // and the feedforward k_ff (cruise - v).
+            if let Some(base) = swing_hip_base(&self.current.states[self.state]) {
+                // The offset that gives the swing hip target `base + c_d d + c_v (v - (v_t -
+                // cruise)) + offset + k_ff (cruise - v_t)` its last value, at desired speed v_t.
                 let sp = self.current.scaled.speed;
-                self.speed_offset = (fb.swing_hip_target
+                let tracked = if was_tracking {
+                    self.tracked_speed
+                } else {
+                    fb.velocity
+                };
+                self.speed_offset = (last_target
                     - base
                     - st.com_distance_gain * fb.distance
-                    - st.com_velocity_gain * sp.cruise
-                    - sp.feedforward * (sp.cruise - fb.velocity))
+                    - st.com_velocity_gain * (fb.velocity - tracked + sp.cruise)
+                    - sp.feedforward * (sp.cruise - tracked))
                     .clamp(-sp.integral_limit, sp.integral_limit);
-                self.tracked_speed = fb.velocity;
+                self.tracked_speed = tracked;
                 self.speed_started = true;
             }
         }
@@ -281,20 +288,22 @@ impl Controller {
     }
 
     /// Sets the desired forward speed (m/s) for gaits that take one; returns whether the current
-    /// gait does. The command stands across gait switches until it is replaced.
+    /// gait does ([`Gait::takes_commands`]). The command stands across gait switches until it
+    /// is replaced.
     pub fn set_desired_speed(&mut self, speed: f64) -> bool {
         self.command = Some(speed);
         if self.current.scaled.speed.ramp == 0.0 {
-            self.tracked_speed = speed;
+            self.tracked_speed = self.desired_speed();
         }
-        self.current.scaled.takes_speed
+        self.current.scaled.takes_commands()
     }
 
-    /// The commanded forward speed (m/s), or without a command the gait's cruise speed
-    /// ([`crate::SpeedTracking::cruise`]); used only by gaits that take one.
+    /// The speed a speed-taking gait tracks (m/s): its own ([`crate::SpeedTracking::fixed`]),
+    /// else the command, else its cruise speed ([`crate::SpeedTracking::cruise`]).
     #[must_use]
     pub fn desired_speed(&self) -> f64 {
-        self.command.unwrap_or(self.current.scaled.speed.cruise)
+        let sp = &self.current.scaled.speed;
+        sp.fixed.or(self.command).unwrap_or(sp.cruise)
     }
 
     /// The desired speed the feedback uses now (m/s): the command, reached at the gait's ramp.
@@ -632,6 +641,14 @@ impl Rule {
             | Rule::StanceHip { gains } => gains,
         }
     }
+}
+
+/// The swing hip's base world target (rad) of a bound state, if it has a swing hip rule.
+fn swing_hip_base(state: &BoundState) -> Option<f64> {
+    state.rules.iter().find_map(|r| match r {
+        Rule::SwingHip { base, .. } => Some(*base),
+        _ => None,
+    })
 }
 
 /// The bound `approach` gait of a gait that names one; it must take a speed.

@@ -147,6 +147,9 @@ pub struct SpeedTracking {
     /// `c_v` is too weak to set the speed, this places the foot for the command at once and
     /// leaves the integral only a trim.
     pub feedforward: f64,
+    /// A style gait's own desired speed (m/s), e.g. -0.4 for walking backwards: it tracks this
+    /// speed and takes no command ([`Gait::takes_commands`]). `None`: commands are taken.
+    pub fixed: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -179,6 +182,8 @@ struct RawGait {
     speed_cruise: Option<f64>,
     #[serde(default)]
     speed_feedforward: Option<f64>,
+    #[serde(default)]
+    speed_fixed: Option<f64>,
     #[serde(default)]
     start_on_strike: bool,
     #[serde(default)]
@@ -248,6 +253,10 @@ const BUILTIN: &[(&str, &str)] = &[
         include_str!("../data/gaits/human16_in_place.toml"),
     ),
     (
+        "human16_run",
+        include_str!("../data/gaits/human16_run.toml"),
+    ),
+    (
         "human16_backwards",
         include_str!("../data/gaits/human16_backwards.toml"),
     ),
@@ -262,6 +271,13 @@ const BUILTIN: &[(&str, &str)] = &[
 ];
 
 impl Gait {
+    /// Whether a speed command changes what the gait does: it takes a speed
+    /// ([`Gait::takes_speed`]) and tracks no speed of its own ([`SpeedTracking::fixed`]).
+    #[must_use]
+    pub fn takes_commands(&self) -> bool {
+        self.takes_speed && self.speed.fixed.is_none()
+    }
+
     /// The gait for a body `s` times as large as the one it was made for whose joints need
     /// `torque` times the torques ([`crate::Character::body_scale`], [`crate::Character::strength`]).
     /// For a dynamically similar body ([`crate::Character::scaled_body`]: `torque = s^4`) under
@@ -304,6 +320,7 @@ impl Gait {
         g.speed.cadence /= time;
         g.speed.cruise *= time;
         g.speed.feedforward /= time;
+        g.speed.fixed = g.speed.fixed.map(|v| v * time);
         g
     }
 
@@ -390,6 +407,9 @@ impl Gait {
                 "speed_integral_band = {}\n",
                 self.speed.integral_band
             ));
+        }
+        if let Some(v) = self.speed.fixed {
+            s.push_str(&format!("speed_fixed = {v}\n"));
         }
         if let Some(a) = &self.approach {
             s.push_str(&format!("approach = {a:?}\n"));
@@ -597,6 +617,16 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
             cadence: c.non_negative("speed_cadence", raw.speed_cadence.unwrap_or(0.0), "s/m")?,
             cruise: c.finite("speed_cruise", raw.speed_cruise.unwrap_or(0.0))?,
             feedforward: c.finite("speed_feedforward", raw.speed_feedforward.unwrap_or(0.0))?,
+            fixed: match raw.speed_fixed {
+                Some(v) if !raw.takes_speed => {
+                    return Err(c.error(
+                        "speed_fixed",
+                        format!("{v} m/s needs takes_speed = true (the speed is tracked)"),
+                    ));
+                }
+                Some(v) => Some(c.finite("speed_fixed", v)?),
+                None => None,
+            },
         },
         start_on_strike: raw.start_on_strike,
         start_below_speed: match raw.start_below_speed {

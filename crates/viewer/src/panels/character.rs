@@ -58,7 +58,7 @@ impl CharacterPanel {
             log.result(sim.set_gait(g));
         }
         let changed = changed || chosen.is_some();
-        if sim.walker.controller().gait().takes_speed {
+        if sim.walker.controller().gait().takes_commands() {
             let mut speed = sim.walker.controller().desired_speed();
             if ui
                 .add(egui::Slider::new(&mut speed, -0.5..=1.5).text("desired m/s"))

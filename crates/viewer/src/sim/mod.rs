@@ -376,7 +376,7 @@ impl Sim {
     pub fn set_desired_speed(&mut self, speed: f64) -> bool {
         // A finite speed cannot fail.
         let _ = self.apply(Input::Speed { speed });
-        self.walker.controller().gait().takes_speed
+        self.walker.controller().gait().takes_commands()
     }
 
     /// Servo (implicit PD) or torque (explicit PD) control from now on.
