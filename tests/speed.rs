@@ -1,7 +1,7 @@
-//! Speed commands: biped7's walk and the stepping-in-place gaits take a desired speed (scenario
+//! Speed commands: the walks and the stepping-in-place gaits take a desired speed (scenario
 //! `command.speed`, the viewer's slider) and track it. Figure: the mean speed over the last 5 s
-//! of a 15 s segment is within 0.1 m/s of the command, at the default time step. (human16's walk
-//! takes no speed yet.)
+//! of a 15 s segment is within 0.1 m/s of the command, at the default time step. human16's walk
+//! hands commands below its own 1.09 m/s to its stepping gait (`slow_gait`) and takes them back.
 
 use std::path::Path;
 
@@ -64,10 +64,38 @@ fn biped7_walk_tracks_speeds_from_minus_half_to_one_and_a_half() {
     tracks("biped7", "walk", &SPEEDS);
 }
 
-/// Speeds the walk was not tuned on.
 #[test]
-fn biped7_walk_tracks_speeds_between_the_tuned_ones() {
-    tracks("biped7", "walk", &[-0.25, 0.25, 0.75, 1.25]);
+fn human16_walk_tracks_speeds_from_minus_half_to_one_and_a_half() {
+    tracks("human16", "walk", &SPEEDS);
+}
+
+/// Speeds the walks were not tuned on.
+#[test]
+fn the_walks_track_speeds_between_the_tuned_ones() {
+    for character in ["biped7", "human16"] {
+        tracks(character, "walk", &[-0.25, 0.25, 0.65, 0.75, 1.25]);
+    }
+}
+
+/// human16's walk steps with its slow gait for slow commands, and walks again once asked for a
+/// walking speed.
+#[test]
+fn human16_walk_hands_slow_commands_over_and_takes_them_back() {
+    let r = report("human16", "walk", &[(5.0, 0.2), (25.0, 1.2)], 40.0);
+    assert!(!r.fell, "fell at {:?} s", r.fall_time);
+    let gait_at = |t: f64| {
+        r.samples
+            .iter()
+            .find(|s| s.t >= t - 1e-9)
+            .map(|s| s.gait.clone())
+    };
+    assert_eq!(gait_at(4.0).as_deref(), Some("walk"));
+    assert_eq!(gait_at(20.0).as_deref(), Some("in_place"));
+    assert_eq!(gait_at(39.0).as_deref(), Some("walk"));
+    for (v, end) in [(0.2, 25.0), (1.2, 40.0)] {
+        let mean = mean_speed(&r, end - 5.0, end);
+        assert!((mean - v).abs() <= 0.1, "{v} m/s asked: {mean} m/s");
+    }
 }
 
 /// Regression: human16 used to fall when asked for 0.5 m/s at some moments of its step (the
@@ -79,6 +107,7 @@ fn a_command_at_any_moment_of_the_step_is_followed() {
         ("biped7", "in_place", Some(0.0)),
         ("human16", "in_place", Some(0.0)),
         ("biped7", "walk", None),
+        ("human16", "walk", None),
     ] {
         for k in 0..10 {
             let t = 5.0 + 0.1 * f64::from(k);
@@ -110,6 +139,7 @@ fn commands_can_change_at_any_time() {
         ("biped7", "in_place"),
         ("human16", "in_place"),
         ("biped7", "walk"),
+        ("human16", "walk"),
     ] {
         let commands: Vec<(f64, f64)> = plan
             .iter()

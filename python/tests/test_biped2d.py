@@ -145,7 +145,9 @@ class Stepping(unittest.TestCase):
 
     def test_gait_and_speed_commands(self):
         sim = biped2d.Simulation(str(ROOT / "scenarios" / "walk_human16.toml"))
-        self.assertFalse(sim.set_speed(0.5), "the walk takes no speed")
+        self.assertTrue(sim.set_speed(0.8), "the walk takes speed commands")
+        sim.set_gait("run")
+        self.assertFalse(sim.set_speed(0.5), "the run takes none")
         sim.set_gait("in_place")
         self.assertTrue(sim.set_speed(0.5))
         sim.step(0.1)

@@ -174,6 +174,7 @@ fn a_saved_gait_reads_back_the_same() {
         assert_eq!(again.swing_hip_limits, g.swing_hip_limits);
         assert_eq!(again.approach, g.approach);
         assert_eq!(again.speed, g.speed);
+        assert_eq!(again.slow, g.slow);
     }
     for (character, name) in [
         ("human16", "in_place"),
@@ -185,6 +186,41 @@ fn a_saved_gait_reads_back_the_same() {
         assert_eq!(again.speed, g.speed, "{character} {name}");
         assert_eq!(again.takes_speed, g.takes_speed);
     }
+}
+
+#[test]
+fn a_slow_gait_is_checked_by_key() {
+    let walk = include_str!("../../crates/simbicon/data/gaits/walk.toml");
+    let paper = include_str!("../../crates/simbicon/data/gaits/paper_walk.toml");
+    let with = |text: &str, keys: &str| {
+        text.replacen("symmetric = true", &format!("symmetric = true\n{keys}"), 1)
+    };
+    for (text, key) in [
+        // Without takes_speed, without its speed, a speed without the gait.
+        (
+            with(paper, "slow_gait = \"in_place\"\nslow_below = 0.7"),
+            "slow_gait",
+        ),
+        (with(walk, "slow_gait = \"in_place\""), "slow_gait"),
+        (with(walk, "slow_below = 0.7"), "slow_below"),
+        (
+            with(walk, "slow_gait = \"in_place\"\nslow_below = nan"),
+            "slow_below",
+        ),
+    ] {
+        let e = Gait::from_toml("w.toml", &text).expect_err(key);
+        assert_eq!((e.file.as_str(), e.key.as_str()), ("w.toml", key), "{e}");
+    }
+    // The slow gait must take a speed.
+    let biped = Character::builtin("biped7").expect("biped7");
+    let g = Gait::from_toml(
+        "w.toml",
+        &with(walk, "slow_gait = \"run\"\nslow_below = 0.7"),
+    )
+    .expect("parses");
+    let e = Controller::new(&biped, g, ControlMode::Servo).expect_err("run takes no speed");
+    assert_eq!(e.key, "slow_gait", "{e}");
+    assert!(e.message.contains("takes no speed"), "{e}");
 }
 
 #[test]

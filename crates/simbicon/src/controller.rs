@@ -21,10 +21,9 @@
 //! any other joint on the root) applied in the last step are fed forward to the stance hip as
 //! an explicit torque, the `- tau_swing_hip` term of the law.
 
-use std::path::Path;
-
+use crate::bound::{Bound, Rule, load_approach, load_slow, swing_hip_base};
 use crate::character::{Character, Gains, Side};
-use crate::gait::{DoubleSupport, EndCondition, Gait};
+use crate::gait::{EndCondition, Gait};
 use crate::signals::{ControlMode, Feedback, JointCommand, Observation, ServoCommand};
 use crate::stand::{Legs, StandPose};
 use datafile::LoadError;
@@ -32,53 +31,6 @@ use datafile::LoadError;
 /// How far inside the feet (m) the centre of mass and the capture point must be for a stand
 /// to start at a foot strike.
 const STAND_INSET: f64 = 0.025;
-
-/// How a joint is driven in a given state.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Rule {
-    Relative {
-        target: f64,
-        gains: Gains,
-        ankle_feedback: bool,
-    },
-    SwingHip {
-        base: f64,
-        gains: Gains,
-    },
-    StanceHip {
-        gains: Gains,
-    },
-}
-
-/// A gait bound to a character: the gait as given (what [`Controller::gait`] returns), as
-/// scaled to the character's size ([`Gait::scaled`]: what runs), and its states' rules.
-#[derive(Clone, Debug)]
-struct Bound {
-    source: Gait,
-    scaled: Gait,
-    states: Vec<BoundState>,
-}
-
-impl Bound {
-    fn new(character: &Character, gait: Gait) -> Result<Bound, LoadError> {
-        let scaled = gait.scaled(character.body_scale, character.strength);
-        let states = bind(character, &scaled)?;
-        Ok(Bound {
-            source: gait,
-            scaled,
-            states,
-        })
-    }
-}
-
-#[derive(Clone, Debug, PartialEq)]
-struct BoundState {
-    rules: Vec<Rule>,
-    torso_target: f64,
-    torso_gains: Gains,
-    stance: Side,
-    double_support: Option<DoubleSupport>,
-}
 
 /// The controller: a gait bound to a character, and the state machine's position.
 #[derive(Clone, Debug)]
@@ -108,20 +60,18 @@ pub struct Controller {
     /// The `approach` gait of the pending or running standing gait, bound: it steps to a stop,
     /// and steps when a push is too strong to stand through.
     approach: Option<Bound>,
+    /// The running gait's slow gait ([`crate::SlowGait`]), bound, and while it runs the gait
+    /// that handed over to it.
+    slow: Option<Bound>,
+    home: Option<Bound>,
     /// The character's legs as hip-knee-ankle chains, for double-support states.
     legs: Option<Legs>,
     /// [`STAND_INSET`] for the character's size (m).
     stand_inset: f64,
 }
 
-/// Key under which a gait names a joint's target: `swing_hip`, `stance_knee`, `lumbar`, ...
-fn target_key(role: &str, side: Option<Side>, stance: Side) -> String {
-    match side {
-        Some(s) if s == stance => format!("stance_{role}"),
-        Some(_) => format!("swing_{role}"),
-        None => role.to_string(),
-    }
-}
+/// How far (m/s) above a slow gait's `below` the desired speed must be for it to hand back.
+const HAND_BACK_MARGIN: f64 = 0.05;
 
 impl Controller {
     /// Binds a gait to a character; fails if the gait names a joint the character lacks.
@@ -132,6 +82,7 @@ impl Controller {
     ) -> Result<Controller, LoadError> {
         let b = Bound::new(character, gait)?;
         let approach = load_approach(character, &b.source)?;
+        let slow = load_slow(character, &b.source)?;
         Ok(Controller {
             current: b,
             root: character.root,
@@ -148,6 +99,8 @@ impl Controller {
             speed_started: false,
             pending: None,
             approach,
+            slow,
+            home: None,
             legs: Legs::of(character),
             stand_inset: STAND_INSET * character.body_scale,
         })
@@ -168,6 +121,8 @@ impl Controller {
     pub fn set_gait(&mut self, character: &Character, gait: Gait) -> Result<(), LoadError> {
         let b = Bound::new(character, gait)?;
         let approach = load_approach(character, &b.source)?;
+        self.slow = load_slow(character, &b.source)?;
+        self.home = None;
         let standing_in_it = self.current.source.name == b.source.name
             && self.current.states[self.state].double_support.is_some();
         if b.source.start_on_strike && !standing_in_it {
@@ -252,7 +207,7 @@ impl Controller {
         }
     }
 
-    /// The gait being run.
+    /// The gait being run (a slow gait while it has taken over, [`crate::SlowGait`]).
     #[must_use]
     pub fn gait(&self) -> &Gait {
         &self.current.source
@@ -352,6 +307,7 @@ impl Controller {
                 }
             }
         }
+        self.hand_over();
         let st = &self.current.scaled.states[self.state];
         let swing = st.stance.other();
         let contact = obs.foot_contact[swing.index()];
@@ -440,6 +396,32 @@ impl Controller {
         }
         self.compute(obs, stand_pose);
         change
+    }
+
+    /// A gait asked for less than its slow gait's `below` hands over to that gait once its
+    /// desired speed has ramped below it; the slow gait hands back once its own desired speed
+    /// has ramped up to [`HAND_BACK_MARGIN`] above it.
+    fn hand_over(&mut self) {
+        if self.pending.is_some() || !self.speed_started {
+            return;
+        }
+        if let Some(home) = &self.home {
+            if home
+                .scaled
+                .slow
+                .as_ref()
+                .is_some_and(|s| self.tracked_speed >= s.below + HAND_BACK_MARGIN)
+                && let Some(home) = self.home.take()
+            {
+                self.switch(home);
+            }
+        } else if let (Some(slow), Some(s)) = (&self.slow, &self.current.scaled.slow)
+            && self.tracked_speed.max(self.desired_speed()) < s.below
+        {
+            let slow = slow.clone();
+            self.home = Some(self.current.clone());
+            self.switch(slow);
+        }
     }
 
     /// Whether the approach gait is stepping to a stop for a pending stand.
@@ -633,45 +615,6 @@ impl Controller {
     }
 }
 
-impl Rule {
-    fn gains(&self) -> Gains {
-        match *self {
-            Rule::Relative { gains, .. }
-            | Rule::SwingHip { gains, .. }
-            | Rule::StanceHip { gains } => gains,
-        }
-    }
-}
-
-/// The swing hip's base world target (rad) of a bound state, if it has a swing hip rule.
-fn swing_hip_base(state: &BoundState) -> Option<f64> {
-    state.rules.iter().find_map(|r| match r {
-        Rule::SwingHip { base, .. } => Some(*base),
-        _ => None,
-    })
-}
-
-/// The bound `approach` gait of a gait that names one; it must take a speed.
-fn load_approach(character: &Character, gait: &Gait) -> Result<Option<Bound>, LoadError> {
-    let Some(name) = &gait.approach else {
-        return Ok(None);
-    };
-    let base = if gait.source.starts_with("builtin:") {
-        Path::new(".")
-    } else {
-        Path::new(&gait.source).parent().unwrap_or(Path::new("."))
-    };
-    let approach = Gait::load(name, &character.name, base)?;
-    if !approach.takes_speed {
-        return Err(LoadError::new(
-            &gait.source,
-            "approach",
-            format!("gait {name:?} takes no speed, so it cannot step to a stop"),
-        ));
-    }
-    Bound::new(character, approach).map(Some)
-}
-
 fn pd(g: Gains, error: f64, rate: f64) -> f64 {
     (g.stiffness * error - g.damping * rate).clamp(-g.max_torque, g.max_torque)
 }
@@ -685,75 +628,4 @@ fn servo(g: Gains, target: f64, rate: f64) -> ServoCommand {
         max_torque: g.max_torque,
         feedforward: 0.0,
     }
-}
-
-fn bind(character: &Character, gait: &Gait) -> Result<Vec<BoundState>, LoadError> {
-    let mut out = Vec::with_capacity(gait.states.len());
-    for (i, st) in gait.states.iter().enumerate() {
-        let mut used = vec!["torso".to_string()];
-        let mut rules = Vec::with_capacity(character.joints.len());
-        for j in &character.joints {
-            let key = target_key(&j.role, j.side, st.stance);
-            let mut gains = j.gains;
-            if let Some(o) = st.gains.get(&key) {
-                gains.stiffness = o.kp;
-                gains.damping = o.kd;
-            }
-            let rule = if j.role == "hip" && j.side == Some(st.stance) {
-                Rule::StanceHip { gains }
-            } else if j.role == "hip" && j.side.is_some() {
-                Rule::SwingHip {
-                    base: st.targets.get(&key).copied().unwrap_or(0.0),
-                    gains,
-                }
-            } else {
-                Rule::Relative {
-                    target: st.targets.get(&key).copied().unwrap_or(0.0),
-                    gains,
-                    ankle_feedback: j.role == "ankle" && j.side == Some(st.stance),
-                }
-            };
-            used.push(key);
-            rules.push(rule);
-        }
-        for (table, keys) in [
-            ("targets", st.targets.keys().collect::<Vec<_>>()),
-            ("gains", st.gains.keys().collect()),
-        ] {
-            if let Some(k) = keys.into_iter().find(|k| !used.contains(*k)) {
-                return Err(LoadError::new(
-                    &gait.source,
-                    format!("states[{i}].{table}.{k}"),
-                    format!(
-                        "character {:?} has no joint for the key {k:?}",
-                        character.name
-                    ),
-                ));
-            }
-        }
-        let stance_hip = &character.joints[character.hips[st.stance.index()]];
-        let mut torso_gains = stance_hip.gains;
-        if let Some(o) = st.gains.get("torso") {
-            torso_gains.stiffness = o.kp;
-            torso_gains.damping = o.kd;
-        }
-        if st.double_support.is_some() && Legs::of(character).is_none() {
-            return Err(LoadError::new(
-                &gait.source,
-                format!("states[{i}].double_support"),
-                format!(
-                    "character {:?} has no hip-knee-ankle legs to stand on",
-                    character.name
-                ),
-            ));
-        }
-        out.push(BoundState {
-            rules,
-            torso_target: st.targets.get("torso").copied().unwrap_or(0.0),
-            torso_gains,
-            stance: st.stance,
-            double_support: st.double_support,
-        });
-    }
-    Ok(out)
 }

@@ -110,6 +110,21 @@ pub struct Gait {
     /// brings the character to rest before a `start_on_strike` gait starts, at speed 0, and
     /// that steps when a push is too strong to stand through.
     pub approach: Option<String>,
+    /// The gait a speed-taking gait hands slow commands to (the walk's stepping gait for
+    /// commands too slow for its stride), if any.
+    pub slow: Option<SlowGait>,
+}
+
+/// Keys `slow_gait` and `slow_below`: while the desired speed is below `below`, the gait hands
+/// over to `gait`, which takes speed commands too; once that gait's desired speed is back above
+/// `below` by 0.05 m/s it takes over again ([`crate::Controller`] switches bumplessly both
+/// ways), so to a user it is one gait that takes every speed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlowGait {
+    /// A built-in name or a path relative to this gait's file.
+    pub gait: String,
+    /// The desired speed below which the slow gait runs (m/s).
+    pub below: f64,
 }
 
 /// Speed tracking for gaits that take a desired speed, beyond SIMBICON's proportional
@@ -190,6 +205,10 @@ struct RawGait {
     start_below_speed: Option<f64>,
     #[serde(default)]
     approach: Option<String>,
+    #[serde(default)]
+    slow_gait: Option<String>,
+    #[serde(default)]
+    slow_below: Option<f64>,
     states: Vec<RawState>,
 }
 
@@ -321,6 +340,9 @@ impl Gait {
         g.speed.cruise *= time;
         g.speed.feedforward /= time;
         g.speed.fixed = g.speed.fixed.map(|v| v * time);
+        if let Some(slow) = &mut g.slow {
+            slow.below *= time;
+        }
         g
     }
 
@@ -413,6 +435,12 @@ impl Gait {
         }
         if let Some(a) = &self.approach {
             s.push_str(&format!("approach = {a:?}\n"));
+        }
+        if let Some(slow) = &self.slow {
+            s.push_str(&format!(
+                "slow_gait = {:?}\nslow_below = {}\n",
+                slow.gait, slow.below
+            ));
         }
         for st in &self.states {
             s.push_str("\n[[states]]\n");
@@ -634,5 +662,24 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
             None => f64::INFINITY,
         },
         approach: raw.approach,
+        slow: match (raw.slow_gait, raw.slow_below) {
+            (Some(gait), _) if !raw.takes_speed => {
+                return Err(c.error(
+                    "slow_gait",
+                    format!("{gait:?} needs takes_speed = true (it hands over by speed)"),
+                ));
+            }
+            (Some(gait), Some(below)) => Some(SlowGait {
+                gait,
+                below: c.finite("slow_below", below)?,
+            }),
+            (Some(_), None) => {
+                return Err(c.error("slow_gait", "needs slow_below (m/s)"));
+            }
+            (None, Some(_)) => {
+                return Err(c.error("slow_below", "needs slow_gait"));
+            }
+            (None, None) => None,
+        },
     })
 }

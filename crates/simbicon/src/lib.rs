@@ -38,6 +38,7 @@
 #![forbid(unsafe_code)]
 
 mod adapter;
+mod bound;
 mod character;
 mod controller;
 mod gait;
@@ -48,7 +49,9 @@ pub use adapter::{Biped, Event, GroundContacts, SpawnOptions, TargetOverride, Wa
 pub use character::{Character, Gains, Joint, Link, LinkShape, Side};
 pub use controller::Controller;
 pub use datafile::LoadError;
-pub use gait::{DoubleSupport, EndCondition, GainOverride, Gait, GaitState, SpeedTracking};
+pub use gait::{
+    DoubleSupport, EndCondition, GainOverride, Gait, GaitState, SlowGait, SpeedTracking,
+};
 pub use signals::{ControlMode, Feedback, JointCommand, Observation, ServoCommand};
 
 /// Any error of this crate: a bad file, or the physics engine refusing a call.
