@@ -192,6 +192,20 @@ fn a_command_stands_across_gait_switches() {
 /// seeds) and 5 degrees up. (1.5 m/s falls on seed 2; 10 degrees down it runs at 1.3 m/s.)
 #[test]
 fn biped7_walk_follows_commands_on_uneven_ground() {
+    follows_on_uneven_ground("biped7", &[0.5, 1.0], &[1.0]);
+}
+
+/// human16's walk follows 1.0 and 1.5 m/s within 0.15 m/s over random ground of +-0.06 m (8
+/// seeds), and 0.5 and 1.0 m/s 5 degrees up. (Asked for 0.5 m/s, its stepping gait stops at
+/// a bump of seed 5; 1.5 m/s up 5 degrees makes 1.11 m/s; 10 degrees down it runs away.)
+#[test]
+fn human16_walk_follows_commands_on_uneven_ground() {
+    follows_on_uneven_ground("human16", &[1.0, 1.5], &[0.5, 1.0]);
+}
+
+/// `character`'s walk asked for each of `random` over random ground of +-0.06 m (seeds 1-8)
+/// and each of `uphill` 5 degrees up: the last 5 s of 15 s within 0.15 m/s.
+fn follows_on_uneven_ground(character: &str, random: &[f64], uphill: &[f64]) {
     let ground = |seed: u64| {
         format!(
             "seed = {seed}\n[terrain]\nkind = \"random\"\nstart = 2.0\nmax_height = 0.06\n\
@@ -199,26 +213,32 @@ fn biped7_walk_follows_commands_on_uneven_ground() {
         )
     };
     let mut cases: Vec<(String, f64)> = Vec::new();
-    for v in [0.5, 1.0] {
+    for &v in random {
         cases.extend((1..=8).map(|seed| (ground(seed), v)));
     }
-    cases.push((
-        "[terrain]\nkind = \"slope\"\nstart = 2.0\nangle_deg = 5.0\n".into(),
-        1.0,
-    ));
+    for &v in uphill {
+        cases.push((
+            "[terrain]\nkind = \"slope\"\nstart = 2.0\nangle_deg = 5.0\n".into(),
+            v,
+        ));
+    }
     for (terrain, v) in cases {
         // `seed` and `[terrain]` first: the command's table would take the seed.
         let text = format!(
-            "duration = 15.0\ncharacter = \"biped7\"\ngait = \"walk\"\nsample_interval = 0.1\n\
-             {terrain}[[command]]\ntime = 0.0\nspeed = {v}\n"
+            "duration = 15.0\ncharacter = \"{character}\"\ngait = \"walk\"\n\
+             sample_interval = 0.1\n{terrain}[[command]]\ntime = 0.0\nspeed = {v}\n"
         );
         let s = Scenario::from_toml("ground.toml", &text, Path::new(".")).expect("scenario");
         let r = run(&s, RunOptions::default()).expect("runs");
-        assert!(!r.fell, "{v} m/s over {terrain}: fell at {:?}", r.fall_time);
+        assert!(
+            !r.fell,
+            "{character}: {v} m/s over {terrain}: fell at {:?}",
+            r.fall_time
+        );
         let mean = mean_speed(&r, 10.0, 15.0);
         assert!(
             (mean - v).abs() <= 0.15,
-            "{v} m/s over {terrain}: {mean} m/s"
+            "{character}: {v} m/s over {terrain}: {mean} m/s"
         );
     }
 }
