@@ -437,6 +437,49 @@ def score_run(character, gait_path, moments):
     return total
 
 
+# Normal adult sagittal gait (capability 4 of issue 26): the ranges the natural walk aims at.
+# (low, high, slack): each score falls to 0 at `slack` outside.
+NATURAL = {"speed": (1.2, 1.4, 0.3), "step_length": (0.62, 0.80, 0.2),
+           "cadence": (97.0, 120.0, 30.0), "stance_knee": (-5.0, 10.0, 25.0),
+           "swing_knee": (50.0, 70.0, 25.0), "hip_excursion": (35.0, 50.0, 30.0),
+           "torso": (0.0, 6.0, 10.0)}
+
+
+def gait_figures(report, t0):
+    """Sagittal figures of a run that did not fall, from `t0` (s) on: speed (m/s), step length
+    (m), cadence (steps/min), the straightest and the most bent knee (flexion, degrees: the
+    least of each knee's stride, the most of either), hip excursion (degrees, the larger leg's)
+    and the torso's largest lean (degrees); None after a fall."""
+    if report is None or report["fell"]:
+        return None
+    inside = [q for q in report["samples"] if q["t"] >= t0 - 1e-9]
+    flex = {k: [-np.degrees(q["joints"][k]) for q in inside] for k in ("left_knee", "right_knee")}
+    hips = {k: [np.degrees(q["joints"][k]) for q in inside] for k in ("left_hip", "right_hip")}
+    return {"speed": mean_speed(report, t0, report["sim_time"]),
+            "step_length": report["mean_step_length"],
+            "cadence": 60.0 / report["mean_step_time"],
+            "stance_knee": max(min(v) for v in flex.values()),
+            "swing_knee": max(max(v) for v in flex.values()),
+            "hip_excursion": max(max(v) - min(v) for v in hips.values()),
+            "torso": max(abs(np.degrees(q["torso_angle"])) for q in inside)}
+
+
+def score_natural(character, gait_path, moments):
+    """A walk inside NATURAL's ranges over the last 15 s of 25 s (10 points), surviving the
+    pushes of 0.7 times 1.5 times the demo (5) and switches to the walk and the stand at
+    `moments` moments of the stride (3 each)."""
+    figures = gait_figures(simulate(scenario(character, gait_path, 25,
+                                             "sample_interval = 0.01\n")), 10.0)
+    if figures is None:
+        return -100.0
+    total = 10 * np.mean([band(figures[k], *NATURAL[k]) for k in NATURAL])
+    duration0 = tomllib.loads(open(gait_path).read())["states"][0]["duration"]
+    total += 5 * pushes_survived(character, gait_path, duration0, (0.7,))
+    total += 3 * switch_survival(character, gait_path, "walk", moments, 12)
+    total += 3 * stand_and_walk_again(character, gait_path, "stand", moments)
+    return total
+
+
 def evaluate(job):
     mode, character, x, rest, gains, header, tune_gains, a = job
     with temp_toml(gait_text(x, rest, gains, header, tune_gains, a["timed"])) as path:
@@ -449,6 +492,8 @@ def evaluate(job):
             return score_run(character, path, a["switches"])
         if mode == "crouch":
             return score_crouch(character, path, a["switches"])
+        if mode == "natural":
+            return score_natural(character, path, a["switches"])
         duration0 = round(min(max(x[0], PARAMS[0][3]), PARAMS[0][4]), 3)
         return score_walk(character, path, duration0, a["switches"], a["in_place"], a["stands"],
                           a["slopes"], a["slope_starts"], a["speeds"])
@@ -456,7 +501,7 @@ def evaluate(job):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("mode", choices=["rough", "walk", "in_place", "crouch", "run"])
+    ap.add_argument("mode", choices=["rough", "walk", "in_place", "crouch", "run", "natural"])
     ap.add_argument("character", choices=sorted(MASS))
     ap.add_argument("--start", required=True, help="gait file to start from")
     ap.add_argument("--gains", action="store_true", help="also tune kp of torso, swing hip, knees")
@@ -502,7 +547,7 @@ def main():
             # absent keys: the gait's defaults (a band of 2 m/s integrates every error)
             x0.append(header.get(key, 2.0 if key == "speed_integral_band" else 0.0))
             scales.append(scale)
-    elif a.mode not in ("crouch", "run"):
+    elif a.mode not in ("crouch", "run", "natural"):
         header = None
     timed = tomllib.load(open(a.start, "rb"))["states"][1]["end"] == "time"
     counts = {"timed": timed, "sources": [g for g in a.sources.split(",") if g],
