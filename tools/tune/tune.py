@@ -423,8 +423,9 @@ def score_run(character, gait_path, moments):
     for source in RUN_SOURCES:
         for k in range(moments):
             t = 6.01 + 0.8 * k / moments
-            runs.append(simulate(scenario(character, source, 20, f'sample_interval = 0.05\n'
-                                          f'[[command]]\ntime = {t}\ngait = {json.dumps(gait_path)}\n')))
+            switch = f"[[command]]\ntime = {t}\ngait = {json.dumps(gait_path)}\n"
+            runs.append(simulate(scenario(character, source, 20,
+                                          "sample_interval = 0.05\n" + switch)))
     total = 0.0
     for r in runs:
         if r is None or r["fell"]:
@@ -551,7 +552,8 @@ def main():
         header = None
     timed = tomllib.load(open(a.start, "rb"))["states"][1]["end"] == "time"
     counts = {"timed": timed, "sources": [g for g in a.sources.split(",") if g],
-              "source_speed": a.from_speed, "walk": a.walk, "switches": a.switches, "in_place": a.in_place, "stands": a.stands,
+              "source_speed": a.from_speed, "walk": a.walk, "switches": a.switches,
+              "in_place": a.in_place, "stands": a.stands,
               "slopes": a.slopes, "slope_starts": a.slope_starts,
               "speeds": a.cot_weight if a.speeds else None}
     if a.speed_only:
