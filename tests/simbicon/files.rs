@@ -188,23 +188,25 @@ fn a_saved_gait_reads_back_the_same() {
     }
 }
 
+/// A gait file's text with top-level `keys` added after its `symmetric = true`.
+fn with_keys(text: &str, keys: &str) -> String {
+    text.replacen("symmetric = true", &format!("symmetric = true\n{keys}"), 1)
+}
+
 #[test]
 fn a_slow_gait_is_checked_by_key() {
     let walk = include_str!("../../crates/simbicon/data/gaits/walk.toml");
     let paper = include_str!("../../crates/simbicon/data/gaits/paper_walk.toml");
-    let with = |text: &str, keys: &str| {
-        text.replacen("symmetric = true", &format!("symmetric = true\n{keys}"), 1)
-    };
     for (text, key) in [
         // Without takes_speed, without its speed, a speed without the gait.
         (
-            with(paper, "slow_gait = \"in_place\"\nslow_below = 0.7"),
+            with_keys(paper, "slow_gait = \"in_place\"\nslow_below = 0.7"),
             "slow_gait",
         ),
-        (with(walk, "slow_gait = \"in_place\""), "slow_gait"),
-        (with(walk, "slow_below = 0.7"), "slow_below"),
+        (with_keys(walk, "slow_gait = \"in_place\""), "slow_gait"),
+        (with_keys(walk, "slow_below = 0.7"), "slow_below"),
         (
-            with(walk, "slow_gait = \"in_place\"\nslow_below = nan"),
+            with_keys(walk, "slow_gait = \"in_place\"\nslow_below = nan"),
             "slow_below",
         ),
     ] {
@@ -215,7 +217,7 @@ fn a_slow_gait_is_checked_by_key() {
     let biped = Character::builtin("biped7").expect("biped7");
     let g = Gait::from_toml(
         "w.toml",
-        &with(walk, "slow_gait = \"run\"\nslow_below = 0.7"),
+        &with_keys(walk, "slow_gait = \"run\"\nslow_below = 0.7"),
     )
     .expect("parses");
     let e = Controller::new(&biped, g, ControlMode::Servo).expect_err("run takes no speed");
@@ -233,10 +235,9 @@ fn a_gait_with_its_own_speed_takes_no_command() {
     assert!(!c.set_desired_speed(1.0), "the command is not taken");
     assert_eq!(c.desired_speed(), -0.4);
     // Its own speed needs speed tracking.
-    let text = include_str!("../../crates/simbicon/data/gaits/paper_walk.toml").replacen(
-        "symmetric = true",
-        "symmetric = true\nspeed_fixed = -0.4",
-        1,
+    let text = with_keys(
+        include_str!("../../crates/simbicon/data/gaits/paper_walk.toml"),
+        "speed_fixed = -0.4",
     );
     let e = Gait::from_toml("x.toml", &text).expect_err("no takes_speed");
     assert_eq!(

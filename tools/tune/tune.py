@@ -391,16 +391,26 @@ def band(v, lo, hi, slack):
     return max(0.0, 1.0 - max(lo - v, v - hi, 0.0) / slack)
 
 
+def switched_runs(character, sources, gait_path, moments):
+    """Reports (sampled every 0.05 s) of 20 s runs of each of `sources`, switched to `gait_path`
+    at `moments` moments of the stride (6.01 + 0.8 k / moments s)."""
+    runs = []
+    for source in sources:
+        for k in range(moments):
+            t = 6.01 + 0.8 * k / moments
+            switch = f"[[command]]\ntime = {t}\ngait = {json.dumps(gait_path)}\n"
+            runs.append(simulate(scenario(character, source, 20,
+                                          "sample_interval = 0.05\n" + switch)))
+    return runs
+
+
 def score_crouch(character, gait_path, moments):
     """A crouch walk: from rest and switched from the walk at `moments` moments of the stride,
     the mean speed over the last 5 s inside 0.6-1.4 m/s, the straighter knee bent by 0.35 rad or
     more on average; back to the walk without a fall."""
     total = 0.0
     runs = [simulate(scenario(character, gait_path, 15, "sample_interval = 0.05\n"))]
-    for k in range(moments):
-        t = 6.01 + 0.8 * k / moments
-        runs.append(simulate(scenario(character, "walk", 20, f'sample_interval = 0.05\n'
-                                      f'[[command]]\ntime = {t}\ngait = {json.dumps(gait_path)}\n')))
+    runs += switched_runs(character, ("walk",), gait_path, moments)
     for r in runs:
         got = crouch_speed(r, r["sim_time"] - 5.0, r["sim_time"]) if r else None
         if got is not None:
@@ -420,12 +430,7 @@ def score_run(character, gait_path, moments):
     at least 5 % of the run in flight (no foot down); back to the walk without a fall."""
     runs = [simulate(scenario(character, gait_path, 15,
                               "initial_speed = 0.0\nsample_interval = 0.05\n"))]
-    for source in RUN_SOURCES:
-        for k in range(moments):
-            t = 6.01 + 0.8 * k / moments
-            switch = f"[[command]]\ntime = {t}\ngait = {json.dumps(gait_path)}\n"
-            runs.append(simulate(scenario(character, source, 20,
-                                          "sample_interval = 0.05\n" + switch)))
+    runs += switched_runs(character, RUN_SOURCES, gait_path, moments)
     total = 0.0
     for r in runs:
         if r is None or r["fell"]:

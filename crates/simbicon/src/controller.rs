@@ -60,8 +60,8 @@ pub struct Controller {
     /// The `approach` gait of the pending or running standing gait, bound: it steps to a stop,
     /// and steps when a push is too strong to stand through.
     approach: Option<Bound>,
-    /// The running gait's slow gait ([`crate::SlowGait`]), bound, and while it runs the gait
-    /// that handed over to it.
+    /// The running gait's slow gait ([`crate::SlowGait`]), bound; while the slow gait runs it
+    /// is the current one, and `home` holds the gait that handed over to it.
     slow: Option<Bound>,
     home: Option<Bound>,
     /// The character's legs as hip-knee-ankle chains, for double-support states.
@@ -147,7 +147,8 @@ impl Controller {
         self.pending.as_ref().map(|b| &b.source)
     }
 
-    fn switch(&mut self, to: Bound) {
+    /// Runs `to` from now on; returns the gait it replaces.
+    fn switch(&mut self, to: Bound) -> Bound {
         let gait = &to.scaled;
         let stance = self.stance();
         let was_standing = self.current.states[self.state].double_support.is_some();
@@ -176,7 +177,7 @@ impl Controller {
                 .unwrap_or(0);
             self.time_in_state = 0.0;
         }
-        self.current = to;
+        let previous = std::mem::replace(&mut self.current, to);
         self.speed_offset = 0.0;
         self.speed_started = false;
         // From standing (a step to catch a push, or walking off) there is no swing hip target to
@@ -205,6 +206,7 @@ impl Controller {
                 self.speed_started = true;
             }
         }
+        previous
     }
 
     /// The gait being run (a slow gait while it has taken over, [`crate::SlowGait`]).
@@ -405,22 +407,26 @@ impl Controller {
         if self.pending.is_some() || !self.speed_started {
             return;
         }
-        if let Some(home) = &self.home {
-            if home
+        // The gaits move between the slots, so a hand-over in the step loop allocates nothing.
+        let hand_back = self
+            .home
+            .as_ref()
+            .and_then(|h| h.scaled.slow.as_ref())
+            .is_some_and(|s| self.tracked_speed >= s.below + HAND_BACK_MARGIN);
+        if hand_back {
+            if let Some(home) = self.home.take() {
+                self.slow = Some(self.switch(home));
+            }
+        } else if self.home.is_none()
+            && self
+                .current
                 .scaled
                 .slow
                 .as_ref()
-                .is_some_and(|s| self.tracked_speed >= s.below + HAND_BACK_MARGIN)
-                && let Some(home) = self.home.take()
-            {
-                self.switch(home);
-            }
-        } else if let (Some(slow), Some(s)) = (&self.slow, &self.current.scaled.slow)
-            && self.tracked_speed.max(self.desired_speed()) < s.below
+                .is_some_and(|s| self.tracked_speed.max(self.desired_speed()) < s.below)
+            && let Some(slow) = self.slow.take()
         {
-            let slow = slow.clone();
-            self.home = Some(self.current.clone());
-            self.switch(slow);
+            self.home = Some(self.switch(slow));
         }
     }
 
