@@ -341,7 +341,15 @@ fn momentum_is_conserved_in_a_two_body_collision() {
         l1 - l0
     );
     assert!(touched, "the bodies collided");
-    assert!((p1 - p0).length() < 1e-9 * p0.length().max(1.0));
+    // The contact rows are f32 (physics2d's `lanes32`): each row's velocity changes are
+    // rounded to f32 (about 1.2e-7 of them), so momentum is kept to f32's precision, not
+    // f64's. Equal and opposite impulses keep it to a few of f32's roundings; any impulse
+    // applied to one body only, or with the wrong mass, changes it by far more.
+    assert!(
+        (p1 - p0).length() < 1e-6 * p0.length().max(1.0),
+        "momentum changed by {:?}",
+        p1 - p0
+    );
     // Angular momentum is kept only to O(v dt): contact anchors stay fixed to the bodies as
     // they were at the start of the step (as in Box2D), so lever arms lag within the step.
     assert!(

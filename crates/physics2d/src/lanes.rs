@@ -1,7 +1,9 @@
-//! SIMD lanes of f64 for the batched rows of `contact::rows` and `joint::batch`:
-//! gathering the body states of up to [`WIDTH`] constraints into lanes and scattering the
-//! velocities back; where a kept schedule put a row. Lane k always belongs to constraint k (its
-//! numbers are filled by each batch type's `set_lane`).
+//! SIMD lanes of f64 for the batched rows of `joint::batch`: gathering the body states of up
+//! to [`WIDTH`] constraints into lanes and scattering the velocities back. And what every
+//! batch shares (the contact rows' f32 lanes of `lanes32` too): a batch's bodies
+//! ([`BatchBodies`], of any width), where a kept schedule put a row, the batches being formed,
+//! and [`Real`]. Lane k always belongs to constraint k (its numbers are filled by each batch
+//! type's `set_lane`).
 //!
 //! The width is the compile target's: four lanes (`wide::f64x4`, one AVX register) where the
 //! target has AVX, two (`wide::f64x2`, x86-64's SSE2 baseline) where it does not. Results do
@@ -23,8 +25,8 @@ pub(crate) type Wide = wide::f64x2;
 /// How many constraints a batch holds: the lanes of [`Wide`].
 pub(crate) const WIDTH: usize = size_of::<Wide>() / size_of::<f64>();
 
-/// One bit per lane (lane k: bit k), as `to_bitmask` gives them.
-const ALL_LANES: u32 = (1 << WIDTH) - 1;
+/// The most lanes a batch of any kind has (the contact rows' f32 lanes with AVX).
+pub(crate) const MAX_WIDTH: usize = 8;
 
 /// Where a kept schedule put a row: lane `k` of batch `p`, or nowhere (solved alone). The joint
 /// and contact plans keep one per row so that each row can refill its own lane as it is
@@ -36,30 +38,41 @@ impl LaneSlot {
     /// Not in a batch.
     pub(crate) const NONE: LaneSlot = LaneSlot(u32::MAX);
 
-    /// Lane `k` (below [`WIDTH`]) of batch `p`.
+    /// Lane `k` (below the batch's width, at most [`MAX_WIDTH`]) of batch `p`.
     pub(crate) fn new(p: usize, k: usize) -> LaneSlot {
-        LaneSlot((WIDTH * p + k) as u32)
+        debug_assert!(k < MAX_WIDTH);
+        LaneSlot((MAX_WIDTH * p + k) as u32)
     }
 
     /// `(p, k)`, if in a batch.
     pub(crate) fn get(self) -> Option<(usize, usize)> {
-        (self != LaneSlot::NONE).then_some(((self.0 as usize / WIDTH), (self.0 as usize % WIDTH)))
+        let (p, k) = (self.0 as usize / MAX_WIDTH, self.0 as usize % MAX_WIDTH);
+        (self != LaneSlot::NONE).then_some((p, k))
     }
 }
 
-/// A batch being formed: up to [`WIDTH`] constraints (their slots) of one level.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct Members {
-    slots: [u32; WIDTH],
+/// A batch being formed: up to `W` constraints (their slots) of one level.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Members<const W: usize = WIDTH> {
+    slots: [u32; W],
     len: usize,
 }
 
-impl Members {
+impl<const W: usize> Default for Members<W> {
+    fn default() -> Self {
+        Members {
+            slots: [0; W],
+            len: 0,
+        }
+    }
+}
+
+impl<const W: usize> Members<W> {
     /// Adds constraint `slot`; once the batch is full, returns it and starts an empty one.
-    pub(crate) fn add(&mut self, slot: u32) -> Option<Members> {
+    pub(crate) fn add(&mut self, slot: u32) -> Option<Members<W>> {
         self.slots[self.len] = slot;
         self.len += 1;
-        (self.len == WIDTH).then(|| std::mem::take(self))
+        (self.len == W).then(|| std::mem::take(self))
     }
 
     /// The constraints so far.
@@ -110,28 +123,31 @@ pub(crate) struct Poses {
     pub angle: Wide,
 }
 
-/// The body slots of a batch of constraints: A and B of each lane. Lanes past the batch's
+/// The body slots of a batch of `W` constraints: A and B of each lane. Lanes past the batch's
 /// constraints (a level's last, short batch) repeat lane 0's bodies and write nothing back.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct BatchBodies {
+pub(crate) struct BatchBodies<const W: usize = WIDTH> {
     /// Body A's slot of each lane.
-    pub a: [u32; WIDTH],
+    pub a: [u32; W],
     /// Body B's slot of each lane.
-    pub b: [u32; WIDTH],
+    pub b: [u32; W],
     /// Whether each lane's A and B move (are not fixed): only those are written back.
-    moves: [[bool; WIDTH]; 2],
+    pub(crate) moves: [[bool; W]; 2],
     /// The lanes without a constraint, one bit each (lane k: bit k).
-    idle: u32,
+    pub(crate) idle: u32,
     /// Whether every lane has a constraint and both its bodies move (the common case, written
     /// back without a test per body).
-    all_move: bool,
+    pub(crate) all_move: bool,
 }
 
-impl BatchBodies {
+impl<const W: usize> BatchBodies<W> {
+    /// Every lane, one bit each (lane k: bit k), as `to_bitmask` gives them.
+    pub(crate) const ALL_LANES: u32 = (1 << W) - 1;
+
     /// Lane k joins bodies `bodies[k]` (slots, A then B) for each of the `bodies` (1 to
-    /// [`WIDTH`]); `fixed` as for `Levels::sort`.
-    pub(crate) fn new(bodies: &[[u32; 2]], fixed: &[bool]) -> BatchBodies {
-        debug_assert!((1..=WIDTH).contains(&bodies.len()));
+    /// `W`); `fixed` as for `Levels::sort`.
+    pub(crate) fn new(bodies: &[[u32; 2]], fixed: &[bool]) -> BatchBodies<W> {
+        debug_assert!((1..=W).contains(&bodies.len()));
         let slot = |k: usize, i: usize| bodies.get(k).unwrap_or(&bodies[0])[i];
         let moves = |k: usize, i: usize| k < bodies.len() && !fixed[slot(k, i) as usize];
         let moves = [
@@ -142,11 +158,18 @@ impl BatchBodies {
             a: std::array::from_fn(|k| slot(k, 0)),
             b: std::array::from_fn(|k| slot(k, 1)),
             moves,
-            idle: ALL_LANES & !((1 << bodies.len()) - 1),
+            idle: Self::ALL_LANES & !((1 << bodies.len()) - 1),
             all_move: moves.iter().flatten().all(|&m| m),
         }
     }
 
+    /// Lane `k`'s bodies (slots, A then B) and whether each moves.
+    pub(crate) fn lane(&self, k: usize) -> ([u32; 2], [bool; 2]) {
+        ([self.a[k], self.b[k]], [self.moves[0][k], self.moves[1][k]])
+    }
+}
+
+impl BatchBodies {
     /// Runs `apply` (a row's velocity update) on `v` in the lanes where the row's `impulse` is
     /// not zero, leaving the other lanes' velocities as they are, as the scalar rows'
     /// `if impulse != 0.0` does. No lane (of those with a constraint) non-zero (a joint limit
@@ -164,7 +187,7 @@ impl BatchBodies {
     ) {
         let acts = impulse.simd_ne(Wide::ZERO);
         match acts.to_bitmask() | self.idle {
-            ALL_LANES => apply(v),
+            Self::ALL_LANES => apply(v),
             bits if bits == self.idle => {}
             _ => {
                 let mut moved = *v;
@@ -174,11 +197,6 @@ impl BatchBodies {
                 }
             }
         }
-    }
-
-    /// Lane `k`'s bodies (slots, A then B) and whether each moves.
-    pub(crate) fn lane(&self, k: usize) -> ([u32; 2], [bool; 2]) {
-        ([self.a[k], self.b[k]], [self.moves[0][k], self.moves[1][k]])
     }
 
     /// The lanes' bodies' states, A then B.
@@ -226,15 +244,6 @@ impl BatchBodies {
             qb: [qbc, qbs],
             dda: dab - daa,
         }
-    }
-
-    /// The lanes' bodies' velocities `[va.x, va.y, wa, vb.x, vb.y, wb]`, and `dp.x` of A and B
-    /// (for [`BatchBodies::store`]).
-    #[inline(always)]
-    pub(crate) fn velocities(&self, states: &[BodyState]) -> ([Wide; 6], [Wide; 2]) {
-        let (sa, sb) = self.states(states);
-        let ([vax, vay, wa, dpxa], [vbx, vby, wb, dpxb]) = (front(sa), front(sb));
-        ([vax, vay, wa, vbx, vby, wb], [dpxa, dpxb])
     }
 
     /// Writes the velocities `[va.x, va.y, wa, vb.x, vb.y, wb]` of the moving bodies back, lane
@@ -421,6 +430,6 @@ impl Real for Wide {
 
     #[inline(always)]
     fn all(mask: Wide) -> bool {
-        mask.to_bitmask() == ALL_LANES
+        mask.to_bitmask() == BatchBodies::<WIDTH>::ALL_LANES
     }
 }

@@ -57,6 +57,7 @@ mod error;
 mod id;
 mod joint;
 mod lanes;
+mod lanes32;
 mod levels;
 mod math;
 mod query;

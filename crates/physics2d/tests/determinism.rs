@@ -9,7 +9,7 @@ use glam::DVec2;
 use physics2d::samples::{self, RagdollOptions};
 use physics2d::{Circle, Shape, ShapeDef, World, WorldDef};
 
-const GOLDEN_HASH: u64 = 0x9e50_364a_c868_a95c;
+const GOLDEN_HASH: u64 = 0xa3b6_d808_0717_9860;
 
 /// The determinism scene: ground, a pyramid, three ragdolls and ten bouncing balls.
 fn scene() -> World {
@@ -120,7 +120,7 @@ fn mixed_joints_hash() -> u64 {
     w.state_hash()
 }
 
-const GOLDEN_MIXED_HASH: u64 = 0x1a6c_1563_5c8a_8e62;
+const GOLDEN_MIXED_HASH: u64 = 0x4929_665f_e8a5_13a9;
 
 #[test]
 fn golden_hash_of_mixed_joints_is_unchanged() {

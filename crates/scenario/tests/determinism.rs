@@ -11,7 +11,7 @@ use std::path::Path;
 
 use scenario::{RunOptions, Scenario, run};
 
-const GOLDEN_REPORT_HASH: u64 = 0xc335_074b_39a4_730c;
+const GOLDEN_REPORT_HASH: u64 = 0x2e98_e4bf_0ed4_05a9;
 
 /// human16 walking onto seeded rough ground, pushed and hit by a ball (no gait switch: some
 /// switch moments still make it fall, which is not what this test is about):

@@ -7,6 +7,15 @@
 //! (contact softness, push-out speed capped). Friction rows are rigid and bounded by
 //! `friction * normal impulse`. The relax pass repeats the rows without bias; restitution
 //! runs once after the sub-steps for points that approached faster than the threshold.
+//! (Box2D v3.2 solves friction in the relax pass only: here that took a tenth off a small
+//! pyramid's step, nothing off the large one's, and the walkers slipped: human16 fell to pushes
+//! it takes, biped7 on a 0.4 m step down.)
+//!
+//! The rows are f32 (`lanes32`): anchors from the centres of mass, impulses and masses, and
+//! the body states' velocities and step deltas as they read them; the body states stay f64.
+//! Prepare computes in f64 from the manifold and rounds once. Eight f32 lanes where four f64
+//! ones were make a batch half the memory and twice the constraints; a body's momentum is
+//! then kept to f32's precision (about 1e-7 of it per row) rather than f64's.
 //!
 //! The two normal rows of a two-point manifold are solved together ([`pair_impulses`]), as
 //! rapier2d and Box2D v2.4 do (Box2D v3 solves them one after the other). One after the other,
@@ -20,27 +29,53 @@
 //! generic [`pair_impulses`]): a change to the other arithmetic here must be made there too
 //! (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
 
-use glam::DVec2;
+use glam::Vec2;
 
 use super::Contact;
 use crate::body::{Body, BodyType};
 use crate::lanes::Real;
-use crate::math::{cross, cross_sv, right_perp};
-use crate::softness::Softness;
+use crate::lanes32::{set_velocity, state_f32};
+use crate::math::{cross, right_perp};
 use crate::step::{BodyState, StepContext, state_pair};
 
+/// `a x b` in f32: `a.x b.y - a.y b.x`, the lanes' tree.
+#[inline(always)]
+fn cross32(a: Vec2, b: Vec2) -> f32 {
+    a.x * b.y - a.y * b.x
+}
+
+/// `w x r` in f32 (an angular velocity about z and a lever arm): `(-w r.y, w r.x)`.
+#[inline(always)]
+fn cross_sv32(w: f32, r: Vec2) -> Vec2 {
+    Vec2::new(-w * r.y, w * r.x)
+}
+
+/// A body state's velocity as the contact rows read it (f32): `(v, w)`.
+#[inline(always)]
+fn velocity32(s: &BodyState) -> (Vec2, f32) {
+    let [vx, vy, w, ..] = state_f32(s);
+    (Vec2::new(vx, vy), w)
+}
+
+/// One manifold point's rows. f32, as the whole contact row (`lanes32`): anchors relative to
+/// the bodies' centres of mass, impulses and masses.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct ConstraintPoint {
-    pub anchor_a: DVec2,
-    pub anchor_b: DVec2,
-    pub base_separation: f64,
-    pub normal_impulse: f64,
-    pub tangent_impulse: f64,
-    pub max_normal_impulse: f64,
-    pub normal_mass: f64,
-    pub tangent_mass: f64,
+    /// Anchors from A's and B's centre of mass (m).
+    pub anchor_a: Vec2,
+    pub anchor_b: Vec2,
+    /// The separation at the step's start less the anchors' contribution (m).
+    pub base_separation: f32,
+    /// Accumulated impulses (N s).
+    pub normal_impulse: f32,
+    pub tangent_impulse: f32,
+    /// The largest normal impulse a row applied this step (N s), for restitution.
+    pub max_normal_impulse: f32,
+    /// Effective masses (kg).
+    pub normal_mass: f32,
+    pub tangent_mass: f32,
     /// Normal relative velocity at prepare (m/s), for restitution.
-    pub relative_velocity: f64,
+    pub relative_velocity: f32,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -49,19 +84,21 @@ pub(crate) struct ContactConstraint {
     pub contact: u32,
     pub body_a: u32,
     pub body_b: u32,
-    pub normal: DVec2,
-    pub friction: f64,
-    pub restitution: f64,
-    pub softness: Softness,
-    pub inv_mass_a: f64,
-    pub inv_i_a: f64,
-    pub inv_mass_b: f64,
-    pub inv_i_b: f64,
+    pub normal: Vec2,
+    pub friction: f32,
+    pub restitution: f32,
+    /// The contact softness `[bias_rate (1/s), mass_scale, impulse_scale]` (`Softness`).
+    pub softness: [f32; 3],
+    /// Inverse masses (1/kg) and inertias (1/(kg m^2)).
+    pub inv_mass_a: f32,
+    pub inv_i_a: f32,
+    pub inv_mass_b: f32,
+    pub inv_i_b: f32,
     pub count: usize,
     pub points: [ConstraintPoint; 2],
     /// For two points: the normal rows' matrix `K = J M^-1 J^T` (1/kg) as
     /// `[k11, k22, k12]`; zeros for one point.
-    pub pair: [f64; 3],
+    pub pair: [f32; 3],
     /// For two points: whether they are solved together ([`solvable_together`]); else one
     /// after the other.
     pub block: bool,
@@ -72,7 +109,7 @@ pub(crate) struct ContactConstraint {
 /// What prepare needs of a body: velocities and inverse mass.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ContactBody {
-    pub v: DVec2,
+    pub v: glam::DVec2,
     pub w: f64,
     pub inv_mass: f64,
     pub inv_inertia: f64,
@@ -93,6 +130,8 @@ impl ContactBody {
 }
 
 impl ContactConstraint {
+    /// The constraint of contact `c` (slot `index`) between `a` and `b`: computed in f64 from
+    /// the manifold, kept in f32.
     pub(crate) fn prepare(
         index: u32,
         c: &Contact,
@@ -123,23 +162,27 @@ impl ContactConstraint {
             let rtb = cross(rb, tangent);
             let k_tangent =
                 a.inv_mass + b.inv_mass + a.inv_inertia * rta * rta + b.inv_inertia * rtb * rtb;
-            let vra = a.v + cross_sv(a.w, ra);
-            let vrb = b.v + cross_sv(b.w, rb);
+            let vra = a.v + crate::math::cross_sv(a.w, ra);
+            let vrb = b.v + crate::math::cross_sv(b.w, rb);
             let warm = if ctx.warm_starting { 1.0 } else { 0.0 };
             *cp = ConstraintPoint {
-                anchor_a: ra,
-                anchor_b: rb,
-                base_separation: mp.separation - (rb - ra).dot(normal),
-                normal_impulse: warm * mp.normal_impulse,
-                tangent_impulse: warm * mp.tangent_impulse,
+                anchor_a: ra.as_vec2(),
+                anchor_b: rb.as_vec2(),
+                base_separation: (mp.separation - (rb - ra).dot(normal)) as f32,
+                normal_impulse: (warm * mp.normal_impulse) as f32,
+                tangent_impulse: (warm * mp.tangent_impulse) as f32,
                 max_normal_impulse: 0.0,
-                normal_mass: if k_normal > 0.0 { 1.0 / k_normal } else { 0.0 },
-                tangent_mass: if k_tangent > 0.0 {
-                    1.0 / k_tangent
+                normal_mass: if k_normal > 0.0 {
+                    (1.0 / k_normal) as f32
                 } else {
                     0.0
                 },
-                relative_velocity: normal.dot(vrb - vra),
+                tangent_mass: if k_tangent > 0.0 {
+                    (1.0 / k_tangent) as f32
+                } else {
+                    0.0
+                },
+                relative_velocity: normal.dot(vrb - vra) as f32,
             };
         }
         let [(r1a, r1b), (r2a, r2b)] = normal_arms;
@@ -153,17 +196,21 @@ impl ContactConstraint {
             contact: index,
             body_a: c.body_a,
             body_b: c.body_b,
-            normal,
-            friction: c.friction,
-            restitution: c.restitution,
-            softness,
-            inv_mass_a: a.inv_mass,
-            inv_i_a: a.inv_inertia,
-            inv_mass_b: b.inv_mass,
-            inv_i_b: b.inv_inertia,
+            normal: normal.as_vec2(),
+            friction: c.friction as f32,
+            restitution: c.restitution as f32,
+            softness: [
+                softness.bias_rate as f32,
+                softness.mass_scale as f32,
+                softness.impulse_scale as f32,
+            ],
+            inv_mass_a: a.inv_mass as f32,
+            inv_i_a: a.inv_inertia as f32,
+            inv_mass_b: b.inv_mass as f32,
+            inv_i_b: b.inv_inertia as f32,
             count: m.count,
             points,
-            pair,
+            pair: pair.map(|k| k as f32),
             block,
             moves: [!a.is_static, !b.is_static],
         }
@@ -171,35 +218,35 @@ impl ContactConstraint {
 
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {
         let (sa, sb) = state_pair(states, self.body_a, self.body_b);
-        let tangent = right_perp(self.normal);
-        let (mut va, mut wa, mut vb, mut wb) = (sa.v, sa.w, sb.v, sb.w);
+        let normal = self.normal;
+        let tangent = Vec2::new(normal.y, -normal.x);
+        let ((mut va, mut wa), (mut vb, mut wb)) = (velocity32(sa), velocity32(sb));
         for cp in &self.points[..self.count] {
-            let p = cp.normal_impulse * self.normal + cp.tangent_impulse * tangent;
-            wa -= self.inv_i_a * cross(cp.anchor_a, p);
+            let p = cp.normal_impulse * normal + cp.tangent_impulse * tangent;
+            wa -= self.inv_i_a * cross32(cp.anchor_a, p);
             va -= self.inv_mass_a * p;
-            wb += self.inv_i_b * cross(cp.anchor_b, p);
+            wb += self.inv_i_b * cross32(cp.anchor_b, p);
             vb += self.inv_mass_b * p;
         }
         self.write_back(sa, sb, (va, wa), (vb, wb));
     }
 
-    /// Writes the velocities of the bodies that move back (see `BatchBodies::store`: a static
-    /// body's stay zero, and not writing them keeps the next ground contact from waiting).
+    /// Writes the velocities of the bodies that move back (see `BatchBodies::store32`: a
+    /// static body's stay zero, and not writing them keeps the next ground contact from
+    /// waiting).
     #[inline(always)]
     fn write_back(
         &self,
         sa: &mut BodyState,
         sb: &mut BodyState,
-        (va, wa): (DVec2, f64),
-        (vb, wb): (DVec2, f64),
+        (va, wa): (Vec2, f32),
+        (vb, wb): (Vec2, f32),
     ) {
         if self.moves[0] {
-            sa.v = va;
-            sa.w = wa;
+            set_velocity(sa, va.x, va.y, wa);
         }
         if self.moves[1] {
-            sb.v = vb;
-            sb.w = wb;
+            set_velocity(sb, vb.x, vb.y, wb);
         }
     }
 
@@ -207,29 +254,29 @@ impl ContactConstraint {
         let (sa, sb) = state_pair(states, self.body_a, self.body_b);
         let (ma, ia, mb, ib) = (self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b);
         let normal = self.normal;
-        let tangent = right_perp(normal);
-        let (mut va, mut wa, mut vb, mut wb) = (sa.v, sa.w, sb.v, sb.w);
-        let dp = sb.dp - sa.dp;
-        let (qa, qb) = (sa.dq, sb.dq);
-        let soft = self.softness;
+        let tangent = Vec2::new(normal.y, -normal.x);
+        let [vax, vay, wa, dpxa, dpya, qac, qas, _] = state_f32(sa);
+        let [vbx, vby, wb, dpxb, dpyb, qbc, qbs, _] = state_f32(sb);
+        let (mut va, mut wa, mut vb, mut wb) = (Vec2::new(vax, vay), wa, Vec2::new(vbx, vby), wb);
+        let dp = Vec2::new(dpxb - dpxa, dpyb - dpya);
+        let rotate = |c: f32, s: f32, r: Vec2| Vec2::new(c * r.x - s * r.y, s * r.x + c * r.y);
+        let [bias_rate, soft_mass, soft_impulse] = self.softness;
+        let inv_h = ctx.inv_h as f32;
+        let min_bias = -(ctx.max_push_speed as f32);
         // A point's normal row at velocities `(va, wa, vb, wb)`: its velocity error with bias
         // (m/s), and its mass and impulse scales.
-        let row = |cp: &ConstraintPoint, va: DVec2, wa: f64, vb: DVec2, wb: f64| {
+        let row = |cp: &ConstraintPoint, va: Vec2, wa: f32, vb: Vec2, wb: f32| {
             let (ra, rb) = (cp.anchor_a, cp.anchor_b);
-            let d = dp + (qb.rotate(rb) - qa.rotate(ra));
+            let d = dp + (rotate(qbc, qbs, rb) - rotate(qac, qas, ra));
             let s = d.dot(normal) + cp.base_separation;
             let (bias, mass_scale, impulse_scale) = if s > 0.0 {
-                (s * ctx.inv_h, 1.0, 0.0)
+                (s * inv_h, 1.0, 0.0)
             } else if use_bias {
-                (
-                    (soft.bias_rate * s).max(-ctx.max_push_speed),
-                    soft.mass_scale,
-                    soft.impulse_scale,
-                )
+                ((bias_rate * s).max(min_bias), soft_mass, soft_impulse)
             } else {
                 (0.0, 1.0, 0.0)
             };
-            let dv = (vb + cross_sv(wb, rb)) - (va + cross_sv(wa, ra));
+            let dv = (vb + cross_sv32(wb, rb)) - (va + cross_sv32(wa, ra));
             (dv.dot(normal) + bias, mass_scale, impulse_scale)
         };
         let mut new = [0.0; 2];
@@ -265,14 +312,14 @@ impl ContactConstraint {
             if impulse != 0.0 {
                 let p = impulse * normal;
                 va -= ma * p;
-                wa -= ia * cross(cp.anchor_a, p);
+                wa -= ia * cross32(cp.anchor_a, p);
                 vb += mb * p;
-                wb += ib * cross(cp.anchor_b, p);
+                wb += ib * cross32(cp.anchor_b, p);
             }
         }
         for cp in &mut self.points[..self.count] {
             let (ra, rb) = (cp.anchor_a, cp.anchor_b);
-            let dv = (vb + cross_sv(wb, rb)) - (va + cross_sv(wa, ra));
+            let dv = (vb + cross_sv32(wb, rb)) - (va + cross_sv32(wa, ra));
             let vt = dv.dot(tangent);
             let impulse = -cp.tangent_mass * vt;
             let max = self.friction * cp.normal_impulse;
@@ -281,9 +328,9 @@ impl ContactConstraint {
             cp.tangent_impulse = new;
             let p = impulse * tangent;
             va -= ma * p;
-            wa -= ia * cross(ra, p);
+            wa -= ia * cross32(ra, p);
             vb += mb * p;
-            wb += ib * cross(rb, p);
+            wb += ib * cross32(rb, p);
         }
         self.write_back(sa, sb, (va, wa), (vb, wb));
     }
@@ -295,12 +342,14 @@ impl ContactConstraint {
         let (sa, sb) = state_pair(states, self.body_a, self.body_b);
         let (ma, ia, mb, ib) = (self.inv_mass_a, self.inv_i_a, self.inv_mass_b, self.inv_i_b);
         let normal = self.normal;
+        let threshold = ctx.restitution_threshold as f32;
+        let ((mut va, mut wa), (mut vb, mut wb)) = (velocity32(sa), velocity32(sb));
         for cp in &mut self.points[..self.count] {
-            if cp.relative_velocity > -ctx.restitution_threshold || cp.max_normal_impulse == 0.0 {
+            if cp.relative_velocity > -threshold || cp.max_normal_impulse == 0.0 {
                 continue;
             }
             let (ra, rb) = (cp.anchor_a, cp.anchor_b);
-            let dv = (sb.v + cross_sv(sb.w, rb)) - (sa.v + cross_sv(sa.w, ra));
+            let dv = (vb + cross_sv32(wb, rb)) - (va + cross_sv32(wa, ra));
             let vn = dv.dot(normal);
             let impulse = -cp.normal_mass * (vn + self.restitution * cp.relative_velocity);
             let new = (cp.normal_impulse + impulse).max(0.0);
@@ -308,19 +357,20 @@ impl ContactConstraint {
             cp.normal_impulse = new;
             cp.max_normal_impulse = cp.max_normal_impulse.max(impulse);
             let p = impulse * normal;
-            sa.v -= ma * p;
-            sa.w -= ia * cross(ra, p);
-            sb.v += mb * p;
-            sb.w += ib * cross(rb, p);
+            va -= ma * p;
+            wa -= ia * cross32(ra, p);
+            vb += mb * p;
+            wb += ib * cross32(rb, p);
         }
+        self.write_back(sa, sb, (va, wa), (vb, wb));
     }
 
     /// Writes the impulses back into the contact's manifold for the next step's warm start.
     pub(crate) fn store(&self, contacts: &mut [Contact]) {
         let m = &mut contacts[self.contact as usize].manifold;
         for (mp, cp) in m.points.iter_mut().zip(&self.points[..self.count]) {
-            mp.normal_impulse = cp.normal_impulse;
-            mp.tangent_impulse = cp.tangent_impulse;
+            mp.normal_impulse = f64::from(cp.normal_impulse);
+            mp.tangent_impulse = f64::from(cp.tangent_impulse);
         }
     }
 }
@@ -409,7 +459,7 @@ mod tests {
     use proptest::prelude::*;
 
     use super::{pair_impulses, solvable_together};
-    use crate::lanes::{WIDTH, Wide};
+    use crate::lanes32::{WIDTH32, Wide32};
 
     /// A two-point contact's numbers: body masses and lever arms give `K`; the rest is drawn.
     #[derive(Clone, Copy, Debug)]
@@ -507,16 +557,16 @@ mod tests {
         }
 
         /// Each lane of a batch gets exactly the impulses of its constraint solved alone, whether
-        /// or not the lanes are all solved together.
+        /// or not the lanes are all solved together: in the contact rows' f32 lanes.
         #[test]
-        fn lanes_give_each_lane_the_scalar_impulses(cases in prop::array::uniform4(case())) {
-            let cases = &cases[..WIDTH];
+        fn lanes_give_each_lane_the_scalar_impulses(cases in prop::array::uniform8(case())) {
+            let cases = &cases[..WIDTH32];
             let lanes = |f: &dyn Fn(&Case) -> f64| {
-                let mut a = [0.0; WIDTH];
+                let mut a = [0.0; WIDTH32];
                 for (a, c) in a.iter_mut().zip(cases) {
-                    *a = f(c);
+                    *a = f(c) as f32;
                 }
-                Wide::from(a)
+                Wide32::from(a)
             };
             let x = pair_impulses(
                 [lanes(&|c| c.dvel[0]), lanes(&|c| c.dvel[1])],
@@ -524,10 +574,18 @@ mod tests {
                 [lanes(&|c| c.prev[0]), lanes(&|c| c.prev[1])],
                 [lanes(&|c| c.mass[0]), lanes(&|c| c.mass[1])],
                 [lanes(&|c| c.pair[0]), lanes(&|c| c.pair[1]), lanes(&|c| c.pair[2])],
-                lanes(&|c| if c.block { 1.0 } else { 0.0 }).simd_gt(Wide::ZERO),
+                lanes(&|c| if c.block { 1.0 } else { 0.0 }).simd_gt(Wide32::ZERO),
             );
             for (k, c) in cases.iter().enumerate() {
-                let alone = solve(c);
+                let f = |v: [f64; 2]| v.map(|x| x as f32);
+                let alone = pair_impulses(
+                    f(c.dvel),
+                    f(c.scale),
+                    f(c.prev),
+                    f(c.mass),
+                    c.pair.map(|x| x as f32),
+                    c.block,
+                );
                 for i in 0..2 {
                     prop_assert_eq!(x[i].to_array()[k].to_bits(), alone[i].to_bits());
                 }

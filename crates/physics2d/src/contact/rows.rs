@@ -1,6 +1,6 @@
-//! Contact constraints solved [`WIDTH`] at a time, one per SIMD lane (`lanes::Wide`: four f64
-//! lanes with AVX, two on x86-64's SSE2 baseline), with results bit for bit equal to solving
-//! them one after the other.
+//! Contact constraints solved [`WIDTH32`] at a time, one per SIMD lane (`lanes32::Wide32`:
+//! eight f32 lanes with AVX, four on x86-64's SSE2 baseline), with results bit for bit equal to
+//! solving them one after the other.
 //!
 //! [`ContactRows::schedule`] sorts the constraints by dependency level ([`Levels`]) and batches
 //! those of equal point count within each level. The lanes do exactly the scalar
@@ -11,52 +11,52 @@
 //! Maxima are `fast_max` (`maxpd` alone: wide's `max` adds a NaN test and a select, and no NaN
 //! reaches the solver: the world rejects non-finite input).
 
-use glam::DVec2;
+use glam::Vec2;
 
 use super::Contact;
 use super::constraint::{ConstraintPoint, ContactBody, ContactConstraint, pair_impulses};
 use crate::body::Body;
-use crate::lanes::{BatchBodies, LaneSlot, Members, WIDTH, Wide, apply_impulse, clamp};
+use crate::lanes::{LaneSlot, Members};
+use crate::lanes32::{Bodies32, WIDTH32, Wide32, apply_impulse32, clamp32};
 use crate::levels::Levels;
-use crate::softness::Softness;
 use crate::step::{BodyState, StepContext};
 
 /// One point of a [`ContactBatch`], lane k from constraint k.
 #[derive(Clone, Copy, Debug, Default)]
 struct BatchPoint {
-    anchor_a: [Wide; 2],
-    anchor_b: [Wide; 2],
-    base_separation: Wide,
-    normal_impulse: Wide,
-    tangent_impulse: Wide,
-    max_normal_impulse: Wide,
-    normal_mass: Wide,
-    tangent_mass: Wide,
+    anchor_a: [Wide32; 2],
+    anchor_b: [Wide32; 2],
+    base_separation: Wide32,
+    normal_impulse: Wide32,
+    tangent_impulse: Wide32,
+    max_normal_impulse: Wide32,
+    normal_mass: Wide32,
+    tangent_mass: Wide32,
 }
 
-/// Up to [`WIDTH`] contact constraints of `N` points each that share no moving body, in
+/// Up to [`WIDTH32`] contact constraints of `N` points each that share no moving body, in
 /// structure-of-arrays form (lane k from constraint k; lanes past `len` hold zeros).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ContactBatch<const N: usize> {
     /// How many lanes hold a constraint.
     len: usize,
     /// The constraints' slots in the solver's constraint array.
-    constraints: [u32; WIDTH],
+    constraints: [u32; WIDTH32],
     /// Their contacts' indices in the world's contact array.
-    contacts: [u32; WIDTH],
+    contacts: [u32; WIDTH32],
     /// Whether each constraint bounces (has restitution): its impulses go back to the
     /// constraint for the restitution pass, the others' straight to their contacts.
-    bounces: [bool; WIDTH],
-    bodies: BatchBodies,
-    normal: [Wide; 2],
-    friction: Wide,
-    softness: [Wide; 3],
+    bounces: [bool; WIDTH32],
+    bodies: Bodies32,
+    normal: [Wide32; 2],
+    friction: Wide32,
+    softness: [Wide32; 3],
     /// `[ma, ia, mb, ib]`: inverse masses (1/kg) and inertias (1/(kg m^2)).
-    masses: [Wide; 4],
+    masses: [Wide32; 4],
     /// Two points: `ContactConstraint::pair` (1/kg); idle lanes hold `[1, 1, 0]`.
-    pair: [Wide; 3],
+    pair: [Wide32; 3],
     /// Two points: 1 where `ContactConstraint::block` holds, else 0; idle lanes hold 1.
-    block: Wide,
+    block: Wide32,
     points: [BatchPoint; N],
 }
 
@@ -123,26 +123,26 @@ pub(crate) struct ContactRows {
 }
 
 impl<const N: usize> ContactBatch<N> {
-    /// The batch of constraints `members` (slots, 1 to [`WIDTH`] of them).
+    /// The batch of constraints `members` (slots, 1 to [`WIDTH32`] of them).
     fn new(constraints: &[ContactConstraint], members: &[u32], fixed: &[bool]) -> ContactBatch<N> {
         let c = |k: usize| &constraints[members[k] as usize];
-        let mut bodies = [[0; 2]; WIDTH];
+        let mut bodies = [[0; 2]; WIDTH32];
         for (k, b) in bodies.iter_mut().enumerate().take(members.len()) {
             *b = [c(k).body_a, c(k).body_b];
         }
-        let zero = Wide::ZERO;
+        let zero = Wide32::ZERO;
         let mut batch = ContactBatch {
             len: members.len(),
             constraints: std::array::from_fn(|k| members.get(k).copied().unwrap_or(u32::MAX)),
-            contacts: [0; WIDTH],
-            bounces: [false; WIDTH],
-            bodies: BatchBodies::new(&bodies[..members.len()], fixed),
+            contacts: [0; WIDTH32],
+            bounces: [false; WIDTH32],
+            bodies: Bodies32::new(&bodies[..members.len()], fixed),
             normal: [zero; 2],
             friction: zero,
             softness: [zero; 3],
             masses: [zero; 4],
-            pair: [Wide::ONE, Wide::ONE, zero],
-            block: Wide::ONE,
+            pair: [Wide32::ONE, Wide32::ONE, zero],
+            block: Wide32::ONE,
             points: [BatchPoint::default(); N],
         };
         for k in 0..members.len() {
@@ -154,7 +154,7 @@ impl<const N: usize> ContactBatch<N> {
     /// Fills lane `k` from constraint `c`, prepared this step: for a new batch, and for a batch
     /// kept from the last step (the bodies stay).
     fn set_lane(&mut self, k: usize, c: &ContactConstraint) {
-        let set = |lane: &mut Wide, v: f64| lane.as_mut_array()[k] = v;
+        let set = |lane: &mut Wide32, v: f32| lane.as_mut_array()[k] = v;
         for (p, q) in self.points.iter_mut().zip(&c.points) {
             set(&mut p.anchor_a[0], q.anchor_a.x);
             set(&mut p.anchor_a[1], q.anchor_a.y);
@@ -170,10 +170,9 @@ impl<const N: usize> ContactBatch<N> {
         set(&mut self.normal[0], c.normal.x);
         set(&mut self.normal[1], c.normal.y);
         set(&mut self.friction, c.friction);
-        let [bias_rate, mass_scale, impulse_scale] = &mut self.softness;
-        set(bias_rate, c.softness.bias_rate);
-        set(mass_scale, c.softness.mass_scale);
-        set(impulse_scale, c.softness.impulse_scale);
+        for (lane, v) in self.softness.iter_mut().zip(c.softness) {
+            set(lane, v);
+        }
         let masses = [c.inv_mass_a, c.inv_i_a, c.inv_mass_b, c.inv_i_b];
         for (lane, m) in self.masses.iter_mut().zip(masses) {
             set(lane, m);
@@ -194,12 +193,12 @@ impl<const N: usize> ContactBatch<N> {
         if self.bounces[k] {
             return None;
         }
-        let lane = |v: Wide| v.to_array()[k];
+        let lane = |v: Wide32| v.to_array()[k];
         let mut points = [ConstraintPoint::default(); 2];
         for (cp, p) in points.iter_mut().zip(&self.points) {
             *cp = ConstraintPoint {
-                anchor_a: DVec2::new(lane(p.anchor_a[0]), lane(p.anchor_a[1])),
-                anchor_b: DVec2::new(lane(p.anchor_b[0]), lane(p.anchor_b[1])),
+                anchor_a: Vec2::new(lane(p.anchor_a[0]), lane(p.anchor_a[1])),
+                anchor_b: Vec2::new(lane(p.anchor_b[0]), lane(p.anchor_b[1])),
                 base_separation: lane(p.base_separation),
                 normal_impulse: lane(p.normal_impulse),
                 tangent_impulse: lane(p.tangent_impulse),
@@ -210,20 +209,15 @@ impl<const N: usize> ContactBatch<N> {
             };
         }
         let ([body_a, body_b], moves) = self.bodies.lane(k);
-        let [bias_rate, mass_scale, impulse_scale] = self.softness.map(lane);
         let [inv_mass_a, inv_i_a, inv_mass_b, inv_i_b] = self.masses.map(lane);
         Some(ContactConstraint {
             contact: self.contacts[k],
             body_a,
             body_b,
-            normal: DVec2::new(lane(self.normal[0]), lane(self.normal[1])),
+            normal: Vec2::new(lane(self.normal[0]), lane(self.normal[1])),
             friction: lane(self.friction),
             restitution: 0.0,
-            softness: Softness {
-                bias_rate,
-                mass_scale,
-                impulse_scale,
-            },
+            softness: self.softness.map(lane),
             inv_mass_a,
             inv_i_a,
             inv_mass_b,
@@ -258,8 +252,8 @@ impl<const N: usize> ContactBatch<N> {
             } else {
                 let m = &mut contacts[self.contacts[k] as usize].manifold;
                 for (mp, pp) in m.points.iter_mut().zip(&self.points) {
-                    mp.normal_impulse = pp.normal_impulse.to_array()[k];
-                    mp.tangent_impulse = pp.tangent_impulse.to_array()[k];
+                    mp.normal_impulse = f64::from(pp.normal_impulse.to_array()[k]);
+                    mp.tangent_impulse = f64::from(pp.tangent_impulse.to_array()[k]);
                 }
                 stored[slot] = true;
             }
@@ -268,35 +262,35 @@ impl<const N: usize> ContactBatch<N> {
 
     /// [`ContactConstraint::warm_start`] in each lane.
     fn warm_start(&self, states: &mut [BodyState]) {
-        let (mut v, dpx) = self.bodies.velocities(states);
+        let mut v = self.bodies.gather32(states).v;
         let masses = self.masses;
         let [nx, ny] = self.normal;
         let (tx, ty) = (ny, -nx);
         for cp in &self.points {
             let px = cp.normal_impulse * nx + cp.tangent_impulse * tx;
             let py = cp.normal_impulse * ny + cp.tangent_impulse * ty;
-            apply_impulse(&mut v, masses, cp.anchor_a, cp.anchor_b, [px, py]);
+            apply_impulse32(&mut v, masses, cp.anchor_a, cp.anchor_b, [px, py]);
         }
-        self.bodies.store(states, v, dpx);
+        self.bodies.store32(states, v);
     }
 
     /// [`ContactConstraint::solve`] in each lane, with bias (`USE_BIAS`) or in the relax pass.
     fn solve<const USE_BIAS: bool>(&mut self, states: &mut [BodyState], ctx: &StepContext) {
-        let g = self.bodies.gather(states);
+        let g = self.bodies.gather32(states);
         let [dpx, dpy] = g.dp;
         let ([qac, qas], [qbc, qbs]) = (g.qa, g.qb);
-        let mut v = [g.va[0], g.va[1], g.wa, g.vb[0], g.vb[1], g.wb];
+        let mut v = g.v;
         let masses = self.masses;
         let [nx, ny] = self.normal;
         let (tx, ty) = (ny, -nx);
-        let zero = Wide::ZERO;
-        let one = Wide::ONE;
-        let inv_h = Wide::splat(ctx.inv_h);
+        let zero = Wide32::ZERO;
+        let one = Wide32::ONE;
+        let inv_h = Wide32::splat(ctx.inv_h as f32);
         let [bias_rate, soft_mass, soft_impulse] = self.softness;
-        let min_bias = Wide::splat(-ctx.max_push_speed);
+        let min_bias = Wide32::splat(-(ctx.max_push_speed as f32));
         // A point's normal row at velocities `v`: whether it is speculative, its separation (m)
         // and its normal velocity (m/s).
-        let row = |cp: &BatchPoint, v: &[Wide; 6]| {
+        let row = |cp: &BatchPoint, v: &[Wide32; 6]| {
             let [rax, ray] = cp.anchor_a;
             let [rbx, rby] = cp.anchor_b;
             // d = dp + (dq_b r_b - dq_a r_a), s = d . n + base
@@ -356,8 +350,8 @@ impl<const N: usize> ContactBatch<N> {
             cp.normal_impulse = new;
             cp.max_normal_impulse = cp.max_normal_impulse.fast_max(impulse);
             let p = [impulse * nx, impulse * ny];
-            self.bodies.where_nonzero(impulse, &mut v, |v| {
-                apply_impulse(v, masses, cp.anchor_a, cp.anchor_b, p);
+            self.bodies.where_nonzero32(impulse, &mut v, |v| {
+                apply_impulse32(v, masses, cp.anchor_a, cp.anchor_b, p);
             });
         }
         for cp in &mut self.points {
@@ -369,13 +363,13 @@ impl<const N: usize> ContactBatch<N> {
             let vt = dvx * tx + dvy * ty;
             let impulse = -cp.tangent_mass * vt;
             let max = self.friction * cp.normal_impulse;
-            let new = clamp(cp.tangent_impulse + impulse, -max, max);
+            let new = clamp32(cp.tangent_impulse + impulse, -max, max);
             let impulse = new - cp.tangent_impulse;
             cp.tangent_impulse = new;
             let p = [impulse * tx, impulse * ty];
-            apply_impulse(&mut v, masses, cp.anchor_a, cp.anchor_b, p);
+            apply_impulse32(&mut v, masses, cp.anchor_a, cp.anchor_b, p);
         }
-        self.bodies.store(states, v, g.dpx);
+        self.bodies.store32(states, v);
     }
 }
 
@@ -526,7 +520,7 @@ impl ContactRows {
         };
         for members in levels.each() {
             // The constraints waiting for a full batch, by point count.
-            let mut waiting = [Members::default(); 2];
+            let mut waiting = [Members::<WIDTH32>::default(); 2];
             for &i in members {
                 let n = constraints[i as usize].count - 1;
                 if let Some(full) = waiting[n].add(i) {

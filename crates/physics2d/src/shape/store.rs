@@ -11,11 +11,11 @@ use crate::math::cross;
 use crate::world::World;
 
 /// A shape's bookkeeping. `repr(C)` and aligned to a cache line, in this order: what the
-/// collide stage reads of every shape every step (liveness, body, boxes, then the placed
-/// core) comes first, so that a capsule's or a circle's part of it is the record's first two
-/// cache lines (a box reaches into the third); the user's geometry and settings come last. (In
-/// the compiler's own order the boxes ended up 900 bytes from the liveness flag: three cache
-/// misses per shape.)
+/// collide stage reads of every shape every step comes first: what each contact reads of its
+/// shapes (body, box, reach) in the first cache line, then the core the boxes are refreshed
+/// from; the user's geometry and settings come last. (In the compiler's own order the boxes
+/// ended up 900 bytes from the liveness flag: three cache misses per shape; with the box
+/// across the first line's end and the reach after the cores, two per contact's shape.)
 #[derive(Clone, Debug)]
 #[repr(C, align(64))]
 pub(crate) struct ShapeRecord {
@@ -23,16 +23,16 @@ pub(crate) struct ShapeRecord {
     /// Whether `world` is up to date with the body's transform.
     pub placed: bool,
     pub body: u32,
+    /// World bounding box, grown by the speculative distance (m).
+    pub aabb: Aabb,
+    /// How far the shape reaches from its body's origin (m), for manifold reuse.
+    pub reach: f64,
     /// The broad phase's box (m): `aabb` grown by `constants::AABB_MARGIN`, and ahead along the
     /// shape's motion (`constants::AABB_PREDICTION`), when it was last refreshed (equal to
     /// `aabb` for static shapes); it contains `aabb`.
     pub fat_aabb: Aabb,
-    /// World bounding box, grown by the speculative distance (m).
-    pub aabb: Aabb,
     /// The collision form, in the body frame.
     pub core: Core,
-    /// How far the shape reaches from its body's origin (m), for manifold reuse.
-    pub reach: f64,
     /// `core` placed by the body's transform, for the manifolds: static shapes when made or
     /// moved, the others by the collide stage when a manifold first needs it (`placed`).
     pub world: Core,
