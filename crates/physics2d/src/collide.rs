@@ -11,7 +11,7 @@ use crate::collision::broad_phase::BroadPhase;
 use crate::collision::manifold::collide_into;
 use crate::collision::reuse::PairCache;
 use crate::collision::toi::place_into;
-use crate::contact::Contact;
+use crate::contact::{Contact, ContactPair};
 use crate::joint::{JointRecord, joined_without_collision};
 use crate::shape::store::{ShapeRecord, mixed_friction};
 use crate::step::StepContext;
@@ -44,6 +44,7 @@ fn should_collide(
 /// The world's contact slots and their order, lent to the pair update.
 struct ContactSlots<'a> {
     contacts: &'a mut Vec<Contact>,
+    pairs: &'a mut Vec<ContactPair>,
     order: &'a mut Vec<u32>,
     free: &'a mut Vec<u32>,
     scratch: &'a mut Vec<u32>,
@@ -62,6 +63,7 @@ impl World {
             joints,
             broad_phase,
             contacts,
+            contact_pairs,
             contact_order,
             free_contacts,
             order_scratch,
@@ -101,6 +103,7 @@ impl World {
                 broad_phase,
                 ContactSlots {
                     contacts,
+                    pairs: contact_pairs,
                     order: contact_order,
                     free: free_contacts,
                     scratch: order_scratch,
@@ -114,17 +117,25 @@ impl World {
         #[cfg(test)]
         let reused = &mut solver.reused_manifolds;
         for &i in contact_order.iter() {
-            let c = &mut contacts[i as usize];
-            let (a, b) = (c.shape_a as usize, c.shape_b as usize);
+            let pair = &mut contact_pairs[i as usize];
+            let [a, b] = pair.shapes.map(|s| s as usize);
             if !shapes[a].aabb.overlaps(&shapes[b].aabb) {
                 // Farther apart than twice the speculative distance: no manifold points. (Most
-                // such contacts had none last step either: nothing to clear.)
-                if c.manifold.count != 0 {
-                    c.manifold = Manifold::default();
+                // such contacts were apart last step too: nothing to clear, and their records
+                // stay untouched.)
+                if !pair.apart {
+                    let c = &mut contacts[i as usize];
+                    if c.manifold.count != 0 {
+                        c.manifold = Manifold::default();
+                    }
+                    c.cache.forget();
+                    pair.apart = true;
                 }
-                c.cache.forget();
+                debug_assert_eq!(contacts[i as usize].manifold.count, 0, "apart, yet points");
                 continue;
             }
+            pair.apart = false;
+            let c = &mut contacts[i as usize];
             let (xa, xb) = (
                 bodies[c.body_a as usize].transform(),
                 bodies[c.body_b as usize].transform(),
@@ -203,6 +214,7 @@ impl World {
         // neighbours), and then the order stays as it is.
         let ContactSlots {
             contacts,
+            pairs,
             order,
             free,
             scratch,
@@ -217,26 +229,32 @@ impl World {
                 *changed = true;
             }
         }
-        let add = |key: u64, contacts: &mut Vec<Contact>, free: &mut Vec<u32>| {
+        let add = |key: u64,
+                   contacts: &mut Vec<Contact>,
+                   pairs: &mut Vec<ContactPair>,
+                   free: &mut Vec<u32>| {
             let contact = Self::new_contact(shapes, key);
+            let pair = ContactPair::of(&contact);
             match free.pop() {
                 Some(slot) => {
                     contacts[slot as usize] = contact;
+                    pairs[slot as usize] = pair;
                     slot
                 }
                 None => {
                     contacts.push(contact);
+                    pairs.push(pair);
                     (contacts.len() - 1) as u32
                 }
             }
         };
         let mut new = pair_buffer.iter().copied().peekable();
         for (i, &slot) in order.iter().enumerate() {
-            let c = &contacts[slot as usize];
-            let (key, shape_a, shape_b) = (c.key, c.shape_a, c.shape_b);
+            let pair = &pairs[slot as usize];
+            let (key, [shape_a, shape_b]) = (pair.key(), pair.shapes);
             while let Some(k) = new.next_if(|&k| k < key) {
                 change_at(i, &mut changed, scratch, order);
-                scratch.push(add(k, contacts, free));
+                scratch.push(add(k, contacts, pairs, free));
             }
             let keep = new.next_if_eq(&key).is_some()
                 || !(broad_phase.moved(shape_a) || broad_phase.moved(shape_b));
@@ -249,7 +267,7 @@ impl World {
         }
         for k in new {
             change_at(order.len(), &mut changed, scratch, order);
-            scratch.push(add(k, contacts, free));
+            scratch.push(add(k, contacts, pairs, free));
         }
         if changed {
             std::mem::swap(order, scratch);
@@ -261,7 +279,6 @@ impl World {
         let (a, b) = ((key >> 32) as u32, key as u32);
         let (sa, sb) = (&shapes[a as usize], &shapes[b as usize]);
         Contact {
-            key,
             shape_a: a,
             shape_b: b,
             body_a: sa.body,
@@ -305,7 +322,7 @@ mod tests {
             let now: Vec<(u64, u32)> = w
                 .contact_order
                 .iter()
-                .map(|&slot| (w.contacts[slot as usize].key, slot))
+                .map(|&slot| (w.contact_pairs[slot as usize].key(), slot))
                 .collect();
             assert!(
                 now.windows(2).all(|p| p[0].0 < p[1].0),

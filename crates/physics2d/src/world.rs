@@ -6,7 +6,7 @@ use crate::body::{Body, BodyType};
 use crate::collision::Aabb;
 use crate::collision::broad_phase::BroadPhase;
 use crate::collision::toi::{Sweep, time_of_impact};
-use crate::contact::Contact;
+use crate::contact::{Contact, ContactPair};
 use crate::error::{PhysicsError, check_finite};
 use crate::joint::JointRecord;
 use crate::math::Rot;
@@ -117,6 +117,8 @@ pub struct World {
     /// Contact records in slots; a slot a contact left is reused by a later one, so the pair
     /// update moves slot numbers, not records.
     pub(crate) contacts: Vec<Contact>,
+    /// Each slot's shapes and whether its boxes were apart (`ContactPair`), read first.
+    pub(crate) contact_pairs: Vec<ContactPair>,
     /// The live contacts' slots, sorted by pair key: the order every pass over the contacts
     /// takes.
     pub(crate) contact_order: Vec<u32>,
@@ -167,6 +169,7 @@ impl World {
             free_joints: Vec::new(),
             broad_phase: BroadPhase::default(),
             contacts: Vec::new(),
+            contact_pairs: Vec::new(),
             contact_order: Vec::new(),
             free_contacts: Vec::new(),
             order_scratch: Vec::new(),

@@ -15,8 +15,8 @@ use crate::world::World;
 /// A pair of shapes whose boxes overlap, with the manifold of the last collide stage.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Contact {
-    /// `shape_a << 32 | shape_b`: contacts are kept sorted by it.
-    pub key: u64,
+    /// The shapes, `shape_a < shape_b`: contacts are kept sorted by `shape_a << 32 | shape_b`
+    /// (`ContactPair::key`).
     pub shape_a: u32,
     pub shape_b: u32,
     pub body_a: u32,
@@ -27,6 +27,34 @@ pub(crate) struct Contact {
     pub manifold: Manifold,
     /// The manifold's geometry for reuse while the bodies hardly move relative to each other.
     pub cache: PairCache,
+}
+
+/// What the collide stage reads of every contact every step, in a compact array beside the
+/// records (`World::contact_pairs`, the same slots): a pile of 20 ragdolls keeps 3600 contacts,
+/// of which 600 have overlapping boxes, and reading the records of the others missed the cache
+/// for each.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ContactPair {
+    /// `[shape_a, shape_b]`, as in the record.
+    pub shapes: [u32; 2],
+    /// Whether the shapes' boxes were apart at the last collide stage: the record's manifold is
+    /// then empty and its reuse cache forgotten, with nothing to clear.
+    pub apart: bool,
+}
+
+impl ContactPair {
+    /// The pair of contact `c`, as made (its manifold empty, its cache unset).
+    pub(crate) fn of(c: &Contact) -> ContactPair {
+        ContactPair {
+            shapes: [c.shape_a, c.shape_b],
+            apart: true,
+        }
+    }
+
+    /// The record's `key`.
+    pub(crate) fn key(&self) -> u64 {
+        (u64::from(self.shapes[0]) << 32) | u64::from(self.shapes[1])
+    }
 }
 
 /// One point of a contact report.
