@@ -92,6 +92,7 @@ impl Gauge {
         let mut world = World::new(WorldDef {
             gravity: DVec2::ZERO,
             contact_reuse_distance: 0.0,
+            moving_contact_reuse_distance: 0.0,
             ..WorldDef::default()
         })
         .expect("world");

@@ -123,7 +123,7 @@ fn the_arch_stands_once_its_joints_have_closed() {
 }
 
 /// Box2D's Card House is built as its sample builds it: 15 pairs of cards at +-25 degrees and
-/// 10 flat cards, 2 mm thick. (It does not hold yet at the default step: BENCHMARKS.md.)
+/// 10 flat cards, 2 mm thick.
 #[test]
 fn the_card_house_is_built_as_box2d_builds_it() {
     let mut scene = samples::Scene::default();
@@ -140,6 +140,29 @@ fn the_card_house_is_built_as_box2d_builds_it() {
         .iter()
         .filter(|&&i| (angle(i) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
     assert_eq!((leaning.count(), flat.count()), (30, 10));
+}
+
+/// The Card House holds at the default step, as in Box2D (BENCHMARKS.md: Box2D's cards settle
+/// 0.032 m, then stand still): the cards settle into their contacts in the first second, then
+/// none moves 1 mm in 9 s. It holds because kept manifolds between moving bodies keep their
+/// normal and anchors for up to Box2D's 0.05 m (`moving_contact_reuse_distance`); collided
+/// again at every millimetre, the top storey's pair opens and the house falls (1.8 m).
+#[test]
+fn the_card_house_holds_ten_seconds() {
+    let mut scene = samples::Scene::default();
+    let cards = scene.card_house();
+    let mut w = world();
+    let built = scene.build(&mut w).expect("card house");
+    let bodies: Vec<BodyId> = cards.iter().map(|&i| built.bodies[i]).collect();
+    let Settling {
+        settle, excursion, ..
+    } = settle_then_watch(&mut w, &bodies, 9.0);
+    eprintln!("card house: settles {settle:.4} m, then moves at most {excursion:.5} m in 9 s");
+    assert!(settle < 0.05, "a card moved {settle} m in the first second");
+    assert!(
+        excursion < 0.001,
+        "a card moved {excursion} m after the first second"
+    );
 }
 
 #[test]

@@ -113,7 +113,10 @@ impl World {
         }
 
         solver.contact_rows.begin(solver.batching());
-        let reuse_distance = def.contact_reuse_distance;
+        let (reuse_static, reuse_moving) = (
+            def.contact_reuse_distance,
+            def.moving_contact_reuse_distance,
+        );
         #[cfg(test)]
         let reused = &mut solver.reused_manifolds;
         for &i in contact_order.iter() {
@@ -144,12 +147,22 @@ impl World {
             let (reach_a, reach_b) = (shapes[a].reach, shapes[b].reach);
             let (body_a, body_b) = (&bodies[c.body_a as usize], &bodies[c.body_b as usize]);
             let centers = || [body_a.center, body_b.center];
-            if c.cache.holds(pose, reach_a, reach_b, reuse_distance) {
+            let against_static =
+                body_a.body_type == BodyType::Static || body_b.body_type == BodyType::Static;
+            // Between moving bodies a manifold without points is kept only while the shapes
+            // cannot have come within the speculative distance unseen (Box2D's tighter
+            // tolerance for pairs not touching).
+            let tolerance = if against_static {
+                reuse_static
+            } else if c.manifold.count == 0 {
+                reuse_moving.min(crate::constants::SPECULATIVE_DISTANCE)
+            } else {
+                reuse_moving
+            };
+            if c.cache.holds(pose, reach_a, reach_b, tolerance) {
                 // The bodies hardly moved relative to each other since the narrow phase last
                 // ran on them: its normal stays, its separations follow the bodies, and so do
                 // its anchors against a static body (see `collision::reuse`).
-                let against_static =
-                    body_a.body_type == BodyType::Static || body_b.body_type == BodyType::Static;
                 c.cache
                     .refresh(&mut c.manifold, xa, xb, against_static.then(centers));
                 #[cfg(test)]
@@ -298,10 +311,12 @@ mod tests {
     use crate::samples::{Scene, SceneBody, SceneShape};
     use crate::{BodyDef, BodyId, BodyType, Circle, Shape, ShapeDef, World, WorldDef};
 
-    /// A world with `scene` and manifold reuse within `distance` (m).
+    /// A world with `scene` and manifold reuse within `distance` (m), against static and
+    /// between moving bodies.
     fn world(scene: &Scene, distance: f64) -> World {
         let mut world = World::new(WorldDef {
             contact_reuse_distance: distance,
+            moving_contact_reuse_distance: distance,
             ..WorldDef::default()
         })
         .expect("world");
@@ -510,6 +525,15 @@ mod tests {
             };
             let err = World::new(def).expect_err("bad distance");
             assert!(err.to_string().contains("contact reuse distance"), "{err}");
+            let def = WorldDef {
+                moving_contact_reuse_distance: distance,
+                ..WorldDef::default()
+            };
+            let err = World::new(def).expect_err("bad distance");
+            assert!(
+                err.to_string().contains("moving contact reuse distance"),
+                "{err}"
+            );
         }
     }
 }

@@ -14,7 +14,8 @@ use crate::shape::store::ShapeRecord;
 use crate::solver::Solver;
 
 /// Everything needed to create a world. `Default` gives Box2D v3's constants but for the
-/// contact stiffness (60 Hz where Box2D has 30) and `contact_reuse_distance`.
+/// contact stiffness (60 Hz where Box2D has 30) and `contact_reuse_distance` (against static
+/// bodies; between moving ones Box2D's).
 ///
 /// Stiffness, sub-steps and the time step combine in one way, for contacts and joints alike:
 /// a step of `dt` runs `substeps` sub-steps of `h = dt / substeps`, and a row's stiffness is
@@ -51,14 +52,19 @@ pub struct WorldDef {
     pub enable_warm_starting: bool,
     /// Sweep fast dynamic bodies against static shapes so they cannot tunnel.
     pub enable_continuous: bool,
-    /// Manifold reuse (m, >= 0): a contact's manifold is kept, its separations following the
-    /// bodies, until some point of one shape has moved by this much relative to the other
-    /// since the narrow phase last ran on the pair (see `collision::reuse`; Jolt's body pair
-    /// cache). Between two moving bodies the kept manifold keeps its normal and the points
-    /// the solver pushes at, as Box2D v3.2's recycled contacts do (its distance: 0.05 m).
-    /// 0 runs the narrow phase on every pair every step. The default, 0.001 m, is a fifth of
-    /// the linear slop.
+    /// Manifold reuse against a static body (m, >= 0): a contact's manifold is kept, its
+    /// separations following the bodies, until some point of one shape has moved by this much
+    /// relative to the other since the narrow phase last ran on the pair (see
+    /// `collision::reuse`; Jolt's body pair cache). 0 runs the narrow phase on every such pair
+    /// every step. The default, 0.001 m, is a fifth of the linear slop: a foot rolling on the
+    /// ground is collided again long before a corner could come through it.
     pub contact_reuse_distance: f64,
+    /// Manifold reuse between two moving bodies (m, >= 0): as `contact_reuse_distance`, and the
+    /// kept manifold keeps its normal and the points the solver pushes at, as Box2D v3.2's
+    /// recycled contacts do; a manifold without points is kept for at most the speculative
+    /// distance (0.02 m). The default is Box2D's, 0.05 m: Box2D's card house stands with it
+    /// and falls at 0.001 m (BENCHMARKS.md).
+    pub moving_contact_reuse_distance: f64,
 }
 
 impl WorldDef {
@@ -95,6 +101,7 @@ impl Default for WorldDef {
             enable_warm_starting: true,
             enable_continuous: true,
             contact_reuse_distance: 0.2 * crate::constants::LINEAR_SLOP,
+            moving_contact_reuse_distance: 10.0 * crate::constants::LINEAR_SLOP,
         }
     }
 }
@@ -156,6 +163,10 @@ impl World {
             ("restitution threshold", def.restitution_threshold),
             ("max linear speed", def.max_linear_speed),
             ("contact reuse distance", def.contact_reuse_distance),
+            (
+                "moving contact reuse distance",
+                def.moving_contact_reuse_distance,
+            ),
         ] {
             crate::error::check_non_negative(what, v)?;
         }

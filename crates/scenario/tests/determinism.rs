@@ -11,7 +11,7 @@ use std::path::Path;
 
 use scenario::{RunOptions, Scenario, run};
 
-const GOLDEN_REPORT_HASH: u64 = 0x2e98_e4bf_0ed4_05a9;
+const GOLDEN_REPORT_HASH: u64 = 0x0604_fcf6_31ae_75cb;
 
 /// human16 walking onto seeded rough ground, pushed and hit by a ball (no gait switch: some
 /// switch moments still make it fall, which is not what this test is about):

@@ -7,7 +7,9 @@
 //! (one on each shape, along the normal) are carried along with their bodies and the
 //! separation is measured between them at the current poses. The narrow phase runs again once
 //! some point of one shape has moved, relative to the other shape, by as much as the world's
-//! `contact_reuse_distance` (1 mm by default, a fifth of the linear slop) since it last ran.
+//! `contact_reuse_distance` against a static body (1 mm by default, a fifth of the linear
+//! slop) or `moving_contact_reuse_distance` between moving bodies (Box2D's 0.05 m; 0.02 m,
+//! the speculative distance, for a manifold without points) since it last ran.
 //!
 //! Between two moving bodies the kept manifold also keeps its normal and its anchors (where
 //! the solver pushes, relative to each body's centre of mass, in world axes), as Box2D's
@@ -20,9 +22,11 @@
 //! manifold's would (a foot rolling on the ground pushes where it touches).
 //!
 //! What this can miss, within that distance: a corner that came within the speculative
-//! distance (0.02 m) since (it is still at least 0.019 m away), a point that slid along a face
-//! by up to the distance (the separation of the pair is still exact on a flat face), or a normal
-//! that turned with the other body by at most `distance / reach`. Bodies at rest on each other
+//! distance (0.02 m) since (against a static body it is still at least 0.019 m away; between
+//! moving bodies touching elsewhere it may overlap by up to 0.03 m, as in Box2D), a point that
+//! slid along a face by up to the distance (the separation of the pair is still exact on a flat
+//! face), or a normal that turned with the other body by at most `distance / reach`. Box2D's
+//! Card House stands with its 0.05 m between the cards and falls collided every millimetre. Bodies at rest on each other
 //! (a lying ragdoll, a settled stack, a stance foot) keep their manifolds step after step;
 //! moving ones are collided as before.
 
