@@ -169,7 +169,7 @@ impl<const W: usize> BatchBodies<W> {
     }
 }
 
-impl BatchBodies {
+impl<const W: usize> BatchBodies<W> {
     /// Runs `apply` (a row's velocity update) on `v` in the lanes where the row's `impulse` is
     /// not zero, leaving the other lanes' velocities as they are, as the scalar rows'
     /// `if impulse != 0.0` does. No lane (of those with a constraint) non-zero (a joint limit
@@ -177,28 +177,30 @@ impl BatchBodies {
     /// predicts and runs past; all non-zero applies directly; a mix applies to a copy and
     /// selects. (Friction rows apply always: skipping their zero impulses too gained 1 % on one
     /// ragdoll and cost the pyramid 4 %.) An idle lane's impulse is zero, and it is never
-    /// stored, so what `apply` does to it does not matter.
+    /// stored, so what `apply` does to it does not matter. `T`: the batch's lanes, `W` of them.
     #[inline(always)]
-    pub(crate) fn where_nonzero<const N: usize>(
+    pub(crate) fn where_nonzero<T: Real, const N: usize>(
         &self,
-        impulse: Wide,
-        v: &mut [Wide; N],
-        apply: impl FnOnce(&mut [Wide; N]),
+        impulse: T,
+        v: &mut [T; N],
+        apply: impl FnOnce(&mut [T; N]),
     ) {
-        let acts = impulse.simd_ne(Wide::ZERO);
-        match acts.to_bitmask() | self.idle {
-            Self::ALL_LANES => apply(v),
+        let acts = impulse.non_zero();
+        match T::bits(acts) | self.idle {
+            bits if bits == Self::ALL_LANES => apply(v),
             bits if bits == self.idle => {}
             _ => {
                 let mut moved = *v;
                 apply(&mut moved);
                 for (v, moved) in v.iter_mut().zip(moved) {
-                    *v = acts.select(moved, *v);
+                    *v = T::pick(acts, moved, *v);
                 }
             }
         }
     }
+}
 
+impl BatchBodies {
     /// The lanes' bodies' states, A then B.
     #[inline(always)]
     fn states<'a>(
@@ -338,24 +340,24 @@ pub(crate) fn clamp(x: Wide, min: Wide, max: Wide) -> Wide {
 /// Applies the impulse `p` (N s, world axes) at anchors `ra` and `rb` (m) to the velocities
 /// `v = [va.x, va.y, wa, vb.x, vb.y, wb]`, with inverse masses and inertias
 /// `[ma, ia, mb, ib]`: A gets `-p`, B gets `+p` (the scalar rows' `va -= ma * p`,
-/// `wa -= ia * cross(ra, p)`, ...).
+/// `wa -= ia * cross(ra, p)`, ...). For f64 and f32 lanes alike.
 #[inline(always)]
-pub(crate) fn apply_impulse(
-    v: &mut [Wide; 6],
-    [ma, ia, mb, ib]: [Wide; 4],
-    [rax, ray]: [Wide; 2],
-    [rbx, rby]: [Wide; 2],
-    [px, py]: [Wide; 2],
+pub(crate) fn apply_impulse<T: Real>(
+    v: &mut [T; 6],
+    [ma, ia, mb, ib]: [T; 4],
+    [rax, ray]: [T; 2],
+    [rbx, rby]: [T; 2],
+    [px, py]: [T; 2],
 ) {
-    v[0] -= ma * px;
-    v[1] -= ma * py;
-    v[2] -= ia * (rax * py - ray * px);
-    v[3] += mb * px;
-    v[4] += mb * py;
-    v[5] += ib * (rbx * py - rby * px);
+    v[0] = v[0] - ma * px;
+    v[1] = v[1] - ma * py;
+    v[2] = v[2] - ia * (rax * py - ray * px);
+    v[3] = v[3] + mb * px;
+    v[4] = v[4] + mb * py;
+    v[5] = v[5] + ib * (rbx * py - rby * px);
 }
 
-/// One f64, or the lanes: the arithmetic of a computation written once for a constraint solved
+/// One float, or the lanes: the arithmetic of a computation written once for a constraint solved
 /// alone and for a batch (`contact::constraint::pair_impulses`), so that both run the same
 /// expression tree and the results agree bit for bit.
 pub(crate) trait Real:
@@ -374,6 +376,10 @@ pub(crate) trait Real:
     const ONE: Self;
     /// `self >= 0`.
     fn at_least_zero(self) -> Self::Mask;
+    /// `self != 0`.
+    fn non_zero(self) -> Self::Mask;
+    /// The lanes where `mask` holds, one bit each (lane k: bit k).
+    fn bits(mask: Self::Mask) -> u32;
     /// `self > 0 ? self : 0`: the order `maxpd` tests in, and the scalar `if`'s.
     fn max_zero(self) -> Self;
     /// `yes` where `mask` holds, else `no`.
@@ -382,54 +388,89 @@ pub(crate) trait Real:
     fn all(mask: Self::Mask) -> bool;
 }
 
-impl Real for f64 {
-    type Mask = bool;
-    const ZERO: f64 = 0.0;
-    const ONE: f64 = 1.0;
+/// `impl Real` for a scalar float type: one constraint solved alone.
+macro_rules! real_scalar {
+    ($t:ty) => {
+        impl $crate::lanes::Real for $t {
+            type Mask = bool;
+            const ZERO: $t = 0.0;
+            const ONE: $t = 1.0;
 
-    #[inline(always)]
-    fn at_least_zero(self) -> bool {
-        self >= 0.0
-    }
+            #[inline(always)]
+            fn at_least_zero(self) -> bool {
+                self >= 0.0
+            }
 
-    #[inline(always)]
-    fn max_zero(self) -> f64 {
-        if self > 0.0 { self } else { 0.0 }
-    }
+            #[inline(always)]
+            fn non_zero(self) -> bool {
+                self != 0.0
+            }
 
-    #[inline(always)]
-    fn pick(mask: bool, yes: f64, no: f64) -> f64 {
-        if mask { yes } else { no }
-    }
+            #[inline(always)]
+            fn bits(mask: bool) -> u32 {
+                u32::from(mask)
+            }
 
-    #[inline(always)]
-    fn all(mask: bool) -> bool {
-        mask
-    }
+            #[inline(always)]
+            fn max_zero(self) -> $t {
+                if self > 0.0 { self } else { 0.0 }
+            }
+
+            #[inline(always)]
+            fn pick(mask: bool, yes: $t, no: $t) -> $t {
+                if mask { yes } else { no }
+            }
+
+            #[inline(always)]
+            fn all(mask: bool) -> bool {
+                mask
+            }
+        }
+    };
 }
 
-impl Real for Wide {
-    type Mask = Wide;
-    const ZERO: Wide = Wide::ZERO;
-    const ONE: Wide = Wide::ONE;
+/// `impl Real` for a lane type of `width` lanes (masks are lanes of all ones or zeros).
+macro_rules! real_lanes {
+    ($t:ty, $width:expr) => {
+        impl $crate::lanes::Real for $t {
+            type Mask = $t;
+            const ZERO: $t = <$t>::ZERO;
+            const ONE: $t = <$t>::ONE;
 
-    #[inline(always)]
-    fn at_least_zero(self) -> Wide {
-        self.simd_ge(Wide::ZERO)
-    }
+            #[inline(always)]
+            fn at_least_zero(self) -> $t {
+                self.simd_ge(<$t>::ZERO)
+            }
 
-    #[inline(always)]
-    fn max_zero(self) -> Wide {
-        self.fast_max(Wide::ZERO)
-    }
+            #[inline(always)]
+            fn non_zero(self) -> $t {
+                self.simd_ne(<$t>::ZERO)
+            }
 
-    #[inline(always)]
-    fn pick(mask: Wide, yes: Wide, no: Wide) -> Wide {
-        mask.select(yes, no)
-    }
+            #[inline(always)]
+            fn bits(mask: $t) -> u32 {
+                mask.to_bitmask()
+            }
 
-    #[inline(always)]
-    fn all(mask: Wide) -> bool {
-        mask.to_bitmask() == BatchBodies::<WIDTH>::ALL_LANES
-    }
+            #[inline(always)]
+            fn max_zero(self) -> $t {
+                self.fast_max(<$t>::ZERO)
+            }
+
+            #[inline(always)]
+            fn pick(mask: $t, yes: $t, no: $t) -> $t {
+                mask.select(yes, no)
+            }
+
+            #[inline(always)]
+            fn all(mask: $t) -> bool {
+                Self::bits(mask) == $crate::lanes::BatchBodies::<{ $width }>::ALL_LANES
+            }
+        }
+    };
 }
+
+pub(crate) use {real_lanes, real_scalar};
+
+real_scalar!(f64);
+real_lanes!(Wide, WIDTH);

@@ -10,7 +10,7 @@
 
 use glam::DVec2;
 
-use crate::lanes::{BatchBodies, Real};
+use crate::lanes::BatchBodies;
 use crate::step::BodyState;
 
 /// The lanes: [`WIDTH32`] f32 in one register.
@@ -138,28 +138,6 @@ impl BatchBodies<WIDTH32> {
             }
         }
     }
-
-    /// [`BatchBodies::where_nonzero`] for f32 lanes.
-    #[inline(always)]
-    pub(crate) fn where_nonzero32<const N: usize>(
-        &self,
-        impulse: Wide32,
-        v: &mut [Wide32; N],
-        apply: impl FnOnce(&mut [Wide32; N]),
-    ) {
-        let acts = impulse.simd_ne(Wide32::ZERO);
-        match acts.to_bitmask() | self.idle {
-            Self::ALL_LANES => apply(v),
-            bits if bits == self.idle => {}
-            _ => {
-                let mut moved = *v;
-                apply(&mut moved);
-                for (v, moved) in v.iter_mut().zip(moved) {
-                    *v = acts.select(moved, *v);
-                }
-            }
-        }
-    }
 }
 
 /// `f32::clamp` in each lane (as `lanes::clamp`).
@@ -168,72 +146,5 @@ pub(crate) fn clamp32(x: Wide32, min: Wide32, max: Wide32) -> Wide32 {
     max.fast_min(min.fast_max(x))
 }
 
-/// `lanes::apply_impulse` for f32 lanes: the impulse `p` (N s) at anchors `ra` and `rb` (m)
-/// on the velocities `[va.x, va.y, wa, vb.x, vb.y, wb]` with `[ma, ia, mb, ib]`.
-#[inline(always)]
-pub(crate) fn apply_impulse32(
-    v: &mut [Wide32; 6],
-    [ma, ia, mb, ib]: [Wide32; 4],
-    [rax, ray]: [Wide32; 2],
-    [rbx, rby]: [Wide32; 2],
-    [px, py]: [Wide32; 2],
-) {
-    v[0] -= ma * px;
-    v[1] -= ma * py;
-    v[2] -= ia * (rax * py - ray * px);
-    v[3] += mb * px;
-    v[4] += mb * py;
-    v[5] += ib * (rbx * py - rby * px);
-}
-
-impl Real for f32 {
-    type Mask = bool;
-    const ZERO: f32 = 0.0;
-    const ONE: f32 = 1.0;
-
-    #[inline(always)]
-    fn at_least_zero(self) -> bool {
-        self >= 0.0
-    }
-
-    #[inline(always)]
-    fn max_zero(self) -> f32 {
-        if self > 0.0 { self } else { 0.0 }
-    }
-
-    #[inline(always)]
-    fn pick(mask: bool, yes: f32, no: f32) -> f32 {
-        if mask { yes } else { no }
-    }
-
-    #[inline(always)]
-    fn all(mask: bool) -> bool {
-        mask
-    }
-}
-
-impl Real for Wide32 {
-    type Mask = Wide32;
-    const ZERO: Wide32 = Wide32::ZERO;
-    const ONE: Wide32 = Wide32::ONE;
-
-    #[inline(always)]
-    fn at_least_zero(self) -> Wide32 {
-        self.simd_ge(Wide32::ZERO)
-    }
-
-    #[inline(always)]
-    fn max_zero(self) -> Wide32 {
-        self.fast_max(Wide32::ZERO)
-    }
-
-    #[inline(always)]
-    fn pick(mask: Wide32, yes: Wide32, no: Wide32) -> Wide32 {
-        mask.select(yes, no)
-    }
-
-    #[inline(always)]
-    fn all(mask: Wide32) -> bool {
-        mask.to_bitmask() == Bodies32::ALL_LANES
-    }
-}
+crate::lanes::real_scalar!(f32);
+crate::lanes::real_lanes!(Wide32, WIDTH32);

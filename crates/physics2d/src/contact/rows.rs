@@ -16,8 +16,8 @@ use glam::Vec2;
 use super::Contact;
 use super::constraint::{ConstraintPoint, ContactBody, ContactConstraint, pair_impulses};
 use crate::body::Body;
-use crate::lanes::{LaneSlot, Members};
-use crate::lanes32::{Bodies32, WIDTH32, Wide32, apply_impulse32, clamp32};
+use crate::lanes::{LaneSlot, Members, apply_impulse};
+use crate::lanes32::{Bodies32, WIDTH32, Wide32, clamp32};
 use crate::levels::Levels;
 use crate::step::{BodyState, StepContext};
 
@@ -269,7 +269,7 @@ impl<const N: usize> ContactBatch<N> {
         for cp in &self.points {
             let px = cp.normal_impulse * nx + cp.tangent_impulse * tx;
             let py = cp.normal_impulse * ny + cp.tangent_impulse * ty;
-            apply_impulse32(&mut v, masses, cp.anchor_a, cp.anchor_b, [px, py]);
+            apply_impulse(&mut v, masses, cp.anchor_a, cp.anchor_b, [px, py]);
         }
         self.bodies.store32(states, v);
     }
@@ -350,8 +350,8 @@ impl<const N: usize> ContactBatch<N> {
             cp.normal_impulse = new;
             cp.max_normal_impulse = cp.max_normal_impulse.fast_max(impulse);
             let p = [impulse * nx, impulse * ny];
-            self.bodies.where_nonzero32(impulse, &mut v, |v| {
-                apply_impulse32(v, masses, cp.anchor_a, cp.anchor_b, p);
+            self.bodies.where_nonzero(impulse, &mut v, |v| {
+                apply_impulse(v, masses, cp.anchor_a, cp.anchor_b, p);
             });
         }
         for cp in &mut self.points {
@@ -367,7 +367,7 @@ impl<const N: usize> ContactBatch<N> {
             let impulse = new - cp.tangent_impulse;
             cp.tangent_impulse = new;
             let p = [impulse * tx, impulse * ty];
-            apply_impulse32(&mut v, masses, cp.anchor_a, cp.anchor_b, p);
+            apply_impulse(&mut v, masses, cp.anchor_a, cp.anchor_b, p);
         }
         self.bodies.store32(states, v);
     }
