@@ -51,7 +51,7 @@ impl ContactPair {
         }
     }
 
-    /// The record's `key`.
+    /// The contact's key, `shape_a << 32 | shape_b`: contacts are kept sorted by it.
     pub(crate) fn key(&self) -> u64 {
         (u64::from(self.shapes[0]) << 32) | u64::from(self.shapes[1])
     }
