@@ -29,13 +29,13 @@
 //! generic [`pair_impulses`]): a change to the other arithmetic here must be made there too
 //! (`solver::tests::batched_lanes_equal_the_sequential_solve_bit_for_bit` fails until it is).
 
-use glam::Vec2;
+use glam::{DVec2, Vec2};
 
 use super::Contact;
 use crate::body::{Body, BodyType};
 use crate::lanes::Real;
 use crate::lanes32::{set_velocity, state_f32};
-use crate::math::{cross, right_perp};
+use crate::math::{cross, cross_sv, right_perp};
 use crate::step::{BodyState, StepContext, state_pair};
 
 /// `a x b` in f32: `a.x b.y - a.y b.x`, the lanes' tree.
@@ -109,8 +109,10 @@ pub(crate) struct ContactConstraint {
 /// What prepare needs of a body: velocities and inverse mass.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ContactBody {
-    pub v: glam::DVec2,
+    /// Velocity (m/s) and angular velocity (rad/s).
+    pub v: DVec2,
     pub w: f64,
+    /// Inverse mass (1/kg) and inertia (1/(kg m^2)).
     pub inv_mass: f64,
     pub inv_inertia: f64,
     pub is_static: bool,
@@ -162,8 +164,8 @@ impl ContactConstraint {
             let rtb = cross(rb, tangent);
             let k_tangent =
                 a.inv_mass + b.inv_mass + a.inv_inertia * rta * rta + b.inv_inertia * rtb * rtb;
-            let vra = a.v + crate::math::cross_sv(a.w, ra);
-            let vrb = b.v + crate::math::cross_sv(b.w, rb);
+            let vra = a.v + cross_sv(a.w, ra);
+            let vrb = b.v + cross_sv(b.w, rb);
             let warm = if ctx.warm_starting { 1.0 } else { 0.0 };
             *cp = ConstraintPoint {
                 anchor_a: ra.as_vec2(),
