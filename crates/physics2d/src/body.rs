@@ -412,7 +412,7 @@ impl World {
             self.broad_phase
                 .set_static(s, body_type == BodyType::Static);
         }
-        self.drop_contacts(|c| c.body_a as usize == index || c.body_b as usize == index);
+        self.drop_contacts(|_, c| c.body_a as usize == index || c.body_b as usize == index);
         self.update_mass(index);
         self.refresh_static_aabbs(index);
         Ok(())

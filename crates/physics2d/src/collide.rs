@@ -247,7 +247,7 @@ impl World {
                    pairs: &mut Vec<ContactPair>,
                    free: &mut Vec<u32>| {
             let contact = Self::new_contact(shapes, key);
-            let pair = ContactPair::of(&contact);
+            let pair = ContactPair::new(key);
             match free.pop() {
                 Some(slot) => {
                     contacts[slot as usize] = contact;
@@ -292,8 +292,6 @@ impl World {
         let (a, b) = ((key >> 32) as u32, key as u32);
         let (sa, sb) = (&shapes[a as usize], &shapes[b as usize]);
         Contact {
-            shape_a: a,
-            shape_b: b,
             body_a: sa.body,
             body_b: sb.body,
             friction: mixed_friction(shapes, a, b),

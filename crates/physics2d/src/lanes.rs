@@ -134,7 +134,7 @@ pub(crate) struct BatchBodies<const W: usize = WIDTH> {
     /// Whether each lane's A and B move (are not fixed): only those are written back.
     pub(crate) moves: [[bool; W]; 2],
     /// The lanes without a constraint, one bit each (lane k: bit k).
-    pub(crate) idle: u32,
+    idle: u32,
     /// Whether every lane has a constraint and both its bodies move (the common case, written
     /// back without a test per body).
     pub(crate) all_move: bool,
@@ -167,9 +167,7 @@ impl<const W: usize> BatchBodies<W> {
     pub(crate) fn lane(&self, k: usize) -> ([u32; 2], [bool; 2]) {
         ([self.a[k], self.b[k]], [self.moves[0][k], self.moves[1][k]])
     }
-}
 
-impl<const W: usize> BatchBodies<W> {
     /// Runs `apply` (a row's velocity update) on `v` in the lanes where the row's `impulse` is
     /// not zero, leaving the other lanes' velocities as they are, as the scalar rows'
     /// `if impulse != 0.0` does. No lane (of those with a constraint) non-zero (a joint limit

@@ -12,13 +12,11 @@ use crate::collision::reuse::PairCache;
 use crate::id::{BodyId, ShapeId};
 use crate::world::World;
 
-/// A pair of shapes whose boxes overlap, with the manifold of the last collide stage.
+/// A pair of shapes whose boxes overlap, with the manifold of the last collide stage. Its
+/// shapes are its slot's `ContactPair`'s.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Contact {
-    /// The shapes, `shape_a < shape_b`: contacts are kept sorted by `shape_a << 32 | shape_b`
-    /// (`ContactPair::key`).
-    pub shape_a: u32,
-    pub shape_b: u32,
+    /// The shapes' bodies.
     pub body_a: u32,
     pub body_b: u32,
     /// Mixed friction (geometric mean) and restitution (maximum).
@@ -29,13 +27,13 @@ pub(crate) struct Contact {
     pub cache: PairCache,
 }
 
-/// What the collide stage reads of every contact every step, in a compact array beside the
-/// records (`World::contact_pairs`, the same slots): a pile of 20 ragdolls keeps 3600 contacts,
-/// of which 600 have overlapping boxes, and reading the records of the others missed the cache
-/// for each.
+/// A contact's shapes, and what the collide stage reads of every contact every step, in a
+/// compact array beside the records (`World::contact_pairs`, the same slots): a pile of 20
+/// ragdolls keeps 3600 contacts, of which 600 have overlapping boxes, and reading the records
+/// of the others missed the cache for each.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct ContactPair {
-    /// `[shape_a, shape_b]`, as in the record.
+    /// `[shape_a, shape_b]`, `shape_a < shape_b`.
     pub shapes: [u32; 2],
     /// Whether the shapes' boxes were apart at the last collide stage: the record's manifold is
     /// then empty and its reuse cache forgotten, with nothing to clear.
@@ -43,10 +41,10 @@ pub(crate) struct ContactPair {
 }
 
 impl ContactPair {
-    /// The pair of contact `c`, as made (its manifold empty, its cache unset).
-    pub(crate) fn of(c: &Contact) -> ContactPair {
+    /// The pair of a new contact of `key` (its manifold empty, its cache unset).
+    pub(crate) fn new(key: u64) -> ContactPair {
         ContactPair {
-            shapes: [c.shape_a, c.shape_b],
+            shapes: [(key >> 32) as u32, key as u32],
             apart: true,
         }
     }
@@ -105,23 +103,25 @@ impl ContactInfo {
 }
 
 impl World {
-    /// The live contacts, in key order.
-    pub(crate) fn live_contacts(&self) -> impl Iterator<Item = &Contact> + '_ {
-        self.contact_order
-            .iter()
-            .map(|&slot| &self.contacts[slot as usize])
+    /// The live contacts with their pairs, in key order.
+    pub(crate) fn live_contacts(&self) -> impl Iterator<Item = (&ContactPair, &Contact)> + '_ {
+        self.contact_order.iter().map(|&slot| {
+            let slot = slot as usize;
+            (&self.contact_pairs[slot], &self.contacts[slot])
+        })
     }
 
     /// Drops the contacts `drop` picks (their slots are freed; the others keep their order).
-    pub(crate) fn drop_contacts(&mut self, drop: impl Fn(&Contact) -> bool) {
+    pub(crate) fn drop_contacts(&mut self, drop: impl Fn(&ContactPair, &Contact) -> bool) {
         let World {
             contacts,
+            contact_pairs,
             contact_order,
             free_contacts,
             ..
         } = self;
         contact_order.retain(|&slot| {
-            let gone = drop(&contacts[slot as usize]);
+            let gone = drop(&contact_pairs[slot as usize], &contacts[slot as usize]);
             if gone {
                 free_contacts.push(slot);
             }
@@ -133,13 +133,13 @@ impl World {
     /// step, in a deterministic order.
     pub fn contacts(&self) -> impl Iterator<Item = ContactInfo> + '_ {
         self.live_contacts()
-            .filter(|c| {
+            .filter(|(_, c)| {
                 c.manifold
                     .points()
                     .iter()
                     .any(|p| p.separation <= crate::constants::LINEAR_SLOP)
             })
-            .map(|c| self.contact_info(c))
+            .map(|(pair, c)| self.contact_info(pair, c))
     }
 
     /// Touching contacts of one body.
@@ -148,7 +148,7 @@ impl World {
             .filter(move |c| c.body_a == body || c.body_b == body)
     }
 
-    fn contact_info(&self, c: &Contact) -> ContactInfo {
+    fn contact_info(&self, pair: &ContactPair, c: &Contact) -> ContactInfo {
         let mut points = [ContactPoint::default(); 2];
         for (out, p) in points.iter_mut().zip(c.manifold.points()) {
             *out = ContactPoint {
@@ -163,8 +163,8 @@ impl World {
             generation: self.bodies[i as usize].generation,
         };
         ContactInfo {
-            shape_a: self.shape_id(c.shape_a),
-            shape_b: self.shape_id(c.shape_b),
+            shape_a: self.shape_id(pair.shapes[0]),
+            shape_b: self.shape_id(pair.shapes[1]),
             body_a: body_id(c.body_a),
             body_b: body_id(c.body_b),
             normal: c.manifold.normal,
@@ -177,7 +177,7 @@ impl World {
     #[must_use]
     pub fn max_penetration(&self) -> f64 {
         self.live_contacts()
-            .flat_map(|c| c.manifold.points().iter().map(|p| -p.separation))
+            .flat_map(|(_, c)| c.manifold.points().iter().map(|p| -p.separation))
             .fold(0.0, f64::max)
     }
 }

@@ -170,7 +170,7 @@ impl World {
 
     pub(crate) fn remove_shape_internal(&mut self, index: u32) {
         self.broad_phase.remove(index);
-        self.drop_contacts(|c| c.shape_a == index || c.shape_b == index);
+        self.drop_contacts(|pair, _| pair.shapes.contains(&index));
         let s = &mut self.shapes[index as usize];
         s.alive = false;
         self.free_shapes.push(index);
@@ -222,13 +222,14 @@ impl World {
         let World {
             shapes,
             contacts,
+            contact_pairs,
             contact_order,
             ..
         } = self;
         for &slot in contact_order.iter() {
-            let c = &mut contacts[slot as usize];
-            if c.shape_a as usize == i || c.shape_b as usize == i {
-                c.friction = mixed_friction(shapes, c.shape_a, c.shape_b);
+            let [a, b] = contact_pairs[slot as usize].shapes;
+            if a as usize == i || b as usize == i {
+                contacts[slot as usize].friction = mixed_friction(shapes, a, b);
             }
         }
         Ok(())
