@@ -26,9 +26,9 @@
 //! moving bodies touching elsewhere it may overlap by up to 0.03 m, as in Box2D), a point that
 //! slid along a face by up to the distance (the separation of the pair is still exact on a flat
 //! face), or a normal that turned with the other body by at most `distance / reach`. Box2D's
-//! Card House stands with its 0.05 m between the cards and falls collided every millimetre. Bodies at rest on each other
-//! (a lying ragdoll, a settled stack, a stance foot) keep their manifolds step after step;
-//! moving ones are collided as before.
+//! Card House stands with its 0.05 m between the cards and falls collided every millimetre.
+//! Bodies at rest on each other (a lying ragdoll, a settled stack, a stance foot) keep their
+//! manifolds step after step; moving ones are collided as before.
 
 use glam::DVec2;
 
