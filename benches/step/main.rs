@@ -229,8 +229,53 @@ fn movement(
     (from_start, after_settling)
 }
 
+/// The deepest overlap (m) the gauge finds while `engine` runs its scene for `seconds` at
+/// `stepping`.
+fn deepest_overlap(
+    engine: &mut impl Engine,
+    scene: &Scene,
+    stepping: Stepping,
+    seconds: f64,
+) -> f64 {
+    let mut gauge = Gauge::new(scene);
+    let mut deepest: f64 = 0.0;
+    for _ in 0..(seconds / stepping.dt).round() as usize {
+        engine.step();
+        deepest = deepest.max(gauge.penetration(&engine.poses()));
+    }
+    deepest
+}
+
+/// Box2D's mass-ratio samples and a 1000:1 box on a box at the default step, 60 Hz x 4, in
+/// each engine: the deepest overlap.
+fn mass_ratio_scenes(stepping: Stepping) {
+    let mut heavy = Scene::default();
+    heavy.heavy_on_light(1000.0);
+    let mut hmr1 = Scene::default();
+    hmr1.high_mass_ratio_1();
+    let mut hmr2 = Scene::default();
+    hmr2.high_mass_ratio_2();
+    println!("mass ratios at 60 Hz x 4, deepest overlap (physics2d | rapier2d | Box2D):");
+    for (name, scene, seconds) in [
+        ("1000:1 box on box", heavy, 10.0),
+        ("high_mass_ratio_1", hmr1, 10.0),
+        ("high_mass_ratio_2", hmr2, 6.0),
+    ] {
+        let ours = deepest_overlap(&mut Ours::new(&scene, stepping), &scene, stepping, seconds);
+        let rapier = deepest_overlap(
+            &mut Rapier::new(&scene, stepping),
+            &scene,
+            stepping,
+            seconds,
+        );
+        let box2d = deepest_overlap(&mut Box2d::new(&scene, stepping), &scene, stepping, seconds);
+        println!("  {name:<18} {seconds:2} s: {ours:7.4} m | {rapier:7.4} m | {box2d:7.4} m");
+    }
+}
+
 /// Box2D's stacking samples (`samples::Scene::vertical_stack`, `card_house`, `arch`) at the
-/// default step, 60 Hz x 4, in each engine: how far their bodies move.
+/// default step, 60 Hz x 4, in each engine: how far their bodies move; then the mass-ratio
+/// scenes.
 fn hard_scenes() {
     let mut stack = Scene::default();
     stack.box_ground(0.0, 20.0, 0.6);
@@ -267,6 +312,7 @@ fn hard_scenes() {
             cell(box2d)
         );
     }
+    mass_ratio_scenes(stepping);
 }
 
 /// human16 walking with its default gait in servo mode on flat ground, `substeps` per `dt`.

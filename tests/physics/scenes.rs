@@ -241,6 +241,92 @@ fn heavy_box_does_not_crush_small_ones() {
     assert!(worst < 0.05, "penetration {worst} m");
 }
 
+/// A 1000 kg box resting on a 1 kg box, 10 s at the default step: the heavy box sinks less
+/// than 5 cm into the light one, which stays on the ground and in place (Box2D's and, without
+/// shock propagation, ours sink right through it: 0.92 m).
+#[test]
+fn a_1000_kg_box_rests_on_a_1_kg_box() {
+    let mut scene = samples::Scene::default();
+    let (light, heavy) = scene.heavy_on_light(1000.0);
+    let mut w = world();
+    let built = scene.build(&mut w).expect("scene");
+    let (light, heavy) = (built.bodies[light], built.bodies[heavy]);
+    let (mut sink, mut pressed): (f64, f64) = (0.0, 0.0);
+    run(&mut w, DT, 10.0, |w| {
+        let (l, h) = (
+            w.body_position(light).expect("p"),
+            w.body_position(heavy).expect("p"),
+        );
+        sink = sink.max(1.0 - (h.y - l.y));
+        pressed = pressed.max(0.5 - l.y);
+    });
+    let moved = (w.body_position(light).expect("p") - DVec2::new(0.0, 0.5)).length();
+    eprintln!(
+        "1000:1: the heavy box sank {sink:.4} m into the light one, the light one {pressed:.4} m into the ground and moved {moved:.4} m"
+    );
+    assert!(
+        sink < 0.05,
+        "the heavy box sank {sink} m into the light one"
+    );
+    assert!(
+        pressed < 0.01,
+        "the light box was pressed {pressed} m into the ground"
+    );
+    assert!(moved < 0.01, "the light box moved {moved} m");
+}
+
+/// Box2D's High Mass Ratio 2: a 400 kg box dropped 15 m onto two 1 kg boxes overlaps them by
+/// less than 10 cm on impact (Box2D 0.79 m, ours without shock propagation 0.94 m), and rests on
+/// them 1 m above the ground.
+#[test]
+fn high_mass_ratio_2_lands_on_its_small_boxes() {
+    let mut scene = samples::Scene::default();
+    let (small, big) = scene.high_mass_ratio_2();
+    let mut w = world();
+    let built = scene.build(&mut w).expect("scene");
+    let mut worst: f64 = 0.0;
+    run(&mut w, DT, 6.0, |w| worst = worst.max(w.max_penetration()));
+    let bottom = w.body_position(built.bodies[big]).expect("p").y - 10.0;
+    let tops = small.map(|i| w.body_position(built.bodies[i]).expect("p").y + 0.5);
+    eprintln!(
+        "high mass ratio 2: deepest overlap {worst:.4} m, big box bottom at {bottom:.4} m, small tops {tops:?}"
+    );
+    assert!(worst < 0.1, "overlapped {worst} m");
+    for top in tops {
+        assert!(
+            (top - 1.0).abs() < 0.01,
+            "a small box was pressed down to {top} m"
+        );
+        assert!(
+            (bottom - top).abs() < 0.01,
+            "the big box rests at {bottom} m on a top at {top} m"
+        );
+    }
+}
+
+/// Held out (the shock pass was made on the two scenes above): Box2D's High Mass Ratio 1,
+/// three pyramids capped by boxes 100, 200 and 300 times as heavy dropped 2 m: no overlap
+/// reaches 10 cm (0.155 m without shock propagation) and the heavy boxes end where they landed,
+/// on top (within 5 cm of 19 m; 18.8-18.9 m without).
+#[test]
+fn pyramids_capped_by_heavy_boxes_hold_them() {
+    let mut scene = samples::Scene::default();
+    let heavy = scene.high_mass_ratio_1();
+    let mut w = world();
+    let built = scene.build(&mut w).expect("scene");
+    let mut worst: f64 = 0.0;
+    run(&mut w, DT, 10.0, |w| worst = worst.max(w.max_penetration()));
+    let heights = heavy.map(|i| w.body_position(built.bodies[i]).expect("p").y);
+    eprintln!("high mass ratio 1: deepest overlap {worst:.4} m, heavy boxes at {heights:?} m");
+    assert!(worst < 0.1, "overlapped {worst} m");
+    for y in heights {
+        assert!(
+            (y - 19.0).abs() < 0.05,
+            "a heavy box ended at {y} m, not on its pyramid"
+        );
+    }
+}
+
 #[test]
 fn overlapped_pyramid_recovers_without_exploding() {
     let mut w = world();

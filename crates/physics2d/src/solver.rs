@@ -6,6 +6,7 @@ use glam::DVec2;
 
 use crate::body::BodyType;
 use crate::contact::rows::ContactRows;
+use crate::contact::shock::ShockRows;
 use crate::joint::JointRows;
 use crate::softness::Softness;
 use crate::step::{BodyState, StepContext};
@@ -73,6 +74,7 @@ pub(crate) struct Solver {
     pub states: Vec<BodyState>,
     motions: Vec<Integration>,
     pub(crate) contact_rows: ContactRows,
+    pub(crate) shock: ShockRows,
     fixed: Vec<bool>,
     pub(crate) joint_rows: JointRows,
     /// Off: every constraint alone, in sequence (joints in colour order, contacts in contact
@@ -197,11 +199,18 @@ impl World {
                 .schedule(joints, bodies, &solver.fixed, &ctx);
         }
         solver.contact_rows.schedule(&solver.fixed);
+        let rows = &solver.contact_rows;
+        solver
+            .shock
+            .prepare(rows.might_shock(), rows.keys(), bodies, |i| {
+                rows.constraint(i)
+            });
 
         let Solver {
             states,
             motions,
             contact_rows,
+            shock,
             joint_rows,
             fixed,
             ..
@@ -220,6 +229,7 @@ impl World {
             // Solve with bias.
             joint_rows.solve(joints, states, &ctx, true);
             contact_rows.solve(states, &ctx, true);
+            shock.solve(states, &ctx);
             // Integrate positions (of the bodies that move: `fixed`, a byte a body, is a
             // sixth of the integration constants to read).
             for (s, &fixed) in states.iter_mut().zip(fixed.iter()) {

@@ -4,6 +4,7 @@
 
 pub(crate) mod constraint;
 pub(crate) mod rows;
+pub(crate) mod shock;
 
 use glam::DVec2;
 

@@ -15,6 +15,7 @@ use glam::Vec2;
 
 use super::Contact;
 use super::constraint::{ConstraintPoint, ContactBody, ContactConstraint, pair_impulses};
+use super::shock::might_shock;
 use crate::body::Body;
 use crate::lanes::{LaneSlot, Members, apply_impulse};
 use crate::lanes32::{Bodies32, WIDTH32, Wide32, clamp32};
@@ -113,6 +114,9 @@ pub(crate) struct ContactRows {
     /// By constraint: whether its batch stored its impulses in its contact
     /// ([`ContactRows::finish`]).
     stored: Vec<bool>,
+    /// Whether a constraint of this step joins two dynamic bodies of very different masses
+    /// (`shock::might_shock`).
+    might_shock: bool,
     /// How many steps reused the plan (for the test that checks the reuse).
     #[cfg(test)]
     pub(crate) reused: usize,
@@ -377,6 +381,7 @@ impl ContactRows {
     /// Starts a step's constraints: batched (by level) when `batching`, else in order.
     pub(crate) fn begin(&mut self, batching: bool) {
         self.keys.clear();
+        self.might_shock = false;
         self.batching = batching;
         self.on_plan = batching && !self.plan.keys.is_empty();
     }
@@ -399,6 +404,7 @@ impl ContactRows {
         let n = self.keys.len();
         let key = [c.body_a, c.body_b, c.count as u32];
         self.keys.push(key);
+        self.might_shock |= might_shock(c.inv_mass_a, c.inv_mass_b);
         if self.on_plan && self.plan.keys.get(n) == Some(&key) {
             if let Some((p, k)) = self.plan.lanes[n].get() {
                 if c.count == 1 {
@@ -534,6 +540,39 @@ impl ContactRows {
                 }
             }
         }
+    }
+
+    /// Whether a constraint of this step joins dynamic bodies whose masses differ by
+    /// `shock::MASS_RATIO` or more.
+    pub(crate) fn might_shock(&self) -> bool {
+        self.might_shock
+    }
+
+    /// This step's constraints' keys: `[body_a, body_b, point count]`.
+    pub(crate) fn keys(&self) -> &[ContactKey] {
+        &self.keys
+    }
+
+    /// A copy of this step's constraint `i` as prepared (after [`ContactRows::schedule`]):
+    /// from its lane if it lives only there, else from the constraint array.
+    pub(crate) fn constraint(&self, i: usize) -> ContactConstraint {
+        // On the plan, `plan.lanes` covers every constraint; off it, the array holds them all.
+        let lane = if self.on_plan {
+            self.plan.lanes[i].get()
+        } else {
+            None
+        };
+        if let Some((p, k)) = lane {
+            let lane_only = if self.keys[i][2] == 1 {
+                self.ones[p].lane_only(k)
+            } else {
+                self.twos[p].lane_only(k)
+            };
+            if let Some(c) = lane_only {
+                return c;
+            }
+        }
+        self.constraints[i]
     }
 
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {

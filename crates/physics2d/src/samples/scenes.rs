@@ -216,6 +216,51 @@ impl Scene {
         out
     }
 
+    /// A box `ratio` times as heavy as the 1 kg box it rests on (both unit boxes, friction
+    /// 0.6), on the static box ground of [`Scene::box_ground`]. Returns (light, heavy).
+    pub fn heavy_on_light(&mut self, ratio: f64) -> (usize, usize) {
+        self.box_ground(0.0, 20.0, 0.6);
+        let light = self.dynamic_box(DVec2::new(0.0, 0.5), 0.5, 1.0, 0.6);
+        let heavy = self.dynamic_box(DVec2::new(0.0, 1.5), 0.5, ratio, 0.6);
+        (light, heavy)
+    }
+
+    /// Box2D's High Mass Ratio 2 (its `sample_robustness.cpp`): a 20 m box (400 kg) dropped
+    /// from 15 m onto two unit boxes (1 kg) 18 m apart, density 1 and friction 0.6 throughout,
+    /// on the static box ground of [`Scene::box_ground`]. Returns ([small, small], big).
+    pub fn high_mass_ratio_2(&mut self) -> ([usize; 2], usize) {
+        self.box_ground(0.0, 50.0, 0.6);
+        let left = self.dynamic_box(DVec2::new(-9.0, 0.5), 0.5, 1.0, 0.6);
+        let right = self.dynamic_box(DVec2::new(9.0, 0.5), 0.5, 1.0, 0.6);
+        let big = self.dynamic_box(DVec2::new(0.0, 26.0), 10.0, 1.0, 0.6);
+        ([left, right], big)
+    }
+
+    /// Box2D's High Mass Ratio 1: three pyramids of base 10 (2 m boxes, density 1, friction
+    /// 0.6) side by side, each with its top box 100, 200 and 300 times as dense and 2 m above
+    /// its place, on the static box ground of [`Scene::box_ground`]. Returns the heavy boxes.
+    pub fn high_mass_ratio_1(&mut self) -> [usize; 3] {
+        self.box_ground(0.0, 50.0, 0.6);
+        std::array::from_fn(|j| {
+            let left = -20.0 + 22.0 * j as f64;
+            let mut heavy = 0;
+            for row in 0..10 {
+                let n = 10 - row;
+                for i in 0..n {
+                    let x = left + 2.0 * (i as f64 - 0.5 * n as f64);
+                    let y = 1.0 + 2.0 * row as f64;
+                    if n == 1 {
+                        let density = 100.0 * (j as f64 + 1.0);
+                        heavy = self.dynamic_box(DVec2::new(x, y + 2.0), 1.0, density, 0.6);
+                    } else {
+                        self.dynamic_box(DVec2::new(x, y), 1.0, 1.0, 0.6);
+                    }
+                }
+            }
+            heavy
+        })
+    }
+
     /// See [`super::ball_and_chain`]. Returns (link indices, joint indices, ball index).
     pub fn ball_and_chain(
         &mut self,

@@ -1,0 +1,322 @@
+//! Shock propagation for heavy bodies resting on light ones (Guendelman, Bridson and Fedkiw
+//! 2003, as a velocity pass of the soft step).
+//!
+//! Sequential impulses pass a load down a stack only as fast as the lighter body lets them: a
+//! 1000 kg box on a 1 kg box meets a contact row whose effective mass is the light box's, so one
+//! iteration stops a thousandth of its fall, and the soft contact (stiffness `m_eff w^2`) holds
+//! it like a spring made for 1 kg. It sinks through (in Box2D as well). So after each sub-step's
+//! solve, before the positions move, the contacts under such a body are solved once more from
+//! the ground up, each with the body nearer the ground (by contacts) taken as immovable: every
+//! body then rests on what is under it as if that were static. The rows of this pass are
+//! copies of the step's constraints with the lower body's inverse mass and inertia zero
+//! (effective masses, and so the soft stiffness, become the upper body's); their impulses are
+//! the pass's own, from zero each time: they correct velocities and are never warm-started, so
+//! the ordinary rows keep their two-way physics (the light box is still pushed, and feels the
+//! load the ordinary rows give it).
+//!
+//! Which contacts: a contact between dynamic bodies whose upper body (farther from the ground
+//! by contacts) is at least [`MASS_RATIO`] times as heavy as the lower, and below each such
+//! contact every contact that carries its lower body down to the ground (static and kinematic
+//! bodies are the ground). A step without such a contact does nothing here and its results are
+//! those of the ordinary rows alone, bit for bit.
+
+use super::constraint::ContactConstraint;
+use crate::body::Body;
+use crate::step::{BodyState, StepContext};
+
+/// How many times heavier (kg/kg) the upper body of a contact between dynamic bodies must be
+/// than the lower for the contacts under it to be shock-propagated. Sequential impulses settle
+/// stacks of mass ratios up to about ten on their own.
+pub(crate) const MASS_RATIO: f32 = 10.0;
+
+/// Whether a constraint between bodies of inverse masses `inv_mass_a`, `inv_mass_b` (1/kg)
+/// might be shock-propagated (once it is known which body is the upper one).
+#[inline(always)]
+pub(crate) fn might_shock(inv_mass_a: f32, inv_mass_b: f32) -> bool {
+    inv_mass_a > 0.0
+        && inv_mass_b > 0.0
+        && (inv_mass_a >= MASS_RATIO * inv_mass_b || inv_mass_b >= MASS_RATIO * inv_mass_a)
+}
+
+/// The shock rows of a step, from the ground up; scratch reused every step.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ShockRows {
+    /// One-way copies of the constraints, by the depth of their upper body.
+    rows: Vec<ContactConstraint>,
+    /// By body: its depth, the fewest contacts down to the ground (`u32::MAX`: none).
+    depth: Vec<u32>,
+    /// By body: whether its supporting contacts are in the pass.
+    carried: Vec<bool>,
+    /// Adjacency of the contact graph: by body, its edges `(other body, constraint)` in
+    /// `edges[first[b]..first[b + 1]]`.
+    first: Vec<u32>,
+    edges: Vec<(u32, u32)>,
+    queue: Vec<u32>,
+    /// `(depth of the upper body, constraint, upper body is B)` of the rows in the pass.
+    chosen: Vec<(u32, u32, bool)>,
+}
+
+impl ShockRows {
+    /// Finds the step's shock rows among its contact constraints between `bodies`: `keys`
+    /// are their `[body_a, body_b, point count]`, `constraint(i)` a copy of constraint `i`,
+    /// and `might` whether any of them [`might_shock`] (if none, there are no rows).
+    pub(crate) fn prepare(
+        &mut self,
+        might: bool,
+        keys: &[[u32; 3]],
+        bodies: &[Body],
+        constraint: impl Fn(usize) -> ContactConstraint,
+    ) {
+        self.rows.clear();
+        if !might {
+            return;
+        }
+        self.depths(keys, bodies);
+        let ShockRows {
+            depth,
+            carried,
+            first,
+            edges,
+            queue,
+            chosen,
+            ..
+        } = self;
+        // The heavy-on-light contacts, and their lower bodies to carry down.
+        carried.clear();
+        carried.resize(bodies.len(), false);
+        chosen.clear();
+        queue.clear();
+        for (i, &[a, b, _]) in keys.iter().enumerate() {
+            let (da, db) = (depth[a as usize], depth[b as usize]);
+            if da == db || da == u32::MAX || db == u32::MAX || da == 0 || db == 0 {
+                continue;
+            }
+            let (upper, lower) = if da > db { (a, b) } else { (b, a) };
+            let (mu, ml) = (
+                bodies[upper as usize].inv_mass,
+                bodies[lower as usize].inv_mass,
+            );
+            if ml < f64::from(MASS_RATIO) * mu {
+                continue;
+            }
+            chosen.push((depth[upper as usize], i as u32, upper == b));
+            if !carried[lower as usize] {
+                carried[lower as usize] = true;
+                queue.push(lower);
+            }
+        }
+        if chosen.is_empty() {
+            return;
+        }
+        // Every contact from a carried body down to a body nearer the ground.
+        while let Some(x) = queue.pop() {
+            let dx = depth[x as usize];
+            let span = first[x as usize] as usize..first[x as usize + 1] as usize;
+            for &(y, i) in &edges[span] {
+                let dy = depth[y as usize];
+                if dy >= dx {
+                    continue;
+                }
+                chosen.push((dx, i, keys[i as usize][0] == y));
+                if dy > 0 && !carried[y as usize] {
+                    carried[y as usize] = true;
+                    queue.push(y);
+                }
+            }
+        }
+        chosen.sort_unstable();
+        chosen.dedup();
+        self.rows.extend(
+            chosen
+                .iter()
+                .map(|&(_, i, upper_is_b)| one_way(constraint(i as usize), upper_is_b)),
+        );
+    }
+
+    /// Each body's depth (the fewest contacts of `keys` down to a static or kinematic body),
+    /// breadth first; and the contact graph's adjacency.
+    fn depths(&mut self, keys: &[[u32; 3]], bodies: &[Body]) {
+        let n = bodies.len();
+        self.first.clear();
+        self.first.resize(n + 1, 0);
+        for &[a, b, _] in keys {
+            self.first[a as usize + 1] += 1;
+            self.first[b as usize + 1] += 1;
+        }
+        for i in 0..n {
+            self.first[i + 1] += self.first[i];
+        }
+        self.edges.clear();
+        self.edges.resize(self.first[n] as usize, (0, 0));
+        let mut fill = self.first.clone();
+        for (i, &[a, b, _]) in keys.iter().enumerate() {
+            self.edges[fill[a as usize] as usize] = (b, i as u32);
+            fill[a as usize] += 1;
+            self.edges[fill[b as usize] as usize] = (a, i as u32);
+            fill[b as usize] += 1;
+        }
+        self.depth.clear();
+        self.depth.resize(n, u32::MAX);
+        self.queue.clear();
+        for &[a, b, _] in keys {
+            for x in [a, b] {
+                let body = &bodies[x as usize];
+                if !(body.alive && body.is_dynamic()) && self.depth[x as usize] != 0 {
+                    self.depth[x as usize] = 0;
+                    self.queue.push(x);
+                }
+            }
+        }
+        let mut head = 0;
+        while head < self.queue.len() {
+            let x = self.queue[head] as usize;
+            head += 1;
+            let span = self.first[x] as usize..self.first[x + 1] as usize;
+            for k in span {
+                let y = self.edges[k].0 as usize;
+                if self.depth[y] == u32::MAX {
+                    self.depth[y] = self.depth[x] + 1;
+                    self.queue.push(y as u32);
+                }
+            }
+        }
+    }
+
+    /// The shock pass after a sub-step's solve: the rows from the ground up, soft and biased
+    /// as the solve's, with impulses from zero. (After the relax pass too, and each depth's rows
+    /// four times over, High Mass Ratio 2 overlapped 4.2 cm instead of 6.0 at four times the
+    /// cost; the positions are integrated after the solve, so that is where it counts.)
+    pub(crate) fn solve(&mut self, states: &mut [BodyState], ctx: &StepContext) {
+        for c in &mut self.rows {
+            for cp in &mut c.points {
+                cp.normal_impulse = 0.0;
+                cp.tangent_impulse = 0.0;
+            }
+            c.solve(states, ctx, true);
+        }
+    }
+}
+
+/// Constraint `c` with its lower body (A when `upper_is_b`, else B) immovable: its inverse
+/// mass and inertia zero, the effective masses the upper body's alone, and only the upper
+/// body's velocity written.
+fn one_way(mut c: ContactConstraint, upper_is_b: bool) -> ContactConstraint {
+    if upper_is_b {
+        c.inv_mass_a = 0.0;
+        c.inv_i_a = 0.0;
+    } else {
+        c.inv_mass_b = 0.0;
+        c.inv_i_b = 0.0;
+    }
+    c.moves = [!upper_is_b, upper_is_b];
+    c.restitution = 0.0;
+    let (m, ia, ib) = (c.inv_mass_a + c.inv_mass_b, c.inv_i_a, c.inv_i_b);
+    let normal = c.normal;
+    let tangent = glam::Vec2::new(normal.y, -normal.x);
+    let cross = |r: glam::Vec2, v: glam::Vec2| r.x * v.y - r.y * v.x;
+    let mut arms = [(0.0, 0.0); 2];
+    for (cp, arm) in c.points.iter_mut().zip(&mut arms).take(c.count) {
+        let (rna, rnb) = (cross(cp.anchor_a, normal), cross(cp.anchor_b, normal));
+        let (rta, rtb) = (cross(cp.anchor_a, tangent), cross(cp.anchor_b, tangent));
+        let k_normal = m + ia * rna * rna + ib * rnb * rnb;
+        let k_tangent = m + ia * rta * rta + ib * rtb * rtb;
+        cp.normal_mass = if k_normal > 0.0 { 1.0 / k_normal } else { 0.0 };
+        cp.tangent_mass = if k_tangent > 0.0 {
+            1.0 / k_tangent
+        } else {
+            0.0
+        };
+        *arm = (rna, rnb);
+    }
+    if c.count == 2 {
+        let [(r1a, r1b), (r2a, r2b)] = arms;
+        let k11 = m + ia * r1a * r1a + ib * r1b * r1b;
+        let k22 = m + ia * r2a * r2a + ib * r2b * r2b;
+        let k12 = m + ia * r1a * r2a + ib * r1b * r2b;
+        c.pair = [k11, k22, k12];
+        c.block = super::constraint::solvable_together([k11, k22, k12].map(f64::from));
+    }
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec2;
+
+    use crate::samples::Scene;
+    use crate::{World, WorldDef};
+
+    /// How many shock rows `scene`'s first step solves, and the world after it.
+    fn rows_after_a_step(scene: &Scene) -> (usize, World) {
+        let mut world = World::new(WorldDef::default()).expect("world");
+        scene.build(&mut world).expect("scene");
+        world.step(1.0 / 60.0).expect("step");
+        (world.solver.shock.rows.len(), world)
+    }
+
+    #[test]
+    fn a_heavy_box_on_a_light_one_is_carried_down_to_the_ground() {
+        let mut scene = Scene::default();
+        scene.heavy_on_light(1000.0);
+        // The heavy box on the light one, and the light one on the ground.
+        assert_eq!(rows_after_a_step(&scene).0, 2);
+        let mut scene = Scene::default();
+        scene.heavy_on_light(5.0);
+        assert_eq!(
+            rows_after_a_step(&scene).0,
+            0,
+            "5:1 is left to the ordinary rows"
+        );
+    }
+
+    #[test]
+    fn a_light_box_on_a_heavy_one_needs_nothing() {
+        let mut scene = Scene::default();
+        scene.box_ground(0.0, 20.0, 0.6);
+        scene.dynamic_box(DVec2::new(0.0, 0.5), 0.5, 1000.0, 0.6);
+        scene.dynamic_box(DVec2::new(0.0, 1.5), 0.5, 1.0, 0.6);
+        assert_eq!(rows_after_a_step(&scene).0, 0);
+    }
+
+    /// Bodies that touch nothing static are not carried: a 1000:1 collision in the air keeps
+    /// its two-way physics (and its momentum).
+    #[test]
+    fn bodies_off_the_ground_are_left_alone() {
+        let mut scene = Scene::default();
+        scene.dynamic_box(DVec2::new(0.0, 10.5), 0.5, 1.0, 0.6);
+        scene.dynamic_box(DVec2::new(0.0, 11.5), 0.5, 1000.0, 0.6);
+        let (rows, world) = rows_after_a_step(&scene);
+        assert_eq!(rows, 0);
+        assert!(world.solver.contact_rows.might_shock());
+    }
+
+    /// The shock rows are copies of the constraints, from their lanes when they live only
+    /// there: batched or in sequence, the same bits (a pile of boxes, some heavy, over steps
+    /// that keep and remake the plan).
+    #[test]
+    fn shock_rows_give_the_same_bits_batched_and_in_sequence() {
+        let mut scene = Scene::default();
+        scene.box_ground(0.0, 20.0, 0.6);
+        for i in 0..12 {
+            let density = if i % 3 == 2 { 200.0 } else { 1.0 };
+            let x = 0.3 * (i % 4) as f64 - 0.5;
+            scene.dynamic_box(DVec2::new(x, 0.5 + 1.1 * i as f64), 0.5, density, 0.6);
+        }
+        let hashes: Vec<u64> = [false, true]
+            .into_iter()
+            .map(|sequential| {
+                let mut world = World::new(WorldDef::default()).expect("world");
+                scene.build(&mut world).expect("scene");
+                world.solver.sequential = sequential;
+                let mut most = 0;
+                for _ in 0..240 {
+                    world.step(1.0 / 60.0).expect("step");
+                    most = most.max(world.solver.shock.rows.len());
+                }
+                assert!(most > 0, "no shock rows");
+                world.state_hash()
+            })
+            .collect();
+        assert_eq!(hashes[0], hashes[1]);
+    }
+}
