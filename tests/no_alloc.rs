@@ -44,3 +44,25 @@ fn warm_step_does_not_allocate() {
         "a warm step allocated: {stats:?}"
     );
 }
+
+/// The shock pass under a heavy box (which runs every step here) allocates nothing warm either.
+#[test]
+fn warm_step_under_a_heavy_box_does_not_allocate() {
+    let mut scene = samples::Scene::default();
+    scene.heavy_on_light(1000.0);
+    let mut w = World::new(WorldDef::default()).expect("world");
+    scene.build(&mut w).expect("scene");
+    for _ in 0..600 {
+        w.step(1.0 / 60.0).expect("step");
+    }
+    let region = Region::new(GLOBAL);
+    for _ in 0..120 {
+        w.step(1.0 / 60.0).expect("step");
+    }
+    let stats = region.change();
+    assert_eq!(
+        stats.allocations + stats.reallocations,
+        0,
+        "a warm step allocated: {stats:?}"
+    );
+}

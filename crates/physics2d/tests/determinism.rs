@@ -9,7 +9,7 @@ use glam::DVec2;
 use physics2d::samples::{self, RagdollOptions};
 use physics2d::{Circle, Shape, ShapeDef, World, WorldDef};
 
-const GOLDEN_HASH: u64 = 0x3c49_57d2_da65_e4ea;
+const GOLDEN_HASH: u64 = 0x51b4_13d9_dc8e_3a41;
 
 /// The determinism scene: ground, a pyramid, three ragdolls and ten bouncing balls.
 fn scene() -> World {
@@ -120,7 +120,7 @@ fn mixed_joints_hash() -> u64 {
     w.state_hash()
 }
 
-const GOLDEN_MIXED_HASH: u64 = 0xec16_0d76_f5a0_d4a7;
+const GOLDEN_MIXED_HASH: u64 = 0xcbbd_78b3_ba94_9280;
 
 #[test]
 fn golden_hash_of_mixed_joints_is_unchanged() {

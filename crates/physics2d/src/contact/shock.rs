@@ -17,8 +17,11 @@
 //! Which contacts: a contact between dynamic bodies whose upper body (farther from the ground
 //! by contacts) is at least [`MASS_RATIO`] times as heavy as the lower, and below each such
 //! contact every contact that carries its lower body down to the ground (static and kinematic
-//! bodies are the ground). A step without such a contact does nothing here and its results are
-//! those of the ordinary rows alone, bit for bit.
+//! bodies are the ground). Bodies held by joints are left to their joints' rows: they are
+//! neither corrected nor carried (corrected against their joints, the links of a pile of
+//! ragdolls twitched, five times faster at rest than without the pass). A step without such a
+//! contact does nothing here and its results are those of the ordinary rows alone, bit for
+//! bit.
 
 use super::constraint::ContactConstraint;
 use crate::body::Body;
@@ -51,6 +54,9 @@ pub(crate) struct ShockRows {
     /// `edges[first[b]..first[b + 1]]`.
     first: Vec<u32>,
     edges: Vec<(u32, u32)>,
+    /// Scratch: the next free edge of each body while the adjacency is filled; the search's
+    /// queue.
+    fill: Vec<u32>,
     queue: Vec<u32>,
     /// `(depth of the upper body, constraint, upper body is B)` of the rows in the pass.
     chosen: Vec<(u32, u32, bool)>,
@@ -92,6 +98,9 @@ impl ShockRows {
                 continue;
             }
             let (upper, lower) = if da > db { (a, b) } else { (b, a) };
+            if !bodies[upper as usize].joints.is_empty() {
+                continue;
+            }
             let (mu, ml) = (
                 bodies[upper as usize].inv_mass,
                 bodies[lower as usize].inv_mass,
@@ -100,7 +109,7 @@ impl ShockRows {
                 continue;
             }
             chosen.push((depth[upper as usize], i as u32, upper == b));
-            if !carried[lower as usize] {
+            if !carried[lower as usize] && bodies[lower as usize].joints.is_empty() {
                 carried[lower as usize] = true;
                 queue.push(lower);
             }
@@ -118,7 +127,7 @@ impl ShockRows {
                     continue;
                 }
                 chosen.push((dx, i, keys[i as usize][0] == y));
-                if dy > 0 && !carried[y as usize] {
+                if dy > 0 && !carried[y as usize] && bodies[y as usize].joints.is_empty() {
                     carried[y as usize] = true;
                     queue.push(y);
                 }
@@ -148,7 +157,8 @@ impl ShockRows {
         }
         self.edges.clear();
         self.edges.resize(self.first[n] as usize, (0, 0));
-        let mut fill = self.first.clone();
+        let fill = &mut self.fill;
+        fill.clone_from(&self.first);
         for (i, &[a, b, _]) in keys.iter().enumerate() {
             self.edges[fill[a as usize] as usize] = (b, i as u32);
             fill[a as usize] += 1;
@@ -288,6 +298,24 @@ mod tests {
         let (rows, world) = rows_after_a_step(&scene);
         assert_eq!(rows, 0);
         assert!(world.solver.contact_rows.might_shock());
+    }
+
+    /// Links of ragdolls are held by joints and left to them: a pile of ragdolls, thoraxes on
+    /// hands, has candidates but no shock rows (corrected, its links twitched at rest).
+    #[test]
+    fn bodies_held_by_joints_are_left_to_them() {
+        let mut scene = Scene::default();
+        scene.ragdoll_pile(6);
+        let mut world = World::new(WorldDef::default()).expect("world");
+        scene.build(&mut world).expect("scene");
+        let (mut candidates, mut rows) = (0, 0);
+        for _ in 0..180 {
+            world.step(1.0 / 60.0).expect("step");
+            candidates += usize::from(world.solver.contact_rows.might_shock());
+            rows = rows.max(world.solver.shock.rows.len());
+        }
+        assert!(candidates > 0, "no heavy-on-light contacts in the pile");
+        assert_eq!(rows, 0);
     }
 
     /// The shock rows are copies of the constraints, from their lanes when they live only
