@@ -246,21 +246,7 @@ fn heavy_box_does_not_crush_small_ones() {
 /// shock propagation, ours sink right through it: 0.92 m).
 #[test]
 fn a_1000_kg_box_rests_on_a_1_kg_box() {
-    let mut scene = samples::Scene::default();
-    let (light, heavy) = scene.heavy_on_light(1000.0);
-    let mut w = world();
-    let built = scene.build(&mut w).expect("scene");
-    let (light, heavy) = (built.bodies[light], built.bodies[heavy]);
-    let (mut sink, mut pressed): (f64, f64) = (0.0, 0.0);
-    run(&mut w, DT, 10.0, |w| {
-        let (l, h) = (
-            w.body_position(light).expect("p"),
-            w.body_position(heavy).expect("p"),
-        );
-        sink = sink.max(1.0 - (h.y - l.y));
-        pressed = pressed.max(0.5 - l.y);
-    });
-    let moved = (w.body_position(light).expect("p") - DVec2::new(0.0, 0.5)).length();
+    let (sink, pressed, moved) = heavy_on_light(true);
     eprintln!(
         "1000:1: the heavy box sank {sink:.4} m into the light one, the light one {pressed:.4} m into the ground and moved {moved:.4} m"
     );
@@ -273,6 +259,39 @@ fn a_1000_kg_box_rests_on_a_1_kg_box() {
         "the light box was pressed {pressed} m into the ground"
     );
     assert!(moved < 0.01, "the light box moved {moved} m");
+}
+
+/// `WorldDef::enable_shock_propagation` off: the heavy box sinks through, as in Box2D.
+#[test]
+fn without_shock_propagation_the_1000_kg_box_sinks_through() {
+    let (sink, ..) = heavy_on_light(false);
+    assert!(sink > 0.5, "sank only {sink} m");
+}
+
+/// A 1000 kg box on a 1 kg box for 10 s at the default step, with shock propagation `on` or
+/// off: how far (m) the heavy box sank into the light one and the light one into the ground at
+/// worst, and how far the light one moved.
+fn heavy_on_light(on: bool) -> (f64, f64, f64) {
+    let mut scene = samples::Scene::default();
+    let (light, heavy) = scene.heavy_on_light(1000.0);
+    let mut w = World::new(physics2d::WorldDef {
+        enable_shock_propagation: on,
+        ..physics2d::WorldDef::default()
+    })
+    .expect("world");
+    let built = scene.build(&mut w).expect("scene");
+    let (light, heavy) = (built.bodies[light], built.bodies[heavy]);
+    let (mut sink, mut pressed): (f64, f64) = (0.0, 0.0);
+    run(&mut w, DT, 10.0, |w| {
+        let (l, h) = (
+            w.body_position(light).expect("p"),
+            w.body_position(heavy).expect("p"),
+        );
+        sink = sink.max(1.0 - (h.y - l.y));
+        pressed = pressed.max(0.5 - l.y);
+    });
+    let moved = (w.body_position(light).expect("p") - DVec2::new(0.0, 0.5)).length();
+    (sink, pressed, moved)
 }
 
 /// Box2D's High Mass Ratio 2: a 400 kg box dropped 15 m onto two 1 kg boxes overlaps them by

@@ -200,11 +200,10 @@ impl World {
         }
         solver.contact_rows.schedule(&solver.fixed);
         let rows = &solver.contact_rows;
+        let might = def.enable_shock_propagation && rows.might_shock();
         solver
             .shock
-            .prepare(rows.might_shock(), rows.keys(), bodies, |i| {
-                rows.constraint(i)
-            });
+            .prepare(might, rows.keys(), bodies, |i| rows.constraint(i));
 
         let Solver {
             states,

@@ -52,6 +52,11 @@ pub struct WorldDef {
     pub enable_warm_starting: bool,
     /// Sweep fast dynamic bodies against static shapes so they cannot tunnel.
     pub enable_continuous: bool,
+    /// Shock propagation: a body without joints resting on a dynamic body at least ten times
+    /// lighter (and all under it, down to the ground) is solved once more each sub-step with
+    /// what is under it taken as immovable, so that it cannot sink through (see
+    /// `contact::shock`). Off, a 1000 kg box sinks through a 1 kg box, as in Box2D.
+    pub enable_shock_propagation: bool,
     /// Manifold reuse against a static body (m, >= 0): a contact's manifold is kept, its
     /// separations following the bodies, until some point of one shape has moved by this much
     /// relative to the other since the narrow phase last ran on the pair (see
@@ -100,6 +105,7 @@ impl Default for WorldDef {
             max_linear_speed: 400.0,
             enable_warm_starting: true,
             enable_continuous: true,
+            enable_shock_propagation: true,
             contact_reuse_distance: 0.2 * crate::constants::LINEAR_SLOP,
             moving_contact_reuse_distance: 10.0 * crate::constants::LINEAR_SLOP,
         }
