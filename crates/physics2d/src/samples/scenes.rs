@@ -237,17 +237,17 @@ impl Scene {
     }
 
     /// Box2D's High Mass Ratio 1: three pyramids of base 10 (2 m boxes, density 1, friction
-    /// 0.6) side by side, each with its top box 100, 200 and 300 times as dense and 2 m above
-    /// its place, on the static box ground of [`Scene::box_ground`]. Returns the heavy boxes.
+    /// 0.6) 22 m apart, each with its top box 100, 200 and 300 times as dense and 2 m above its
+    /// place, on the static box ground of [`Scene::box_ground`]. Returns the heavy boxes.
     pub fn high_mass_ratio_1(&mut self) -> [usize; 3] {
         self.box_ground(0.0, 50.0, 0.6);
         std::array::from_fn(|j| {
-            let left = -20.0 + 22.0 * j as f64;
+            let offset = -20.0 + 22.0 * j as f64;
             let mut heavy = 0;
             for row in 0..10 {
                 let n = 10 - row;
                 for i in 0..n {
-                    let x = left + 2.0 * (i as f64 - 0.5 * n as f64);
+                    let x = offset + 2.0 * (i as f64 - 0.5 * n as f64);
                     let y = 1.0 + 2.0 * row as f64;
                     if n == 1 {
                         let density = 100.0 * (j as f64 + 1.0);
