@@ -242,8 +242,8 @@ fn heavy_box_does_not_crush_small_ones() {
 }
 
 /// A 1000 kg box resting on a 1 kg box, 10 s at the default step: the heavy box sinks less
-/// than 5 cm into the light one, which stays on the ground and in place (Box2D's and, without
-/// shock propagation, ours sink right through it: 0.92 m).
+/// than 5 cm into the light one, which stays on the ground and in place (Box2D's sinks 0.47 m
+/// into it, ours without shock propagation 0.92 m: right through).
 #[test]
 fn a_1000_kg_box_rests_on_a_1_kg_box() {
     let (sink, pressed, moved) = heavy_on_light(true);
