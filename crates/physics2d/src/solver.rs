@@ -203,7 +203,7 @@ impl World {
         let might = def.enable_shock_propagation && rows.might_shock();
         solver
             .shock
-            .prepare(might, rows.keys(), bodies, |i| rows.constraint(i));
+            .prepare(might, rows.keys(), rows.slots(), contacts, bodies, &ctx);
 
         let Solver {
             states,

@@ -117,6 +117,8 @@ pub(crate) struct ContactRows {
     /// Whether a constraint of this step joins two dynamic bodies of very different masses
     /// (`shock::might_shock`).
     might_shock: bool,
+    /// By constraint: its contact's slot in the world's contact array.
+    slots: Vec<u32>,
     /// How many steps reused the plan (for the test that checks the reuse).
     #[cfg(test)]
     pub(crate) reused: usize,
@@ -381,6 +383,7 @@ impl ContactRows {
     /// Starts a step's constraints: batched (by level) when `batching`, else in order.
     pub(crate) fn begin(&mut self, batching: bool) {
         self.keys.clear();
+        self.slots.clear();
         self.might_shock = false;
         self.batching = batching;
         self.on_plan = batching && !self.plan.keys.is_empty();
@@ -404,6 +407,7 @@ impl ContactRows {
         let n = self.keys.len();
         let key = [c.body_a, c.body_b, c.count as u32];
         self.keys.push(key);
+        self.slots.push(c.contact);
         self.might_shock |= might_shock(c.inv_mass_a, c.inv_mass_b);
         if self.on_plan && self.plan.keys.get(n) == Some(&key) {
             if let Some((p, k)) = self.plan.lanes[n].get() {
@@ -553,26 +557,9 @@ impl ContactRows {
         &self.keys
     }
 
-    /// A copy of this step's constraint `i` as prepared (after [`ContactRows::schedule`]):
-    /// from its lane if it lives only there, else from the constraint array.
-    pub(crate) fn constraint(&self, i: usize) -> ContactConstraint {
-        // On the plan, `plan.lanes` covers every constraint; off it, the array holds them all.
-        let lane = if self.on_plan {
-            self.plan.lanes[i].get()
-        } else {
-            None
-        };
-        if let Some((p, k)) = lane {
-            let lane_only = if self.keys[i][2] == 1 {
-                self.ones[p].lane_only(k)
-            } else {
-                self.twos[p].lane_only(k)
-            };
-            if let Some(c) = lane_only {
-                return c;
-            }
-        }
-        self.constraints[i]
+    /// This step's constraints' contact slots, in order.
+    pub(crate) fn slots(&self) -> &[u32] {
+        &self.slots
     }
 
     pub(crate) fn warm_start(&self, states: &mut [BodyState]) {

@@ -2,17 +2,17 @@
 //! 2003, as a velocity pass of the soft step).
 //!
 //! Sequential impulses pass a load down a stack only as fast as the lighter body lets them: a
-//! 1000 kg box on a 1 kg box meets a contact row whose effective mass is the light box's, so one
-//! iteration stops a thousandth of its fall, and the soft contact (stiffness `m_eff w^2`) holds
-//! it like a spring made for 1 kg. It sinks through (in Box2D as well). So after each sub-step's
-//! solve, before the positions move, the contacts under such a body are solved once more from
-//! the ground up, each with the body nearer the ground (by contacts) taken as immovable: every
-//! body then rests on what is under it as if that were static. The rows of this pass are
-//! copies of the step's constraints with the lower body's inverse mass and inertia zero
-//! (effective masses, and so the soft stiffness, become the upper body's); their impulses are
-//! the pass's own, from zero each time: they correct velocities and are never warm-started, so
-//! the ordinary rows keep their two-way physics (the light box is still pushed, and feels the
-//! load the ordinary rows give it).
+//! 1000 kg box on a 1 kg box meets a contact row whose effective mass is the light box's, so
+//! one iteration stops a thousandth of its fall, and the soft contact (stiffness `m_eff w^2`)
+//! holds it like a spring made for 1 kg. It sinks through (in Box2D as well). So after each
+//! sub-step's solve, before the positions move, the contacts under such a body are solved once
+//! more from the ground up, each with the body nearer the ground (by contacts) taken as
+//! immovable: every body then rests on what is under it as if that were static. The rows of
+//! this pass are the step's constraints prepared again from their manifolds with the lower
+//! body's inverse mass and inertia zero (effective masses, and so the soft stiffness, become
+//! the upper body's); their impulses are the pass's own, from zero each time: they correct
+//! velocities and are never warm-started, so the ordinary rows keep their two-way physics (the
+//! light box is still pushed, and feels the load the ordinary rows give it).
 //!
 //! Which contacts: a contact between dynamic bodies whose upper body (farther from the ground
 //! by contacts) is at least [`MASS_RATIO`] times as heavy as the lower, and below each such
@@ -23,7 +23,8 @@
 //! contact does nothing here and its results are those of the ordinary rows alone, bit for
 //! bit.
 
-use super::constraint::ContactConstraint;
+use super::Contact;
+use super::constraint::{ContactBody, ContactConstraint};
 use crate::body::Body;
 use crate::step::{BodyState, StepContext};
 
@@ -63,15 +64,18 @@ pub(crate) struct ShockRows {
 }
 
 impl ShockRows {
-    /// Finds the step's shock rows among its contact constraints between `bodies`: `keys`
-    /// are their `[body_a, body_b, point count]`, `constraint(i)` a copy of constraint `i`,
-    /// and `might` whether any of them [`might_shock`] (if none, there are no rows).
+    /// Finds the step's shock rows among its contact constraints between `bodies` and
+    /// prepares them for a step with `ctx`: `keys` are the constraints' `[body_a, body_b, point
+    /// count]`, `slots` their contacts' slots in `contacts`, and `might` whether any of them
+    /// [`might_shock`] (if none, there are no rows).
     pub(crate) fn prepare(
         &mut self,
         might: bool,
         keys: &[[u32; 3]],
+        slots: &[u32],
+        contacts: &[Contact],
         bodies: &[Body],
-        constraint: impl Fn(usize) -> ContactConstraint,
+        ctx: &StepContext,
     ) {
         self.rows.clear();
         if !might {
@@ -135,11 +139,10 @@ impl ShockRows {
         }
         chosen.sort_unstable();
         chosen.dedup();
-        self.rows.extend(
-            chosen
-                .iter()
-                .map(|&(_, i, upper_is_b)| one_way(constraint(i as usize), upper_is_b)),
-        );
+        self.rows.extend(chosen.iter().map(|&(_, i, upper_is_b)| {
+            let slot = slots[i as usize];
+            one_way(slot, &contacts[slot as usize], bodies, upper_is_b, ctx)
+        }));
     }
 
     /// Each body's depth (the fewest contacts of `keys` down to a static or kinematic body),
@@ -207,46 +210,25 @@ impl ShockRows {
     }
 }
 
-/// Constraint `c` with its lower body (A when `upper_is_b`, else B) immovable: its inverse
-/// mass and inertia zero, the effective masses the upper body's alone, and only the upper
-/// body's velocity written.
-fn one_way(mut c: ContactConstraint, upper_is_b: bool) -> ContactConstraint {
-    if upper_is_b {
-        c.inv_mass_a = 0.0;
-        c.inv_i_a = 0.0;
-    } else {
-        c.inv_mass_b = 0.0;
-        c.inv_i_b = 0.0;
-    }
-    c.moves = [!upper_is_b, upper_is_b];
-    c.restitution = 0.0;
-    let (m, ia, ib) = (c.inv_mass_a + c.inv_mass_b, c.inv_i_a, c.inv_i_b);
-    let normal = c.normal;
-    let tangent = glam::Vec2::new(normal.y, -normal.x);
-    let cross = |r: glam::Vec2, v: glam::Vec2| r.x * v.y - r.y * v.x;
-    let mut arms = [(0.0, 0.0); 2];
-    for (cp, arm) in c.points.iter_mut().zip(&mut arms).take(c.count) {
-        let (rna, rnb) = (cross(cp.anchor_a, normal), cross(cp.anchor_b, normal));
-        let (rta, rtb) = (cross(cp.anchor_a, tangent), cross(cp.anchor_b, tangent));
-        let k_normal = m + ia * rna * rna + ib * rnb * rnb;
-        let k_tangent = m + ia * rta * rta + ib * rtb * rtb;
-        cp.normal_mass = if k_normal > 0.0 { 1.0 / k_normal } else { 0.0 };
-        cp.tangent_mass = if k_tangent > 0.0 {
-            1.0 / k_tangent
-        } else {
-            0.0
-        };
-        *arm = (rna, rnb);
-    }
-    if c.count == 2 {
-        let [(r1a, r1b), (r2a, r2b)] = arms;
-        let k11 = m + ia * r1a * r1a + ib * r1b * r1b;
-        let k22 = m + ia * r2a * r2a + ib * r2b * r2b;
-        let k12 = m + ia * r1a * r2a + ib * r1b * r2b;
-        c.pair = [k11, k22, k12];
-        c.block = super::constraint::solvable_together([k11, k22, k12].map(f64::from));
-    }
-    c
+/// The constraint of contact `c` (slot `slot`) prepared as the ordinary row is, but with its
+/// lower body (A when `upper_is_b`, else B) immovable: that body's inverse mass and inertia
+/// zero, so the effective masses are the upper body's alone, and only the upper body's
+/// velocity written. Its impulses start from zero.
+fn one_way(
+    slot: u32,
+    c: &Contact,
+    bodies: &[Body],
+    upper_is_b: bool,
+    ctx: &StepContext,
+) -> ContactConstraint {
+    let [mut a, mut b] = [c.body_a, c.body_b].map(|i| ContactBody::of(&bodies[i as usize]));
+    let lower = if upper_is_b { &mut a } else { &mut b };
+    lower.inv_mass = 0.0;
+    lower.inv_inertia = 0.0;
+    let mut row = ContactConstraint::prepare(slot, c, &a, &b, ctx);
+    row.moves = [!upper_is_b, upper_is_b];
+    row.restitution = 0.0;
+    row
 }
 
 #[cfg(test)]
@@ -318,9 +300,8 @@ mod tests {
         assert_eq!(rows, 0);
     }
 
-    /// The shock rows are copies of the constraints, from their lanes when they live only
-    /// there: batched or in sequence, the same bits (a pile of boxes, some heavy, over steps
-    /// that keep and remake the plan).
+    /// With shock rows, batched or in sequence, the same bits (a pile of boxes, some heavy,
+    /// over steps that keep and remake the plan).
     #[test]
     fn shock_rows_give_the_same_bits_batched_and_in_sequence() {
         let mut scene = Scene::default();
