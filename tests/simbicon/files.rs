@@ -139,6 +139,15 @@ fn bad_gait_files_name_the_key() {
         ("speed_integral_band = -0.2", "speed_integral_band"),
         ("speed_cruise = nan", "speed_cruise"),
         ("speed_feedforward = inf", "speed_feedforward"),
+        ("speed_ramp_down = -0.5", "speed_ramp_down"),
+        (
+            "speed_torso_integral_gain = -0.6",
+            "speed_torso_integral_gain",
+        ),
+        (
+            "speed_torso_integral_limit = nan",
+            "speed_torso_integral_limit",
+        ),
     ] {
         let e = gait(&good.replace("symmetric = true", &format!("symmetric = true\n{line}")))
             .expect_err(line);

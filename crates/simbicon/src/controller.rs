@@ -52,6 +52,9 @@ pub struct Controller {
     tracked_speed: f64,
     /// Integral speed correction of the swing hip (rad).
     speed_offset: f64,
+    /// The torso's lean from the speed error's integral under a command (rad, positive back;
+    /// `SpeedTracking::torso_integral_gain`).
+    torso_offset: f64,
     /// Whether speed tracking has started since the gait was set (it starts from the speed it
     /// finds, then ramps to the command).
     speed_started: bool,
@@ -96,6 +99,7 @@ impl Controller {
             command: None,
             tracked_speed: 0.0,
             speed_offset: 0.0,
+            torso_offset: 0.0,
             speed_started: false,
             pending: None,
             approach,
@@ -179,6 +183,7 @@ impl Controller {
         }
         let previous = std::mem::replace(&mut self.current, to);
         self.speed_offset = 0.0;
+        self.torso_offset = 0.0;
         self.speed_started = false;
         // From standing (a step to catch a push, or walking off) there is no swing hip target to
         // carry over: speed tracking starts from the speed it finds.
@@ -249,8 +254,10 @@ impl Controller {
     /// is replaced.
     pub fn set_desired_speed(&mut self, speed: f64) -> bool {
         self.command = Some(speed);
-        if self.current.scaled.speed.ramp == 0.0 {
-            self.tracked_speed = self.desired_speed();
+        let sp = self.current.scaled.speed;
+        let desired = self.desired_speed();
+        if sp.ramp == 0.0 && (sp.ramp_down == 0.0 || desired >= self.tracked_speed) {
+            self.tracked_speed = desired;
         }
         self.current.scaled.takes_commands()
     }
@@ -286,17 +293,15 @@ impl Controller {
             let mut sp = self.current.scaled.speed;
             if stopping {
                 sp.ramp = sp.stop_ramp;
+                sp.ramp_down = sp.stop_ramp;
             }
             if !self.speed_started && sp.ramp > 0.0 {
                 self.tracked_speed = obs.com_velocity.x;
             }
             self.speed_started = true;
-            let step = if sp.ramp > 0.0 {
-                sp.ramp * dt
-            } else {
-                f64::INFINITY
-            };
-            self.tracked_speed += (desired_speed - self.tracked_speed).clamp(-step, step);
+            let step = |ramp: f64| if ramp > 0.0 { ramp * dt } else { f64::INFINITY };
+            self.tracked_speed +=
+                (desired_speed - self.tracked_speed).clamp(-step(sp.ramp_down), step(sp.ramp));
             // Integrate only once the ramp has arrived (conditional integration: no wind-up
             // while the speed lags a moving target).
             if self.tracked_speed == desired_speed {
@@ -306,6 +311,12 @@ impl Controller {
                 if error.abs() < sp.integral_band {
                     self.speed_offset = (self.speed_offset + sp.integral_gain * error * dt)
                         .clamp(-sp.integral_limit, sp.integral_limit);
+                    if self.command.is_some() && sp.torso_integral_gain != 0.0 {
+                        let limit = sp.torso_integral_limit;
+                        self.torso_offset = (self.torso_offset
+                            + sp.torso_integral_gain * error * dt)
+                            .clamp(-limit, limit);
+                    }
                 }
             }
         }
@@ -487,7 +498,14 @@ impl Controller {
         let stopping = self.stopping();
         let lean_speed = self.tracked_speed.min(self.desired_speed().max(sp.cruise)) - sp.cruise;
         let torso_target = if takes_speed && !stopping {
-            bound.torso_target - sp.lean * lean_speed
+            let lean = -sp.lean * lean_speed;
+            bound.torso_target
+                + if sp.torso_integral_gain > 0.0 {
+                    let limit = sp.torso_integral_limit;
+                    (lean + self.torso_offset).clamp(-limit, limit)
+                } else {
+                    lean
+                }
         } else {
             bound.torso_target
         };

@@ -135,6 +135,10 @@ pub struct SlowGait {
 pub struct SpeedTracking {
     /// Largest rate of change of the desired speed (m/s^2); 0 takes commands at once.
     pub ramp: f64,
+    /// Largest rate at which the desired speed falls (m/s^2; 0: at once), where slowing down
+    /// must be gentler than speeding up (a walk handing a lower command to its slow gait).
+    /// Default `ramp`.
+    pub ramp_down: f64,
     /// The rate (m/s^2) at which the desired speed falls to 0 when this gait steps to a stop
     /// before a stand (as some standing gait's `approach`); the torso does not lean then.
     pub stop_ramp: f64,
@@ -146,6 +150,14 @@ pub struct SpeedTracking {
     /// Only speed errors smaller than this are integrated (m/s; infinite: all): the larger
     /// errors of a push are left to the balance feedback.
     pub integral_band: f64,
+    /// Torso lean back per metre of accumulated speed error under a command (rad/m): for a
+    /// table whose speed answers its torso more than its swing hip. Integrated as the swing
+    /// hip's integral (the same band), only while a command stands, so that without one the
+    /// table walks as tuned.
+    pub torso_integral_gain: f64,
+    /// Largest magnitude of that lean (rad), and of the whole lean under a command (with
+    /// `lean`'s) while the gain is not 0: a torso pitched further fell 10 degrees downhill.
+    pub torso_integral_limit: f64,
     /// Torso lean per m/s of desired speed (rad s/m); positive leans forward (clockwise for a
     /// character facing +x). Only while speeding up: slowing down, the lean follows the lower
     /// command.
@@ -184,11 +196,17 @@ struct RawGait {
     #[serde(default)]
     speed_stop_ramp: Option<f64>,
     #[serde(default)]
+    speed_ramp_down: Option<f64>,
+    #[serde(default)]
     speed_integral_gain: Option<f64>,
     #[serde(default)]
     speed_integral_limit: Option<f64>,
     #[serde(default)]
     speed_integral_band: Option<f64>,
+    #[serde(default)]
+    speed_torso_integral_gain: Option<f64>,
+    #[serde(default)]
+    speed_torso_integral_limit: Option<f64>,
     #[serde(default)]
     speed_lean: Option<f64>,
     #[serde(default)]
@@ -334,6 +352,7 @@ impl Gait {
         g.initial_speed *= time;
         g.start_below_speed *= time;
         g.speed.integral_gain /= s;
+        g.speed.torso_integral_gain /= s;
         g.speed.integral_band *= time;
         g.speed.lean /= time;
         g.speed.cadence /= time;
@@ -403,16 +422,19 @@ impl Gait {
     pub fn to_toml(&self) -> String {
         let mut s = format!(
             "name = {:?}\ninitial_speed = {}\nswing_hip_limits = [{}, {}]\ntakes_speed = {}\n\
-             speed_ramp = {}\nspeed_stop_ramp = {}\nspeed_integral_gain = {}\nspeed_integral_limit = {}\nspeed_lean = {}\nspeed_cadence = {}\nspeed_cruise = {}\nspeed_feedforward = {}\nstart_on_strike = {}\n{}",
+             speed_ramp = {}\nspeed_ramp_down = {}\nspeed_stop_ramp = {}\nspeed_integral_gain = {}\nspeed_integral_limit = {}\nspeed_torso_integral_gain = {}\nspeed_torso_integral_limit = {}\nspeed_lean = {}\nspeed_cadence = {}\nspeed_cruise = {}\nspeed_feedforward = {}\nstart_on_strike = {}\n{}",
             self.name,
             self.initial_speed,
             self.swing_hip_limits.0,
             self.swing_hip_limits.1,
             self.takes_speed,
             self.speed.ramp,
+            self.speed.ramp_down,
             self.speed.stop_ramp,
             self.speed.integral_gain,
             self.speed.integral_limit,
+            self.speed.torso_integral_gain,
+            self.speed.torso_integral_limit,
             self.speed.lean,
             self.speed.cadence,
             self.speed.cruise,
@@ -622,6 +644,11 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
         takes_speed: raw.takes_speed,
         speed: SpeedTracking {
             ramp: c.non_negative("speed_ramp", raw.speed_ramp.unwrap_or(0.0), "m/s^2")?,
+            ramp_down: c.non_negative(
+                "speed_ramp_down",
+                raw.speed_ramp_down.or(raw.speed_ramp).unwrap_or(0.0),
+                "m/s^2",
+            )?,
             stop_ramp: c.non_negative(
                 "speed_stop_ramp",
                 raw.speed_stop_ramp.or(raw.speed_ramp).unwrap_or(0.0),
@@ -641,6 +668,16 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
                 Some(v) => c.positive("speed_integral_band", v, "m/s")?,
                 None => f64::INFINITY,
             },
+            torso_integral_gain: c.non_negative(
+                "speed_torso_integral_gain",
+                raw.speed_torso_integral_gain.unwrap_or(0.0),
+                "rad/m",
+            )?,
+            torso_integral_limit: c.non_negative(
+                "speed_torso_integral_limit",
+                raw.speed_torso_integral_limit.unwrap_or(0.0),
+                "rad",
+            )?,
             lean: c.finite("speed_lean", raw.speed_lean.unwrap_or(0.0))?,
             cadence: c.non_negative("speed_cadence", raw.speed_cadence.unwrap_or(0.0), "s/m")?,
             cruise: c.finite("speed_cruise", raw.speed_cruise.unwrap_or(0.0))?,
