@@ -206,10 +206,12 @@ fn a_command_stands_across_gait_switches() {
 }
 
 /// biped7's walk follows 0.5 and 1.0 m/s within 0.15 m/s over random ground of +-0.06 m (8
-/// seeds) and 5 degrees up. (1.5 m/s falls on seed 2; 10 degrees down it runs at 1.3 m/s.)
+/// seeds), 5 degrees up and 10 degrees down, and 1.5 m/s 5 degrees up: downhill the torso
+/// leans back against the speed error (without, it ran at 1.4-1.6 m/s asked for 0.5 or 1.0).
+/// (1.5 m/s: on random ground 7 of 8 seeds, 10 degrees down from 2 of 3 starts.)
 #[test]
 fn biped7_walk_follows_commands_on_uneven_ground() {
-    follows_on_uneven_ground("biped7", &[0.5, 1.0], &[1.0]);
+    follows_on_uneven_ground("biped7", &[0.5, 1.0], &[0.5, 1.0, 1.5], &[0.5, 1.0]);
 }
 
 /// human16's walk follows 1.0 and 1.5 m/s within 0.15 m/s over random ground of +-0.06 m (8
@@ -218,12 +220,13 @@ fn biped7_walk_follows_commands_on_uneven_ground() {
 /// 5 degrees makes 1.12 m/s; 10 degrees down, asked for 0.8-1.5 m/s, it walks at 0.92-1.25.)
 #[test]
 fn human16_walk_follows_commands_on_uneven_ground() {
-    follows_on_uneven_ground("human16", &[1.0, 1.5], &[0.5, 1.0]);
+    follows_on_uneven_ground("human16", &[1.0, 1.5], &[0.5, 1.0], &[]);
 }
 
-/// `character`'s walk asked for each of `random` over random ground of +-0.06 m (seeds 1-8)
-/// and each of `uphill` 5 degrees up: the last 5 s of 15 s within 0.15 m/s.
-fn follows_on_uneven_ground(character: &str, random: &[f64], uphill: &[f64]) {
+/// `character`'s walk asked for each of `random` over random ground of +-0.06 m (seeds 1-8),
+/// each of `uphill` 5 degrees up and each of `downhill` 10 degrees down: the last 5 s of 15 s
+/// within 0.15 m/s.
+fn follows_on_uneven_ground(character: &str, random: &[f64], uphill: &[f64], downhill: &[f64]) {
     let ground = |seed: u64| {
         format!(
             "seed = {seed}\n[terrain]\nkind = \"random\"\nstart = 2.0\nmax_height = 0.06\n\
@@ -234,12 +237,9 @@ fn follows_on_uneven_ground(character: &str, random: &[f64], uphill: &[f64]) {
     for &v in random {
         cases.extend((1..=8).map(|seed| (ground(seed), v)));
     }
-    for &v in uphill {
-        cases.push((
-            "[terrain]\nkind = \"slope\"\nstart = 2.0\nangle_deg = 5.0\n".into(),
-            v,
-        ));
-    }
+    let slope = |deg: f64| format!("[terrain]\nkind = \"slope\"\nstart = 2.0\nangle_deg = {deg}\n");
+    cases.extend(uphill.iter().map(|&v| (slope(5.0), v)));
+    cases.extend(downhill.iter().map(|&v| (slope(-10.0), v)));
     for (terrain, v) in cases {
         // `seed` and `[terrain]` first: the command's table would take the seed.
         let text = format!(

@@ -145,8 +145,8 @@ fn bad_gait_files_name_the_key() {
             "speed_torso_integral_gain",
         ),
         (
-            "speed_torso_integral_limit = nan",
-            "speed_torso_integral_limit",
+            "speed_torso_lean_limits = [0.1, 0.2]",
+            "speed_torso_lean_limits",
         ),
     ] {
         let e = gait(&good.replace("symmetric = true", &format!("symmetric = true\n{line}")))

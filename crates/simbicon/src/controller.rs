@@ -311,12 +311,16 @@ impl Controller {
                 if error.abs() < sp.integral_band {
                     self.speed_offset = (self.speed_offset + sp.integral_gain * error * dt)
                         .clamp(-sp.integral_limit, sp.integral_limit);
-                    if self.command.is_some() && sp.torso_integral_gain != 0.0 {
-                        let limit = sp.torso_integral_limit;
-                        self.torso_offset = (self.torso_offset
-                            + sp.torso_integral_gain * error * dt)
-                            .clamp(-limit, limit);
-                    }
+                }
+                // The torso's integral takes larger errors clipped to the band instead: a lean
+                // wound up at one command and left standing outside the band kept biped7's walk
+                // at 0.26 m/s asked for 0 after 1.5.
+                if self.command.is_some() && sp.torso_integral_gain != 0.0 {
+                    let band = sp.integral_band;
+                    let (forwards, back) = sp.torso_lean_limits;
+                    self.torso_offset = (self.torso_offset
+                        + sp.torso_integral_gain * error.clamp(-band, band) * dt)
+                        .clamp(forwards, back);
                 }
             }
         }
@@ -501,8 +505,8 @@ impl Controller {
             let lean = -sp.lean * lean_speed;
             bound.torso_target
                 + if sp.torso_integral_gain > 0.0 {
-                    let limit = sp.torso_integral_limit;
-                    (lean + self.torso_offset).clamp(-limit, limit)
+                    let (forwards, back) = sp.torso_lean_limits;
+                    (lean + self.torso_offset).clamp(forwards, back)
                 } else {
                     lean
                 }

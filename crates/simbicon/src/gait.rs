@@ -152,12 +152,13 @@ pub struct SpeedTracking {
     pub integral_band: f64,
     /// Torso lean back per metre of accumulated speed error under a command (rad/m): for a
     /// table whose speed answers its torso more than its swing hip. Integrated as the swing
-    /// hip's integral (the same band), only while a command stands, so that without one the
-    /// table walks as tuned.
+    /// hip's integral, but with errors outside the band clipped to it rather than dropped, and
+    /// only while a command stands, so that without one the table walks as tuned.
     pub torso_integral_gain: f64,
-    /// Largest magnitude of that lean (rad), and of the whole lean under a command (with
-    /// `lean`'s) while the gain is not 0: a torso pitched further fell 10 degrees downhill.
-    pub torso_integral_limit: f64,
+    /// Bounds of that lean, and of the whole lean under a command (with `lean`'s) while the
+    /// gain is not 0: `(forwards, back)` (rad, the first not above 0, the second not below);
+    /// a torso pitched further forwards fell walking downhill.
+    pub torso_lean_limits: (f64, f64),
     /// Torso lean per m/s of desired speed (rad s/m); positive leans forward (clockwise for a
     /// character facing +x). Only while speeding up: slowing down, the lean follows the lower
     /// command.
@@ -206,7 +207,7 @@ struct RawGait {
     #[serde(default)]
     speed_torso_integral_gain: Option<f64>,
     #[serde(default)]
-    speed_torso_integral_limit: Option<f64>,
+    speed_torso_lean_limits: Option<[f64; 2]>,
     #[serde(default)]
     speed_lean: Option<f64>,
     #[serde(default)]
@@ -422,7 +423,7 @@ impl Gait {
     pub fn to_toml(&self) -> String {
         let mut s = format!(
             "name = {:?}\ninitial_speed = {}\nswing_hip_limits = [{}, {}]\ntakes_speed = {}\n\
-             speed_ramp = {}\nspeed_ramp_down = {}\nspeed_stop_ramp = {}\nspeed_integral_gain = {}\nspeed_integral_limit = {}\nspeed_torso_integral_gain = {}\nspeed_torso_integral_limit = {}\nspeed_lean = {}\nspeed_cadence = {}\nspeed_cruise = {}\nspeed_feedforward = {}\nstart_on_strike = {}\n{}",
+             speed_ramp = {}\nspeed_ramp_down = {}\nspeed_stop_ramp = {}\nspeed_integral_gain = {}\nspeed_integral_limit = {}\nspeed_torso_integral_gain = {}\nspeed_torso_lean_limits = [{}, {}]\nspeed_lean = {}\nspeed_cadence = {}\nspeed_cruise = {}\nspeed_feedforward = {}\nstart_on_strike = {}\n{}",
             self.name,
             self.initial_speed,
             self.swing_hip_limits.0,
@@ -434,7 +435,8 @@ impl Gait {
             self.speed.integral_gain,
             self.speed.integral_limit,
             self.speed.torso_integral_gain,
-            self.speed.torso_integral_limit,
+            self.speed.torso_lean_limits.0,
+            self.speed.torso_lean_limits.1,
             self.speed.lean,
             self.speed.cadence,
             self.speed.cruise,
@@ -673,11 +675,17 @@ fn build(file: &str, raw: RawGait) -> Result<Gait, LoadError> {
                 raw.speed_torso_integral_gain.unwrap_or(0.0),
                 "rad/m",
             )?,
-            torso_integral_limit: c.non_negative(
-                "speed_torso_integral_limit",
-                raw.speed_torso_integral_limit.unwrap_or(0.0),
-                "rad",
-            )?,
+            torso_lean_limits: {
+                let [forwards, back] = raw.speed_torso_lean_limits.unwrap_or([0.0, 0.0]);
+                let key = "speed_torso_lean_limits";
+                if !(c.finite(key, forwards)? <= 0.0 && c.finite(key, back)? >= 0.0) {
+                    return Err(c.error(
+                        key,
+                        format!("[{forwards}, {back}] rad: forwards must be <= 0, back >= 0"),
+                    ));
+                }
+                (forwards, back)
+            },
             lean: c.finite("speed_lean", raw.speed_lean.unwrap_or(0.0))?,
             cadence: c.non_negative("speed_cadence", raw.speed_cadence.unwrap_or(0.0), "s/m")?,
             cruise: c.finite("speed_cruise", raw.speed_cruise.unwrap_or(0.0))?,
