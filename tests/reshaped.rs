@@ -69,6 +69,35 @@ fn other_legs_and_heavier_or_lighter_torsos_walk_30_s() {
     }
 }
 
+/// human16's walk asked for 1.0 m/s follows it within 0.15 m/s (the last 5 s of 30) on bodies
+/// at the grid's edges: its stepping gait takes the command (the walk's own table, trimmed by
+/// its torso, walks 0.01-0.76 m/s with legs 1.2-1.5 times as long and falls on legs of 0.7).
+#[test]
+fn human16_follows_1_m_s_on_reshaped_bodies() {
+    let cells = [
+        "leg_scale = 0.7",
+        "leg_scale = 1.5\ntorso_mass_scale = 0.5",
+        "leg_scale = 1.5\ntorso_mass_scale = 2.0",
+        "leg_scale = 0.8\ntorso_mass_scale = 2.0",
+        "body_scale = 0.6",
+        "body_scale = 1.3",
+    ];
+    for keys in cells {
+        let text = format!(
+            "duration = 30.0\ncharacter = \"human16\"\ngait = \"walk\"\n{keys}\n\
+             [[command]]\ntime = 0.0\nspeed = 1.0\n"
+        );
+        let s = Scenario::from_toml("reshaped.toml", &text, Path::new(".")).expect("scenario");
+        let r = run(&s, RunOptions::default()).expect("run");
+        assert!(!r.fell, "{keys:?}: fell at {:?} s", r.fall_time);
+        let last: Vec<_> = r.samples.iter().filter(|s| s.t >= 25.0 - 1e-9).collect();
+        let (a, b) = (last[0], last[last.len() - 1]);
+        let speed = (b.com[0] - a.com[0]) / (b.t - a.t);
+        eprintln!("human16 {keys:?} at 1.0 m/s: {speed:.3} m/s");
+        assert!((speed - 1.0).abs() <= 0.15, "{keys:?}: {speed} m/s");
+    }
+}
+
 #[test]
 fn a_reshaping_key_out_of_range_names_the_file_and_the_key() {
     for (key, value) in [

@@ -1,7 +1,7 @@
 //! Speed commands: the walks and the stepping-in-place gaits take a desired speed (scenario
 //! `command.speed`, the viewer's slider) and track it. Figure: the mean speed over the last 5 s
 //! of a 15 s segment is within 0.1 m/s of the command, at the default time step. human16's walk
-//! hands commands below 0.75 m/s to its stepping gait (`slow_gait`) and takes them back.
+//! hands commands below its own 1.09 m/s to its stepping gait (`slow_gait`) and takes them back.
 
 use std::path::Path;
 
@@ -169,21 +169,19 @@ fn commands_can_change_at_any_time() {
     }
 }
 
-/// Asked for 1.0 m/s, both walks walk it at no more than the authors' demo's mechanical cost of
-/// transport (0.465): biped7's table by its own foot placement, human16's by its torso's lean
-/// (measured over 60 s: 0.423 and 0.430; stepping in place at 1.0 m/s cost human16 1.01).
+/// Asked for 1.0 m/s, biped7's walk walks it at no more than the authors' demo's mechanical cost
+/// of transport (0.465; 0.423 over 60 s). (human16's walk hands 1.0 m/s to its stepping gait,
+/// which costs 1.01: see its gait file.)
 #[test]
-fn the_walks_at_1_m_s_cost_no_more_than_the_demo() {
-    for character in ["biped7", "human16"] {
-        let r = report(character, "walk", &[(0.0, 1.0)], 60.0);
-        assert!(!r.fell, "{character} fell at {:?}", r.fall_time);
-        let mean = mean_speed(&r, 55.0, 60.0);
-        let cot = r.cost_of_transport.expect("it walked");
-        println!("{character} walk at 1.0 m/s: {mean:.3} m/s, cost of transport {cot:.3}");
-        assert_eq!(r.final_gait, "walk", "{character} walked with its walk");
-        assert!((mean - 1.0).abs() <= 0.1, "{character}: {mean} m/s");
-        assert!(cot <= 0.465, "{character}: cost of transport {cot}");
-    }
+fn biped7_walk_at_1_m_s_costs_no_more_than_the_demo() {
+    let r = report("biped7", "walk", &[(0.0, 1.0)], 60.0);
+    assert!(!r.fell, "fell at {:?}", r.fall_time);
+    let mean = mean_speed(&r, 55.0, 60.0);
+    let cot = r.cost_of_transport.expect("it walked");
+    println!("biped7 walk at 1.0 m/s: {mean:.3} m/s, cost of transport {cot:.3}");
+    assert_eq!(r.final_gait, "walk", "it walked with its walk");
+    assert!((mean - 1.0).abs() <= 0.1, "{mean} m/s");
+    assert!(cot <= 0.465, "cost of transport {cot}");
 }
 
 /// Without a command a speed-taking gait aims at its cruise speed; a command stands across gait
@@ -215,9 +213,8 @@ fn biped7_walk_follows_commands_on_uneven_ground() {
 }
 
 /// human16's walk follows 1.0 and 1.5 m/s within 0.15 m/s over random ground of +-0.06 m (8
-/// seeds), and 0.5 and 1.0 m/s 5 degrees up (1.0: 0.86 m/s, its torso's lean held within
-/// 0.15 rad). (Asked for 0.5 m/s, its stepping gait stops at a bump of seed 5; 1.5 m/s up
-/// 5 degrees makes 1.12 m/s; 10 degrees down, asked for 0.8-1.5 m/s, it walks at 0.92-1.25.)
+/// seeds), and 0.5 and 1.0 m/s 5 degrees up. (Asked for 0.5 m/s, its stepping gait stops at
+/// a bump of seed 5; 1.5 m/s up 5 degrees makes 1.12 m/s; 10 degrees down it runs away.)
 #[test]
 fn human16_walk_follows_commands_on_uneven_ground() {
     follows_on_uneven_ground("human16", &[1.0, 1.5], &[0.5, 1.0], &[]);
