@@ -315,7 +315,7 @@ impl Controller {
                 // The torso's integral takes larger errors clipped to the band instead: a lean
                 // wound up at one command and left standing outside the band kept biped7's walk
                 // at 0.26 m/s asked for 0 after 1.5.
-                if self.command.is_some() && sp.torso_integral_gain != 0.0 {
+                if self.command.is_some() && sp.torso_integral_gain > 0.0 {
                     let band = sp.integral_band;
                     let (forwards, back) = sp.torso_lean_limits;
                     self.torso_offset = (self.torso_offset
@@ -502,14 +502,7 @@ impl Controller {
         let stopping = self.stopping();
         let lean_speed = self.tracked_speed.min(self.desired_speed().max(sp.cruise)) - sp.cruise;
         let torso_target = if takes_speed && !stopping {
-            let lean = -sp.lean * lean_speed;
-            bound.torso_target
-                + if sp.torso_integral_gain > 0.0 {
-                    let (forwards, back) = sp.torso_lean_limits;
-                    (lean + self.torso_offset).clamp(forwards, back)
-                } else {
-                    lean
-                }
+            bound.torso_target + sp.torso_lean(-sp.lean * lean_speed, self.torso_offset)
         } else {
             bound.torso_target
         };

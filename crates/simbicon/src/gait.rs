@@ -180,6 +180,21 @@ pub struct SpeedTracking {
     pub fixed: Option<f64>,
 }
 
+impl SpeedTracking {
+    /// The torso's lean from the table's target under a command (rad, positive back): the
+    /// feedforward `lean` (from [`SpeedTracking::lean`]) and the integral's `offset`, held
+    /// within [`SpeedTracking::torso_lean_limits`] where the gait has a torso integral.
+    #[must_use]
+    pub fn torso_lean(&self, lean: f64, offset: f64) -> f64 {
+        if self.torso_integral_gain > 0.0 {
+            let (forwards, back) = self.torso_lean_limits;
+            (lean + offset).clamp(forwards, back)
+        } else {
+            lean
+        }
+    }
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawGait {
